@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(aggfit VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+# Tests run optimized but with assertions on: RelWithDebInfo without NDEBUG.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
+
+option(AGGFIT_WERROR "Treat warnings as errors" OFF)
+option(AGGFIT_BUILD_TESTS "Build the test suite" ON)
+option(AGGFIT_BUILD_BENCH "Build the benchmarks" ON)
+
+# The six packages of the design, all from Debian's archive.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(GTest REQUIRED)
+# Front-end libraries (see README, "Dependencies").
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(aggfit_warnings INTERFACE)
+target_compile_options(aggfit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                 $<$<BOOL:${AGGFIT_WERROR}>:-Werror>)
+
+add_subdirectory(engine)
+add_subdirectory(app)
+if(AGGFIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AGGFIT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
