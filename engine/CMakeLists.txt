@@ -1,0 +1,22 @@
+# aggfit::engine — the DEM engine: particles, neighbor search, contact laws, walls, integrator,
+# config, packings and I/O. One static library; heavy dependencies stay in the .cpp files.
+add_library(aggfit_engine STATIC
+  core/units.cpp
+  config/schema.cpp
+  config/aggfit_schema.cpp
+  config/config.cpp
+  config/system_from_config.cpp
+  particles/particles.cpp
+  contact/material.cpp
+  contact/hertz_mindlin.cpp
+  neighbor/cell_list.cpp
+  neighbor/neighbor_list.cpp
+  walls/plane_wall.cpp
+  system/system.cpp
+  packing/random_packing.cpp
+)
+add_library(aggfit::engine ALIAS aggfit_engine)
+target_include_directories(aggfit_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aggfit_engine
+  PUBLIC OpenMP::OpenMP_CXX
+  PRIVATE yaml-cpp aggfit_warnings)

@@ -1,0 +1,119 @@
+// Every key an aggfit config may hold, with its default (MODEL.md §1), unit, rule and doc.
+// configs/paper.yaml writes these defaults out; the resolved config of every run lists them.
+#include "engine/config/schema.hpp"
+
+namespace aggfit {
+namespace {
+
+using namespace schema;
+
+SchemaNode material_section() {
+  return section("material", "primary particles (silica), MODEL.md §1",
+                 {
+                     number("shear_modulus", dim::kPressure, 3.1e10, Rule::positive(),
+                            "shear modulus G; E = 2 G (1 + nu)"),
+                     number("poisson_ratio", dim::kNone, 0.17, Rule::closed_open(0.0, 0.5),
+                            "Poisson's ratio nu"),
+                     number("density", dim::kDensity, 2200.0, Rule::positive(), "density rho"),
+                     number("restitution", dim::kNone, 0.85, Rule::open_closed(0.0, 1.0),
+                            "coefficient of restitution e, particle-particle and particle-wall"),
+                     number("friction", dim::kNone, 0.4, Rule::nonnegative(),
+                            "static friction coefficient mu_s"),
+                     number("rolling_friction", dim::kNone, 0.01, Rule::nonnegative(),
+                            "rolling friction coefficient mu_r (EDEM constant torque)"),
+                 });
+}
+
+SchemaNode wall_material(const char* name, const char* doc, double e, double nu) {
+  return section(name, doc,
+                 {
+                     number("youngs_modulus", dim::kPressure, e, Rule::positive(),
+                            "Young's modulus E"),
+                     number("poisson_ratio", dim::kNone, nu, Rule::closed_open(0.0, 0.5),
+                            "Poisson's ratio nu"),
+                 });
+}
+
+SchemaNode simulate_section() {
+  return section(
+      "simulate", "aggfit simulate: particles between plane walls with prescribed motion",
+      {
+          choice("source", "packing", {"packing", "table"},
+                 "where the particles come from: a random packing or a table file"),
+          text("table", "", "particle table (x y z radius with units in the header)"),
+          section("packing", "random sequential addition in a box",
+                  {
+                      integer("count", 500, Rule::closed(1, 1e7), "number of particles"),
+                      number("diameter_min", dim::kLength, 0.0, Rule::nonnegative(),
+                             "smallest diameter; 0 = particles.diameter"),
+                      number("diameter_max", dim::kLength, 0.0, Rule::nonnegative(),
+                             "largest diameter; 0 = diameter_min"),
+                      vector3("box_min", dim::kLength, {0, 0, 0}, "lower box corner"),
+                      vector3("box_max", dim::kLength, {8e-6, 8e-6, 8e-6}, "upper box corner"),
+                      number("speed", dim::kVelocity, 0.0, Rule::nonnegative(),
+                             "initial speed in random directions"),
+                      integer("seed", 1, Rule::closed(0, 9.007199254740992e15), "random seed"),
+                  }),
+          list("walls", "plane walls (normal points to the particles' side)",
+               {
+                   text("name", "wall", "label used in outputs"),
+                   vector3("point", dim::kLength, {0, 0, 0}, "a point on the plane"),
+                   vector3("normal", dim::kNone, {0, 0, 1}, "normal towards the particles"),
+                   choice("material", "substrate", {"substrate", "punch", "particle"},
+                          "elastic material of the wall"),
+                   vector3("velocity", dim::kVelocity, {0, 0, 0}, "prescribed velocity"),
+                   number("travel", dim::kLength, 0.0, Rule::nonnegative(),
+                          "distance after which the wall stops (0 = never)"),
+                   boolean("reverse", false, "after `travel`, move back to the start and stop"),
+               }),
+          number("duration", dim::kTime, 1e-8, Rule::positive(), "simulated time"),
+          integer("records", 200, Rule::closed(1, 1e7), "number of recorded samples"),
+      });
+}
+
+SchemaNode build_schema() {
+  return section(
+      "", "aggfit config",
+      {
+          material_section(),
+          section("particles", "primary particles",
+                  {number("diameter", dim::kLength, 400e-9, Rule::positive(),
+                          "primary particle diameter x = 2R")}),
+          wall_material("substrate", "substrate plane (glass), not in the paper", 6.3e10, 0.22),
+          [] {
+            SchemaNode punch = wall_material(
+                "punch", "flat punch (hardened steel), not in the paper", 2.1e11, 0.30);
+            punch.children.push_back(number(
+                "diameter", dim::kLength, 50e-6, Rule::positive(),
+                "punch diameter; the face is modelled as an infinite plane (50 um >> 7 um)"));
+            return punch;
+          }(),
+          section("time", "time integration, MODEL.md §6",
+                  {
+                      number("step", dim::kTime, 0.0, Rule::nonnegative(),
+                             "time step; 0 = rayleigh_fraction x Rayleigh time"),
+                      number("rayleigh_fraction", dim::kNone, 0.2, Rule::open_closed(0.0, 1.0),
+                             "fraction of the Rayleigh time of the smallest particle"),
+                  }),
+          vector3("gravity", dim::kAcceleration, {0, 0, 0}, "body acceleration"),
+          section("damping", "numerical damping (off by default; never silent)",
+                  {number("global", dim::kRate, 0.0, Rule::nonnegative(),
+                          "viscous drag coefficient c in F = -c m v")}),
+          section("neighbor", "neighbor search",
+                  {number("skin", dim::kLength, 40e-9, Rule::positive(),
+                          "Verlet skin; the list is rebuilt after skin/2 of motion")}),
+          section("parallel", "threads",
+                  {integer("threads", 1, Rule::closed(1, 1024),
+                           "OpenMP threads per simulation; results do not depend on it")}),
+          simulate_section(),
+      });
+}
+
+}  // namespace
+
+const SchemaNode& aggfit_schema() {
+  static const SchemaNode root = build_schema();
+  return root;
+}
+
+}  // namespace aggfit

@@ -1,0 +1,121 @@
+#include "engine/config/schema.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace aggfit {
+namespace {
+
+std::string format_bound(double v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+}  // namespace
+
+const char* ValueKindToString(ValueKind k) {
+  switch (k) {
+    case ValueKind::kNumber:
+      return "a number";
+    case ValueKind::kInteger:
+      return "an integer";
+    case ValueKind::kBool:
+      return "true or false";
+    case ValueKind::kString:
+      return "a string";
+    case ValueKind::kChoice:
+      return "one of the listed names";
+    case ValueKind::kVector3:
+      return "a list of three numbers";
+  }
+  return "?";
+}
+
+bool Rule::admits(double v) const {
+  if (std::isnan(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string Rule::describe() const {
+  bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) {
+    return std::string("must be in ") + (lo_open ? "(" : "[") + format_bound(lo) + ", " +
+           format_bound(hi) + (hi_open ? ")" : "]");
+  }
+  if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + format_bound(lo);
+  if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + format_bound(hi);
+  return "must be a finite number";
+}
+
+const SchemaNode* SchemaNode::child(const std::string& key) const {
+  for (const auto& c : children)
+    if (c.name == key) return &c;
+  return nullptr;
+}
+
+namespace schema {
+
+SchemaNode section(std::string name, std::string doc, std::vector<SchemaNode> children) {
+  SchemaNode n;
+  n.name = std::move(name);
+  n.type = SchemaNode::Type::kSection;
+  n.doc = std::move(doc);
+  n.children = std::move(children);
+  return n;
+}
+
+SchemaNode list(std::string name, std::string doc, std::vector<SchemaNode> item) {
+  SchemaNode n = section(std::move(name), std::move(doc), std::move(item));
+  n.type = SchemaNode::Type::kList;
+  return n;
+}
+
+static SchemaNode leaf(std::string name, ValueKind kind, ConfigValue def, std::string doc) {
+  SchemaNode n;
+  n.name = std::move(name);
+  n.type = SchemaNode::Type::kLeaf;
+  n.kind = kind;
+  n.default_value = std::move(def);
+  n.doc = std::move(doc);
+  return n;
+}
+
+SchemaNode number(std::string name, Dimension d, double def, Rule rule, std::string doc) {
+  SchemaNode n = leaf(std::move(name), ValueKind::kNumber, def, std::move(doc));
+  n.dimension = d;
+  n.rule = rule;
+  return n;
+}
+
+SchemaNode integer(std::string name, std::int64_t def, Rule rule, std::string doc) {
+  SchemaNode n = leaf(std::move(name), ValueKind::kInteger, def, std::move(doc));
+  n.rule = rule;
+  return n;
+}
+
+SchemaNode boolean(std::string name, bool def, std::string doc) {
+  return leaf(std::move(name), ValueKind::kBool, def, std::move(doc));
+}
+
+SchemaNode text(std::string name, std::string def, std::string doc) {
+  return leaf(std::move(name), ValueKind::kString, std::move(def), std::move(doc));
+}
+
+SchemaNode choice(std::string name, std::string def, std::vector<std::string> choices,
+                  std::string doc) {
+  SchemaNode n = leaf(std::move(name), ValueKind::kChoice, std::move(def), std::move(doc));
+  n.choices = std::move(choices);
+  return n;
+}
+
+SchemaNode vector3(std::string name, Dimension d, Vec3 def, std::string doc) {
+  SchemaNode n = leaf(std::move(name), ValueKind::kVector3, def, std::move(doc));
+  n.dimension = d;
+  return n;
+}
+
+}  // namespace schema
+}  // namespace aggfit

@@ -1,0 +1,76 @@
+// The declared shape of an aggfit config: every key, its type, unit, default, rule and doc.
+// A config file may only contain keys declared here; every key has a default.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/core/units.hpp"
+#include "engine/core/vec3.hpp"
+
+namespace aggfit {
+
+using ConfigValue = std::variant<double, std::int64_t, bool, std::string, Vec3>;
+
+enum class ValueKind { kNumber, kInteger, kBool, kString, kChoice, kVector3 };
+
+// Stable names used in error messages ("a number", "an integer", ...).
+const char* ValueKindToString(ValueKind k);
+
+// A closed or open interval a numeric value must lie in.
+struct Rule {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  static Rule any() { return {}; }
+  static Rule positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Rule nonnegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+  static Rule closed(double a, double b) { return {a, b, false, false}; }
+  static Rule open_closed(double a, double b) { return {a, b, true, false}; }
+  static Rule closed_open(double a, double b) { return {a, b, false, true}; }
+
+  bool admits(double v) const;
+  // "must be > 0", "must be in [0, 1]".
+  std::string describe() const;
+};
+
+struct SchemaNode {
+  enum class Type { kSection, kList, kLeaf };
+
+  std::string name;
+  Type type = Type::kLeaf;
+  std::string doc;
+  // Sections: their keys. Lists: the keys of one item.
+  std::vector<SchemaNode> children;
+  // Leaves only.
+  ValueKind kind = ValueKind::kNumber;
+  Dimension dimension;
+  ConfigValue default_value;
+  Rule rule;
+  std::vector<std::string> choices;
+
+  const SchemaNode* child(const std::string& key) const;
+};
+
+// Builders used by the schema definition (engine/config/aggfit_schema.cpp).
+namespace schema {
+SchemaNode section(std::string name, std::string doc, std::vector<SchemaNode> children);
+SchemaNode list(std::string name, std::string doc, std::vector<SchemaNode> item);
+SchemaNode number(std::string name, Dimension d, double def, Rule rule, std::string doc);
+SchemaNode integer(std::string name, std::int64_t def, Rule rule, std::string doc);
+SchemaNode boolean(std::string name, bool def, std::string doc);
+SchemaNode text(std::string name, std::string def, std::string doc);
+SchemaNode choice(std::string name, std::string def, std::vector<std::string> choices,
+                  std::string doc);
+SchemaNode vector3(std::string name, Dimension d, Vec3 def, std::string doc);
+}  // namespace schema
+
+// The schema of every aggfit config (root section).
+const SchemaNode& aggfit_schema();
+
+}  // namespace aggfit

@@ -1,0 +1,58 @@
+// Builds the PairKinematics of a particle pair or a particle–wall pair from particle state,
+// with the lever arm to the contact point R_i' = R_i - delta/2 (MODEL.md §2). Inline: it runs
+// in the pair loop.
+#pragma once
+
+#include <cmath>
+
+#include "engine/contact/pair.hpp"
+#include "engine/particles/particles.hpp"
+#include "engine/walls/plane_wall.hpp"
+
+namespace aggfit {
+
+// Pair (i, j) at centre distance d > 0 with unit normal n from i to j.
+inline PairKinematics particle_pair_kinematics(const Particles& p, std::size_t i, std::size_t j,
+                                               const Vec3& n, double d, double dt) {
+  PairKinematics k;
+  const double ri = p.radius[i], rj = p.radius[j];
+  k.n = n;
+  k.distance = d;
+  k.overlap = ri + rj - d;
+  k.arm_i = ri - 0.5 * k.overlap;
+  k.arm_j = rj - 0.5 * k.overlap;
+  const Vec3 vci = p.velocity[i] + cross(p.omega[i], k.arm_i * n);
+  const Vec3 vcj = p.velocity[j] + cross(p.omega[j], -k.arm_j * n);
+  k.v_rel = vcj - vci;
+  k.omega_i = p.omega[i];
+  k.omega_j = p.omega[j];
+  k.r_eff = ri * rj / (ri + rj);
+  k.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+  k.inertia_i = p.inertia[i];
+  k.inertia_j = p.inertia[j];
+  k.dt = dt;
+  return k;
+}
+
+// Particle i against a wall at signed distance d (< R_i when touching). The wall is "j".
+inline PairKinematics wall_pair_kinematics(const Particles& p, std::size_t i, const PlaneWall& w,
+                                           double d, double dt) {
+  PairKinematics k;
+  const double ri = p.radius[i];
+  k.n = -w.normal;
+  k.distance = d;
+  k.overlap = ri - d;
+  k.arm_i = ri - 0.5 * k.overlap;
+  k.arm_j = 0.0;
+  const Vec3 vci = p.velocity[i] + cross(p.omega[i], k.arm_i * k.n);
+  k.v_rel = w.velocity - vci;
+  k.omega_i = p.omega[i];
+  k.r_eff = ri;
+  k.m_eff = p.mass[i];
+  k.inertia_i = p.inertia[i];
+  k.inertia_j = 0.0;
+  k.dt = dt;
+  return k;
+}
+
+}  // namespace aggfit

@@ -1,0 +1,40 @@
+#include "engine/particles/particles.hpp"
+
+#include <algorithm>
+#include <numbers>
+#include <numeric>
+
+namespace aggfit {
+
+std::size_t Particles::add(ParticleId pid, const Vec3& x, double r, double density,
+                           std::uint16_t mat, const Vec3& v, const Vec3& w) {
+  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  id.push_back(pid);
+  position.push_back(x);
+  velocity.push_back(v);
+  omega.push_back(w);
+  force.emplace_back();
+  torque.emplace_back();
+  radius.push_back(r);
+  mass.push_back(m);
+  inertia.push_back(0.4 * m * r * r);
+  material.push_back(mat);
+  return id.size() - 1;
+}
+
+std::vector<std::size_t> Particles::id_order() const {
+  std::vector<std::size_t> order(size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  return order;
+}
+
+double Particles::max_radius() const {
+  return radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
+}
+
+double Particles::min_radius() const {
+  return radius.empty() ? 0.0 : *std::min_element(radius.begin(), radius.end());
+}
+
+}  // namespace aggfit

@@ -1,0 +1,115 @@
+// The simulated system and its time loop. One integrator (velocity Verlet, MODEL.md §6)
+// advances particles and walls; updaters change state before the forces are computed (wall
+// motion); computes read state (neighbor list, contact forces, energies). The order of work in
+// one step is in ARCHITECTURE.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/contact/hertz_mindlin.hpp"
+#include "engine/contact/material.hpp"
+#include "engine/neighbor/neighbor_list.hpp"
+#include "engine/particles/particles.hpp"
+#include "engine/walls/plane_wall.hpp"
+
+namespace aggfit {
+
+// Interaction coefficients shared by all particle–particle and particle–wall contacts
+// (MODEL.md §1: e, mu_s, mu_r are the same for both).
+struct InteractionOptions {
+  double restitution = 0.85;       // (0, 1]
+  double friction = 0.4;           // mu_s >= 0
+  double rolling_friction = 0.01;  // mu_r >= 0
+};
+
+struct SystemOptions {
+  double time_step = 0.0;           // s; 0 selects rayleigh_fraction x Rayleigh time
+  double rayleigh_fraction = 0.2;   // (0, 1]
+  Vec3 gravity;                     // m/s^2
+  double global_damping = 0.0;      // 1/s, >= 0; opt-in viscous drag -c m v, reported
+  double skin = 40e-9;              // m, > 0, neighbor-list skin
+  int threads = 1;                  // >= 1; results do not depend on it
+  InteractionOptions interaction;
+};
+
+class System {
+ public:
+  // materials[0] is the particles' default material; walls and particles refer to indices.
+  System(const SystemOptions& options, std::vector<Material> materials);
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  std::vector<PlaneWall>& walls() { return walls_; }
+  const std::vector<PlaneWall>& walls() const { return walls_; }
+  std::size_t add_wall(const PlaneWall& wall);
+  void add_motion(const WallMotion& motion) { motions_.push_back(motion); }
+
+  // Chooses the time step, builds the neighbor list and computes the initial forces. Call
+  // once after particles and walls are in place; step() calls it if needed.
+  void initialize();
+  // One velocity-Verlet step. Throws SimulationDiverged on non-finite or runaway state.
+  void step();
+  // Runs `steps` steps, calling `on_step` (if set) after each.
+  void run(std::uint64_t steps, const std::function<void(const System&)>& on_step = {});
+
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return steps_; }
+  double time_step() const { return dt_; }
+  // "rayleigh" (0.2 x Rayleigh time of the smallest particle) or "user".
+  const std::string& time_step_source() const { return dt_source_; }
+  // Rayleigh time step of the smallest particle, MODEL.md §6, s.
+  double rayleigh_time() const;
+  const NeighborList& neighbors() const { return neighbors_; }
+  const SystemOptions& options() const { return options_; }
+
+  // Computes (read only), each summed in particle-ID order.
+  double kinetic_energy() const;        // translational + rotational, J
+  double contact_energy() const;        // strain energy in Hertz–Mindlin contacts, J
+  double gravity_energy() const;        // -m g . x summed, J
+  std::size_t contact_count() const;    // overlapping particle pairs
+  std::size_t wall_contact_count() const;
+  double max_overlap_ratio() const { return max_overlap_ratio_; }  // max delta / R* last step
+  // Mean contacts per particle, each pair counted for both: 2 contacts / N.
+  double coordination_number() const;
+
+  // The contact law of a material pair.
+  const HertzMindlin& law(std::uint16_t a, std::uint16_t b) const {
+    return laws_[a * materials_.size() + b];
+  }
+
+ private:
+  void compute_forces();
+  void rebuild_neighbors();
+  void check_finite() const;
+
+  SystemOptions options_;
+  std::vector<Material> materials_;
+  std::vector<HertzMindlin> laws_;
+  Particles particles_;
+  std::vector<PlaneWall> walls_;
+  std::vector<WallMotion> motions_;
+  NeighborList neighbors_;
+  std::vector<std::size_t> id_order_;
+
+  // Per-pair slots (indexed like the neighbor list): loads and tangential history.
+  std::vector<PairLoad> pair_load_;
+  std::vector<Vec3> pair_history_;
+  std::vector<std::uint8_t> pair_active_;
+  // Per wall, per particle (storage index): history, contact flag and force on the wall.
+  std::vector<std::vector<Vec3>> wall_history_;
+  std::vector<std::vector<std::uint8_t>> wall_active_;
+  std::vector<std::vector<Vec3>> wall_force_;
+
+  bool initialized_ = false;
+  double dt_ = 0.0;
+  std::string dt_source_;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  double max_overlap_ratio_ = 0.0;
+};
+
+}  // namespace aggfit
