@@ -14,9 +14,15 @@ add_library(aggfit_engine STATIC
   walls/plane_wall.cpp
   system/system.cpp
   packing/random_packing.cpp
+  io/output_dir.cpp
+  io/hdf5_file.cpp
+  io/particle_table.cpp
+  protocol/simulate_scenario.cpp
+  analysis/series_recorder.cpp
 )
 add_library(aggfit::engine ALIAS aggfit_engine)
 target_include_directories(aggfit_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aggfit_engine
   PUBLIC OpenMP::OpenMP_CXX
+  PRIVATE HDF5::HDF5
   PRIVATE yaml-cpp aggfit_warnings)

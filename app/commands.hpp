@@ -1,0 +1,22 @@
+// The aggfit subcommands. Each returns the process exit code (0 success, 2 usage or config
+// error, 3 data error, 4 simulation failure); errors are printed by main().
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace aggfit::cli {
+
+// Options every subcommand shares.
+struct CommonOptions {
+  std::string config;                // CONFIG file
+  std::string output;                // -o DIR
+  std::vector<std::string> sets;     // --set dotted.key=value
+  bool json = false;                 // --json: summary JSON on stdout
+  int threads = 0;                   // --threads (0: from config)
+  bool progress = true;              // --no-progress disables it
+};
+
+int run_simulate(const CommonOptions& options);
+
+}  // namespace aggfit::cli

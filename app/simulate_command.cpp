@@ -1,0 +1,110 @@
+// aggfit simulate CONFIG -o DIR: run the simulate scenario and write simulate.h5,
+// config.resolved.yaml and summary.json.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/config_loading.hpp"
+#include "app/progress.hpp"
+#include "engine/analysis/series_recorder.hpp"
+#include "engine/io/hdf5_file.hpp"
+#include "engine/io/output_dir.hpp"
+#include "engine/protocol/simulate_scenario.hpp"
+
+namespace aggfit::cli {
+
+int run_simulate(const CommonOptions& o) {
+  const Config config = load_config(o);
+  auto system = build_simulate_scenario(config);
+  system->initialize();
+
+  const double duration = config.number("simulate.duration");
+  const auto steps = static_cast<std::uint64_t>(std::ceil(duration / system->time_step()));
+  const auto records = static_cast<std::uint64_t>(config.integer("simulate.records"));
+  SeriesRecorder recorder(std::max<std::uint64_t>(1, steps / records));
+  recorder.record(*system);
+
+  OutputDir out(o.output);  // created only once the inputs are known to be good
+  Progress progress("simulate", static_cast<double>(steps), "steps", o.progress);
+  const auto t0 = std::chrono::steady_clock::now();
+  system->run(steps, [&](const System& s) {
+    recorder.maybe_record(s);
+    if ((s.step_count() & 255u) == 0) progress.update(static_cast<double>(s.step_count()));
+  });
+  recorder.record(*system);
+  const double wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress.finish();
+
+  const Particles& p = system->particles();
+  {
+    Hdf5File h5(out.stage("simulate.h5"), Hdf5File::Mode::kCreate);
+    recorder.write(h5, "/series");
+    h5.create_group("/particles");
+    std::vector<std::int64_t> ids(p.id.begin(), p.id.end());
+    h5.write("/particles/id", ids);
+    h5.write("/particles/position", p.position, "m");
+    h5.write("/particles/velocity", p.velocity, "m/s");
+    h5.write("/particles/omega", p.omega, "rad/s");
+    h5.write("/particles/radius", p.radius, 1, "m");
+    h5.write_attribute("/", "time_step", system->time_step());
+    h5.write_attribute("/", "time_step_source", system->time_step_source());
+    h5.write_attribute("/", "aggfit_command", "simulate");
+  }
+  out.write_text("config.resolved.yaml", config.to_yaml());
+
+  nlohmann::ordered_json j;
+  j["command"] = "simulate";
+  j["particle_count"] = p.size();
+  j["steps"] = system->step_count();
+  j["time_step"] = system->time_step();
+  j["time_step_source"] = system->time_step_source();
+  j["rayleigh_time"] = system->rayleigh_time();
+  j["simulated_time"] = system->time();
+  j["threads"] = system->options().threads;
+  j["wall_seconds"] = wall_seconds;
+  const double ps = static_cast<double>(p.size()) * static_cast<double>(system->step_count());
+  j["particle_steps_per_second"] = wall_seconds > 0 ? ps / wall_seconds : 0.0;
+  j["neighbor_builds"] = system->neighbors().builds();
+  j["global_damping"] = system->options().global_damping;
+  j["contact_count"] = system->contact_count();
+  j["wall_contact_count"] = system->wall_contact_count();
+  j["coordination_number"] = system->coordination_number();
+  j["kinetic_energy"] = system->kinetic_energy();
+  j["max_overlap_ratio"] = system->max_overlap_ratio();
+  nlohmann::ordered_json walls = nlohmann::ordered_json::array();
+  for (const PlaneWall& w : system->walls()) {
+    walls.push_back({{"name", w.name},
+                     {"force", {w.force.x, w.force.y, w.force.z}},
+                     {"position", {w.point.x, w.point.y, w.point.z}}});
+  }
+  j["walls"] = walls;
+  j["outputs"] = {"simulate.h5", "config.resolved.yaml", "summary.json"};
+  const std::string summary = j.dump(2) + "\n";
+  out.write_text("summary.json", summary);
+  out.commit();
+
+  if (o.json) {
+    std::cout << summary;
+  } else {
+    std::printf("aggfit simulate: %zu particles, %llu steps of %.3g s (%s), %.3g s simulated\n",
+                p.size(), static_cast<unsigned long long>(system->step_count()),
+                system->time_step(), system->time_step_source().c_str(), system->time());
+    std::printf("  %.3g s wall, %.3g particle-steps/s on %d thread(s)\n", wall_seconds,
+                j["particle_steps_per_second"].get<double>(), system->options().threads);
+    std::printf("  contacts %zu (coordination %.2f), wall contacts %zu, max overlap/R* %.3g\n",
+                system->contact_count(), system->coordination_number(),
+                system->wall_contact_count(), system->max_overlap_ratio());
+    for (const PlaneWall& w : system->walls())
+      std::printf("  wall %-10s force (%.4g, %.4g, %.4g) N\n", w.name.c_str(), w.force.x,
+                  w.force.y, w.force.z);
+    std::printf("  wrote %s/{simulate.h5, config.resolved.yaml, summary.json}\n",
+                out.path().c_str());
+  }
+  return 0;
+}
+
+}  // namespace aggfit::cli
