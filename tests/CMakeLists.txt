@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+add_library(aggfit_test_support STATIC support/close.cpp support/scenarios.cpp)
+target_include_directories(aggfit_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aggfit_test_support PUBLIC aggfit::engine GTest::gtest PRIVATE aggfit_warnings)
+
+# One executable per area keeps rebuilds small; tests mirror source paths.
+function(aggfit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE aggfit_test_support GTest::gtest_main aggfit_warnings)
+  target_compile_definitions(${name} PRIVATE
+    AGGFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AGGFIT_BINARY="$<TARGET_FILE:aggfit>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+aggfit_test(support_test support/close_test.cpp)
+aggfit_test(contact_test engine/contact/impact_test.cpp engine/contact/sliding_rolling_test.cpp)
