@@ -15,4 +15,6 @@ function(aggfit_test name)
 endfunction()
 
 aggfit_test(support_test support/close_test.cpp)
-aggfit_test(contact_test engine/contact/impact_test.cpp engine/contact/sliding_rolling_test.cpp)
+aggfit_test(contact_test engine/contact/impact_test.cpp engine/contact/sliding_rolling_test.cpp engine/contact/hertz_mindlin_test.cpp)
+aggfit_test(neighbor_test engine/neighbor/neighbor_list_test.cpp)
+aggfit_test(system_test engine/system/energy_test.cpp engine/system/determinism_test.cpp engine/system/walls_test.cpp)
