@@ -65,6 +65,7 @@ std::string with_unit(double v, const Dimension& d) {
 
 // Where a YAML node came from, for messages: "file:12: " or "file: ".
 std::string where(const std::string& origin, const YAML::Node& node) {
+  if (origin.rfind("--set", 0) == 0) return origin + ": ";  // one line: no line numbers
   const YAML::Mark m = node.Mark();
   if (m.line >= 0 && !m.is_null()) return origin + ":" + std::to_string(m.line + 1) + ": ";
   return origin + ": ";

@@ -18,7 +18,7 @@ struct BaseUnit {
 
 constexpr std::array<BaseUnit, 9> kBaseUnits{{
     {"m", 1.0, dim::kLength},
-    {"g", 1e-3, dim::kMass},
+    {"g", 1e-3, dim::kMass},  // exact as a divisor: 1 / 1e3
     {"s", 1.0, dim::kTime},
     {"N", 1.0, dim::kForce},
     {"Pa", 1.0, dim::kPressure},
@@ -56,7 +56,12 @@ Dimension add(const Dimension& a, const Dimension& b) {
 bool lookup_symbol(std::string_view sym, Unit& out) {
   for (const auto& b : kBaseUnits) {
     if (sym == b.symbol) {
-      out = {b.to_si, b.dimension};
+      if (b.to_si < 1.0) {
+        out.denominator = std::round(1.0 / b.to_si);
+      } else {
+        out.numerator = b.to_si;
+      }
+      out.dimension = b.dimension;
       return true;
     }
   }
@@ -65,7 +70,15 @@ bool lookup_symbol(std::string_view sym, Unit& out) {
     std::string_view rest = sym.substr(p.symbol.size());
     for (const auto& b : kBaseUnits) {
       if (rest == b.symbol && b.symbol != "1" && b.symbol != "rad") {
-        out = {p.factor * b.to_si, b.dimension};
+        // Keep sub-unit factors as exact divisors: micro = 1 / 1e6.
+        const double f = p.factor * b.to_si;
+        if (f < 1.0) {
+          out.numerator = 1.0;
+          out.denominator = std::round(1.0 / f);
+        } else {
+          out.numerator = f;
+        }
+        out.dimension = b.dimension;
         return true;
       }
     }
@@ -163,7 +176,15 @@ Unit parse_unit(std::string_view text) {
     if (divide_next) power = -power;
     divide_next = false;
     expect_term = false;
-    total.to_si *= std::pow(u.to_si, power);
+    const int ap = power < 0 ? -power : power;
+    const double num = std::pow(u.numerator, ap), den = std::pow(u.denominator, ap);
+    if (power > 0) {
+      total.numerator *= num;
+      total.denominator *= den;
+    } else {
+      total.numerator *= den;
+      total.denominator *= num;
+    }
     total.dimension = add(total.dimension, scaled(u.dimension, power));
   }
   if (divide_next) throw std::invalid_argument("unit ends with '/'");
@@ -187,7 +208,7 @@ double parse_quantity(std::string_view text, const Dimension& expected) {
     throw std::invalid_argument("unit '" + std::string(rest) + "' is a " + describe(u.dimension) +
                                 ", expected a " + describe(expected));
   }
-  return value * u.to_si;
+  return u.convert(value);
 }
 
 }  // namespace aggfit

@@ -32,10 +32,15 @@ inline constexpr Dimension kRate{0, 0, -1};
 // SI unit symbol of a dimension, e.g. "kg/m^3"; "" for dimensionless.
 std::string si_symbol(const Dimension& d);
 
-// A parsed unit expression: factor to SI and its dimension.
+// A parsed unit expression: factor to SI as a ratio numerator/denominator of exact powers of
+// ten and other exact factors, so that "400 nm" converts as 400 / 1e9 = 4e-7 exactly (a single
+// correctly rounded division) rather than 400 * 1e-9 = 4.0000000000000003e-7.
 struct Unit {
-  double to_si = 1.0;
+  double numerator = 1.0;
+  double denominator = 1.0;
   Dimension dimension;
+  double to_si() const { return numerator / denominator; }
+  double convert(double value) const { return value * numerator / denominator; }
 };
 
 // Parses a unit expression such as "nm", "kg/m^3", "N/m^3", "m s^-2", "um", "µm".

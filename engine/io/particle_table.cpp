@@ -35,7 +35,7 @@ std::vector<TableSphere> read_particle_table(const std::string& path) {
   if (!in) throw DataFormatError(path + ": cannot open particle table");
   std::string line;
   std::size_t lineno = 0;
-  double scale[4] = {0, 0, 0, 0};
+  Unit scale[4];
   bool diameter = false, have_header = false;
   std::vector<TableSphere> out;
   auto fail = [&](const std::string& msg) -> void {
@@ -88,7 +88,7 @@ std::vector<TableSphere> read_particle_table(const std::string& path) {
           Unit u = parse_unit(cols[k].second);
           if (!(u.dimension == dim::kLength))
             fail("column '" + cols[k].first + "': unit '" + cols[k].second + "' is not a length");
-          scale[k] = u.to_si;
+          scale[k] = u;
         } catch (const std::invalid_argument& e) {
           fail("column '" + cols[k].first + "': " + e.what());
         }
@@ -104,7 +104,7 @@ std::vector<TableSphere> read_particle_table(const std::string& path) {
       const std::string& f = fields[k];
       auto [p, ec] = std::from_chars(f.data(), f.data() + f.size(), v[k]);
       if (ec != std::errc() || p != f.data() + f.size()) fail("'" + f + "' is not a number");
-      v[k] *= scale[k];
+      v[k] = scale[k].convert(v[k]);
     }
     double r = diameter ? 0.5 * v[3] : v[3];
     if (!(r > 0.0)) fail("radius must be > 0");
