@@ -22,7 +22,9 @@ int run_simulate(const CommonOptions& o) {
   system->initialize();
 
   const double duration = config.number("simulate.duration");
-  const auto steps = static_cast<std::uint64_t>(std::ceil(duration / system->time_step()));
+  // ceil, forgiving round-off: 0.05 us / 1e-11 s is 5000 steps, not 5001.
+  const auto steps =
+      static_cast<std::uint64_t>(std::ceil(duration / system->time_step() * (1.0 - 1e-12)));
   const auto records = static_cast<std::uint64_t>(config.integer("simulate.records"));
   SeriesRecorder recorder(std::max<std::uint64_t>(1, steps / records));
   recorder.record(*system);
