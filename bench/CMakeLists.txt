@@ -1,0 +1,2 @@
+add_executable(compress_bench compress_bench.cpp)
+target_link_libraries(compress_bench PRIVATE aggfit::engine aggfit_warnings)

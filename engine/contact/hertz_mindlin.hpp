@@ -19,14 +19,19 @@ double damping_ratio_from_restitution(double restitution);
 
 // Normal spring: F_n^c = 4/3 E* sqrt(R*) delta^(3/2), S_n = 2 E* sqrt(R* delta),
 // U = 8/15 E* sqrt(R*) delta^(5/2).
+// The pair loop passes root = sqrt(R* delta), computed once per contact.
 struct HertzNormal {
   double e_star;  // effective Young's modulus E*, Pa
   double force(double r_eff, double delta) const {
-    return 4.0 / 3.0 * e_star * std::sqrt(r_eff * delta) * delta;
+    return force_from_root(std::sqrt(r_eff * delta), delta);
   }
   double stiffness(double r_eff, double delta) const {
-    return 2.0 * e_star * std::sqrt(r_eff * delta);
+    return stiffness_from_root(std::sqrt(r_eff * delta));
   }
+  double force_from_root(double root, double delta) const {
+    return 4.0 / 3.0 * e_star * root * delta;
+  }
+  double stiffness_from_root(double root) const { return 2.0 * e_star * root; }
   double energy(double r_eff, double delta) const {
     return 8.0 / 15.0 * e_star * std::sqrt(r_eff * delta) * delta * delta;
   }
@@ -36,7 +41,8 @@ struct HertzNormal {
 struct RestitutionDamping {
   double factor;  // 2 sqrt(5/6) |beta|, dimensionless
   explicit RestitutionDamping(double restitution)
-      : factor(2.0 * std::sqrt(5.0 / 6.0) * std::fabs(damping_ratio_from_restitution(restitution))) {}
+      : factor(2.0 * std::sqrt(5.0 / 6.0) *
+               std::fabs(damping_ratio_from_restitution(restitution))) {}
   double coefficient(double stiffness, double m_eff) const {
     return factor * std::sqrt(stiffness * m_eff);
   }
@@ -49,8 +55,9 @@ struct MindlinTangential {
   double friction;  // mu_s >= 0
 
   double stiffness(double r_eff, double delta) const {
-    return 8.0 * g_star * std::sqrt(r_eff * delta);
+    return stiffness_from_root(std::sqrt(r_eff * delta));
   }
+  double stiffness_from_root(double root) const { return 8.0 * g_star * root; }
 
   // Advances `history` (j's tangential displacement relative to i) and returns the tangential
   // force on i. `normal_force_magnitude` is |F_n| of the Hertz law (spring + damping).
@@ -92,10 +99,10 @@ struct ConstantRollingTorque {
 class HertzMindlin {
  public:
   struct Params {
-    double e_star = 0;            // Pa
-    double g_star = 0;            // Pa
-    double restitution = 0.85;    // (0, 1]
-    double friction = 0.4;        // mu_s >= 0
+    double e_star = 0;               // Pa
+    double g_star = 0;               // Pa
+    double restitution = 0.85;       // (0, 1]
+    double friction = 0.4;           // mu_s >= 0
     double rolling_friction = 0.01;  // mu_r >= 0
   };
 
@@ -105,7 +112,8 @@ class HertzMindlin {
         normal_{p.e_star},
         damping_(p.restitution),
         tangential_{p.g_star, p.friction},
-        rolling_{p.rolling_friction} {}
+        rolling_{p.rolling_friction},
+        tangential_damping_ratio_(std::sqrt(4.0 * p.g_star / p.e_star)) {}
 
   const Params& params() const { return params_; }
   const HertzNormal& normal() const { return normal_; }
@@ -115,14 +123,16 @@ class HertzMindlin {
   PairLoad evaluate(const PairKinematics& k, Vec3& history) const {
     PairLoad out;
     const double delta = k.overlap;
-    const double fe = normal_.force(k.r_eff, delta);
-    const double s_n = normal_.stiffness(k.r_eff, delta);
+    const double root = std::sqrt(k.r_eff * delta);
+    const double fe = normal_.force_from_root(root, delta);
+    const double s_n = normal_.stiffness_from_root(root);
     const double c_n = damping_.coefficient(s_n, k.m_eff);
     const double v_n = dot(k.v_rel, k.n);
     const Vec3 f_n = (c_n * v_n - fe) * k.n;  // spring pushes i away from j; damper drags
     const Vec3 v_t = k.v_rel - v_n * k.n;
-    const double s_t = tangential_.stiffness(k.r_eff, delta);
-    const double c_t = damping_.coefficient(s_t, k.m_eff);
+    const double s_t = tangential_.stiffness_from_root(root);
+    // c_t = factor sqrt(S_t m*) = c_n sqrt(S_t / S_n) = c_n sqrt(4 G* / E*): no second sqrt.
+    const double c_t = c_n * tangential_damping_ratio_;
     const Vec3 f_t = tangential_.force(k, v_t, s_t, c_t, std::fabs(c_n * v_n - fe), history);
     out.force_i = f_n + f_t;
     const Vec3 n_x_ft = cross(k.n, f_t);
@@ -144,6 +154,7 @@ class HertzMindlin {
   RestitutionDamping damping_;
   MindlinTangential tangential_;
   ConstantRollingTorque rolling_;
+  double tangential_damping_ratio_;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
 };
 
 }  // namespace aggfit

@@ -68,9 +68,9 @@ void System::initialize() {
   }
   id_order_ = particles_.id_order();
   const std::size_t n = particles_.size();
-  wall_history_.assign(walls_.size(), std::vector<Vec3>(n));
-  wall_active_.assign(walls_.size(), std::vector<std::uint8_t>(n, 0));
-  wall_force_.assign(walls_.size(), std::vector<Vec3>(n));
+  wall_history_.assign(n * walls_.size(), Vec3{});
+  wall_active_.assign(n * walls_.size(), 0);
+  wall_force_.assign(n * walls_.size(), Vec3{});
   pair_history_.clear();
   pair_active_.clear();
   rebuild_neighbors();
@@ -83,8 +83,9 @@ void System::rebuild_neighbors() {
   std::unordered_map<std::uint64_t, Vec3> carried;
   for (std::size_t q = 0; q < pair_active_.size(); ++q) {
     if (!pair_active_[q]) continue;
-    carried.emplace(pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]),
-                    pair_history_[q]);
+    carried.emplace(
+        pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]),
+        pair_history_[q]);
   }
   NeighborList::Options o;
   o.skin = options_.skin;
@@ -154,17 +155,19 @@ void System::compute_forces() {
     for (std::size_t w = 0; w < nw; ++w) {
       const PlaneWall& wall = walls_[w];
       const double d = wall.distance(p.position[a]);
+      const std::size_t slot = a * nw + w;
       if (!(d < p.radius[a])) {
-        wall_active_[w][a] = 0;
-        wall_history_[w][a] = Vec3{};
-        wall_force_[w][a] = Vec3{};
+        if (wall_active_[slot]) {
+          wall_active_[slot] = 0;
+          wall_history_[slot] = Vec3{};
+        }
         continue;
       }
       const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt);
       const PairLoad l =
-          laws_[p.material[a] * nmat + wall.material].evaluate(k, wall_history_[w][a]);
-      wall_active_[w][a] = 1;
-      wall_force_[w][a] = -l.force_i;
+          laws_[p.material[a] * nmat + wall.material].evaluate(k, wall_history_[slot]);
+      wall_active_[slot] = 1;
+      wall_force_[slot] = -l.force_i;
       f += l.force_i;
       t += l.torque_i;
       max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
@@ -175,10 +178,13 @@ void System::compute_forces() {
   }
   max_overlap_ratio_ = max_ratio;
 
-  for (std::size_t w = 0; w < nw; ++w) {
-    Vec3 total;
-    for (std::size_t a : id_order_) total += wall_force_[w][a];
-    walls_[w].force = total;
+  // Wall totals in particle-ID order, over touching particles only.
+  for (PlaneWall& w : walls_) w.force = Vec3{};
+  if (nw > 0) {
+    for (std::size_t a : id_order_) {
+      for (std::size_t w = 0; w < nw; ++w)
+        if (wall_active_[a * nw + w]) walls_[w].force += wall_force_[a * nw + w];
+    }
   }
 }
 
@@ -255,7 +261,8 @@ double System::kinetic_energy() const {
 
 double System::gravity_energy() const {
   double e = 0.0;
-  for (std::size_t a : id_order_) e -= particles_.mass[a] * dot(options_.gravity, particles_.position[a]);
+  for (std::size_t a : id_order_)
+    e -= particles_.mass[a] * dot(options_.gravity, particles_.position[a]);
   return e;
 }
 
@@ -263,20 +270,26 @@ double System::contact_energy() const {
   const Particles& p = particles_;
   const std::size_t nmat = materials_.size();
   double e = 0.0;
-  for (std::size_t q = 0; q < neighbors_.pair_count(); ++q) {
-    if (!pair_active_[q]) continue;
-    const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
-    const Vec3 dx = p.position[j] - p.position[i];
-    const double d = norm(dx);
-    const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
-    e += laws_[p.material[i] * nmat + p.material[j]].energy(k, pair_history_[q]);
+  // Each pair once, from its first particle, in particle-ID then partner-ID order.
+  for (std::size_t a : id_order_) {
+    for (const std::uint32_t* it = neighbors_.incidence_begin(a); it != neighbors_.incidence_end(a);
+         ++it) {
+      const std::size_t q = *it >> 1;
+      if ((*it & 1u) || !pair_active_[q]) continue;
+      const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+      const Vec3 dx = p.position[j] - p.position[i];
+      const double d = norm(dx);
+      const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
+      e += laws_[p.material[i] * nmat + p.material[j]].energy(k, pair_history_[q]);
+    }
   }
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    for (std::size_t a = 0; a < p.size(); ++a) {
-      if (!wall_active_[w][a]) continue;
+  const std::size_t nw = walls_.size();
+  for (std::size_t a : id_order_) {
+    for (std::size_t w = 0; w < nw; ++w) {
+      if (!wall_active_[a * nw + w]) continue;
       const double d = walls_[w].distance(p.position[a]);
       const PairKinematics k = wall_pair_kinematics(p, a, walls_[w], d, dt_);
-      e += laws_[p.material[a] * nmat + walls_[w].material].energy(k, wall_history_[w][a]);
+      e += laws_[p.material[a] * nmat + walls_[w].material].energy(k, wall_history_[a * nw + w]);
     }
   }
   return e;
@@ -287,9 +300,7 @@ std::size_t System::contact_count() const {
 }
 
 std::size_t System::wall_contact_count() const {
-  std::size_t c = 0;
-  for (const auto& w : wall_active_) c += static_cast<std::size_t>(std::count(w.begin(), w.end(), 1));
-  return c;
+  return static_cast<std::size_t>(std::count(wall_active_.begin(), wall_active_.end(), 1));
 }
 
 double System::coordination_number() const {

@@ -65,6 +65,8 @@ class System {
   double rayleigh_time() const;
   const NeighborList& neighbors() const { return neighbors_; }
   const SystemOptions& options() const { return options_; }
+  // Threads for the following steps; results are bitwise independent of it.
+  void set_threads(int threads) { options_.threads = threads < 1 ? 1 : threads; }
 
   // Computes (read only), each summed in particle-ID order.
   double kinetic_energy() const;        // translational + rotational, J
@@ -99,10 +101,11 @@ class System {
   std::vector<PairLoad> pair_load_;
   std::vector<Vec3> pair_history_;
   std::vector<std::uint8_t> pair_active_;
-  // Per wall, per particle (storage index): history, contact flag and force on the wall.
-  std::vector<std::vector<Vec3>> wall_history_;
-  std::vector<std::vector<std::uint8_t>> wall_active_;
-  std::vector<std::vector<Vec3>> wall_force_;
+  // Per particle (storage index) and wall, flat [a * walls + w]: tangential history, contact
+  // flag and the force the wall receives.
+  std::vector<Vec3> wall_history_;
+  std::vector<std::uint8_t> wall_active_;
+  std::vector<Vec3> wall_force_;
 
   bool initialized_ = false;
   double dt_ = 0.0;

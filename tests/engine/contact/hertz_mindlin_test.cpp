@@ -169,7 +169,8 @@ TEST(HertzMindlinLaw, WallContactTakesNoTorqueOnTheWall) {
   const PairLoad l = law.evaluate(k, h);
   EXPECT_GT(l.force_i.z, 0.0) << "the wall pushes the particle up";
   EXPECT_EQ(norm(l.torque_j), 0.0) << "arm_j = 0 and no rolling torque on a wall";
-  EXPECT_LT(l.torque_i.y, 0.0) << "rolling resistance and friction oppose the spin";
+  // The contact point slides at v_x - w_y R' = 0.8 m/s: friction on the particle points -x.
+  EXPECT_LT(l.force_i.x, 0.0);
 }
 
 }  // namespace

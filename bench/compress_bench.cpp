@@ -1,0 +1,116 @@
+// Engine throughput: a dense random packing of 3300 silica spheres of 400 nm (the paper's
+// aggregate size) compressed between two walls, Hertz–Mindlin only (no bonds, no vdW).
+// Prints particle-steps per second and nanoseconds per particle-step on one thread (and on
+// all threads), the coordination number during the timed phase, and the machine.
+//
+//   build/release/bench/compress_bench [timed_steps]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "engine/packing/random_packing.hpp"
+#include "engine/system/system.hpp"
+
+using namespace aggfit;
+
+namespace {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+std::unique_ptr<System> make_packing(int threads) {
+  SystemOptions o;  // MODEL.md §1 silica: e = 0.85, mu_s = 0.4, mu_r = 0.01
+  o.threads = threads;
+  const Material silica{2.0 * 3.1e10 * 1.17, 0.17, 2200.0}, glass{6.3e10, 0.22, 2500.0},
+      steel{2.1e11, 0.30, 7800.0};
+  auto s = std::make_unique<System>(o, std::vector<Material>{silica, glass, steel});
+  const double side = 7.2e-6, height = 9e-6;
+  PackingOptions p;
+  p.count = 3300;
+  p.diameter_min = p.diameter_max = 400e-9;
+  p.box_max = {side, side, height};
+  p.seed = 2014;
+  for (const auto& sp : random_packing(p))
+    s->particles().add(static_cast<ParticleId>(s->particles().size()), sp.position, sp.radius,
+                       silica.density);
+  auto wall = [&](Vec3 point, Vec3 normal, std::uint16_t mat) {
+    PlaneWall w;
+    w.point = point;
+    w.normal = normal;
+    w.material = mat;
+    return s->add_wall(w);
+  };
+  wall({0, 0, 0}, {0, 0, 1}, 1);
+  wall({0, 0, 0}, {1, 0, 0}, 1);
+  wall({side, 0, 0}, {-1, 0, 0}, 1);
+  wall({0, 0, 0}, {0, 1, 0}, 1);
+  wall({0, side, 0}, {0, -1, 0}, 1);
+  wall({0, 0, height}, {0, 0, -1}, 2);  // the lid: last wall, velocity set by main()
+  return s;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const long timed_steps = argc > 1 ? std::atol(argv[1]) : 20000;
+  const int all = static_cast<int>(std::thread::hardware_concurrency());
+  const bool verbose = std::getenv("BENCH_VERBOSE") != nullptr;
+
+  // Preparation (not timed, all threads): squeeze fast until contacts form, then slowly until
+  // the coordination number reaches 5, so the timed phase is a quasi-static compression.
+  auto s = make_packing(all);
+  s->initialize();
+  PlaneWall& lid = s->walls().back();
+  const auto t_prep = std::chrono::steady_clock::now();
+  auto squeeze = [&](double speed, double until_z, long max_steps) {
+    lid.velocity = {0, 0, -speed};
+    for (long k = 0; k < max_steps && s->coordination_number() < until_z; k += 500) {
+      s->run(500);
+      if (verbose)
+        std::printf("  step %llu lid %.3f um Z %.2f overlap %.3g KE %.3g J\n",
+                    static_cast<unsigned long long>(s->step_count()), lid.point.z * 1e6,
+                    s->coordination_number(), s->max_overlap_ratio(), s->kinetic_energy());
+    }
+  };
+  squeeze(4.0, 0.5, 1000000);
+  squeeze(1.0, 4.9, 1000000);
+  squeeze(0.05, 100.0, 5000);  // settle at a slow, steady rate
+  if (s->coordination_number() < 4.5) {
+    std::fprintf(stderr, "compress_bench: packing did not reach coordination 5\n");
+    return 1;
+  }
+  std::printf("prepared in %.1f s: %zu particles, coordination %.2f, lid at %.3f um, dt %.3g s\n",
+              seconds_since(t_prep), s->particles().size(), s->coordination_number(),
+              lid.point.z * 1e6, s->time_step());
+  std::printf("machine: %s, %u hardware threads\n", cpu_model().c_str(),
+              std::thread::hardware_concurrency());
+
+  for (int threads : {1, all}) {
+    s->set_threads(threads);
+    const double z0 = s->coordination_number();
+    const std::size_t builds0 = s->neighbors().builds();
+    const auto t0 = std::chrono::steady_clock::now();
+    s->run(static_cast<std::uint64_t>(timed_steps));
+    const double wall = seconds_since(t0);
+    const double ps = static_cast<double>(s->particles().size()) * timed_steps;
+    std::printf(
+        "threads %d: %ld steps in %.2f s: %.3g particle-steps/s, %.1f ns/particle-step "
+        "(coordination %.2f -> %.2f, %zu neighbor builds)\n",
+        threads, timed_steps, wall, ps / wall, 1e9 * wall / ps, z0, s->coordination_number(),
+        s->neighbors().builds() - builds0);
+    if (threads == all) break;
+  }
+  return 0;
+}
