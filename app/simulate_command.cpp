@@ -45,13 +45,24 @@ int run_simulate(const CommonOptions& o) {
   {
     Hdf5File h5(out.stage("simulate.h5"), Hdf5File::Mode::kCreate);
     recorder.write(h5, "/series");
+    // Final state in particle-ID order (storage order is an engine detail).
     h5.create_group("/particles");
-    std::vector<std::int64_t> ids(p.id.begin(), p.id.end());
+    const auto order = p.id_order();
+    std::vector<std::int64_t> ids;
+    std::vector<Vec3> x, v, w;
+    std::vector<double> r;
+    for (std::size_t a : order) {
+      ids.push_back(p.id[a]);
+      x.push_back(p.position[a]);
+      v.push_back(p.velocity[a]);
+      w.push_back(p.omega[a]);
+      r.push_back(p.radius[a]);
+    }
     h5.write("/particles/id", ids);
-    h5.write("/particles/position", p.position, "m");
-    h5.write("/particles/velocity", p.velocity, "m/s");
-    h5.write("/particles/omega", p.omega, "rad/s");
-    h5.write("/particles/radius", p.radius, 1, "m");
+    h5.write("/particles/position", x, "m");
+    h5.write("/particles/velocity", v, "m/s");
+    h5.write("/particles/omega", w, "rad/s");
+    h5.write("/particles/radius", r, 1, "m");
     h5.write_attribute("/", "time_step", system->time_step());
     h5.write_attribute("/", "time_step_source", system->time_step_source());
     h5.write_attribute("/", "aggfit_command", "simulate");

@@ -3,7 +3,7 @@
 // Prints particle-steps per second and nanoseconds per particle-step on one thread (and on
 // all threads), the coordination number during the timed phase, and the machine.
 //
-//   build/release/bench/compress_bench [timed_steps]
+//   build/release/bench/compress_bench [timed_steps [max_threads]]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -65,28 +65,65 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   const long timed_steps = argc > 1 ? std::atol(argv[1]) : 20000;
-  const int all = static_cast<int>(std::thread::hardware_concurrency());
+  const int all =
+      argc > 2 ? std::atoi(argv[2]) : static_cast<int>(std::thread::hardware_concurrency());
   const bool verbose = std::getenv("BENCH_VERBOSE") != nullptr;
 
   // Preparation (not timed, all threads): squeeze fast until contacts form, then slowly until
   // the coordination number reaches 5, so the timed phase is a quasi-static compression.
   auto s = make_packing(all);
-  s->initialize();
   PlaneWall& lid = s->walls().back();
-  const auto t_prep = std::chrono::steady_clock::now();
-  auto squeeze = [&](double speed, double until_z, long max_steps) {
-    lid.velocity = {0, 0, -speed};
-    for (long k = 0; k < max_steps && s->coordination_number() < until_z; k += 500) {
-      s->run(500);
-      if (verbose)
-        std::printf("  step %llu lid %.3f um Z %.2f overlap %.3g KE %.3g J\n",
-                    static_cast<unsigned long long>(s->step_count()), lid.point.z * 1e6,
-                    s->coordination_number(), s->max_overlap_ratio(), s->kinetic_energy());
+  // BENCH_STATE=file caches the prepared packing (positions, velocities, spins, lid) for quick
+  // profiling runs; contact histories are not cached, so the first steps differ slightly.
+  const char* cache = std::getenv("BENCH_STATE");
+  bool loaded = false;
+  if (cache) {
+    if (FILE* f = std::fopen(cache, "rb")) {
+      Particles& p = s->particles();
+      loaded = std::fread(p.position.data(), sizeof(Vec3), p.size(), f) == p.size() &&
+               std::fread(p.velocity.data(), sizeof(Vec3), p.size(), f) == p.size() &&
+               std::fread(p.omega.data(), sizeof(Vec3), p.size(), f) == p.size() &&
+               std::fread(&lid.point, sizeof(Vec3), 1, f) == 1;
+      std::fclose(f);
     }
-  };
-  squeeze(4.0, 0.5, 1000000);
-  squeeze(1.0, 4.9, 1000000);
-  squeeze(0.05, 100.0, 5000);  // settle at a slow, steady rate
+  }
+  s->initialize();
+  const auto t_prep = std::chrono::steady_clock::now();
+  if (loaded) {
+    lid.velocity = {0, 0, -0.05};
+    s->run(2000);
+  } else {
+    auto squeeze = [&](double speed, double until_z, long max_steps) {
+      lid.velocity = {0, 0, -speed};
+      for (long k = 0; k < max_steps && s->coordination_number() < until_z; k += 500) {
+        s->run(500);
+        if (verbose)
+          std::printf("  step %llu lid %.3f um Z %.2f overlap %.3g KE %.3g J\n",
+                      static_cast<unsigned long long>(s->step_count()), lid.point.z * 1e6,
+                      s->coordination_number(), s->max_overlap_ratio(), s->kinetic_energy());
+      }
+    };
+    squeeze(4.0, 0.5, 1000000);
+    squeeze(1.0, 4.9, 1000000);
+    squeeze(0.05, 100.0, 5000);  // settle at a slow, steady rate
+    if (cache) {
+      if (FILE* f = std::fopen(cache, "wb")) {
+        const Particles& p = s->particles();
+        // Storage is sorted spatially; save by ID, the order make_packing() creates.
+        std::vector<Vec3> x(p.size()), v(p.size()), w(p.size());
+        for (std::size_t a = 0; a < p.size(); ++a) {
+          x[p.id[a]] = p.position[a];
+          v[p.id[a]] = p.velocity[a];
+          w[p.id[a]] = p.omega[a];
+        }
+        std::fwrite(x.data(), sizeof(Vec3), x.size(), f);
+        std::fwrite(v.data(), sizeof(Vec3), v.size(), f);
+        std::fwrite(w.data(), sizeof(Vec3), w.size(), f);
+        std::fwrite(&lid.point, sizeof(Vec3), 1, f);
+        std::fclose(f);
+      }
+    }
+  }
   if (s->coordination_number() < 4.5) {
     std::fprintf(stderr, "compress_bench: packing did not reach coordination 5\n");
     return 1;
@@ -107,9 +144,9 @@ int main(int argc, char** argv) {
     const double ps = static_cast<double>(s->particles().size()) * timed_steps;
     std::printf(
         "threads %d: %ld steps in %.2f s: %.3g particle-steps/s, %.1f ns/particle-step "
-        "(coordination %.2f -> %.2f, %zu neighbor builds)\n",
+        "(coordination %.2f -> %.2f, %zu neighbor builds, %zu listed pairs)\n",
         threads, timed_steps, wall, ps / wall, 1e9 * wall / ps, z0, s->coordination_number(),
-        s->neighbors().builds() - builds0);
+        s->neighbors().builds() - builds0, s->neighbors().pair_count());
     if (threads == all) break;
   }
   return 0;

@@ -120,7 +120,8 @@ class HertzMindlin {
   const MindlinTangential& tangential() const { return tangential_; }
 
   // Evaluates an overlapping pair (k.overlap > 0); `history` is its tangential displacement.
-  PairLoad evaluate(const PairKinematics& k, Vec3& history) const {
+  // Always inlined: the pair loop then keeps the kinematics in registers.
+  [[gnu::always_inline]] inline PairLoad evaluate(const PairKinematics& k, Vec3& history) const {
     PairLoad out;
     const double delta = k.overlap;
     const double root = std::sqrt(k.r_eff * delta);

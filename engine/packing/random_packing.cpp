@@ -65,7 +65,23 @@ std::vector<PackedSphere> random_packing(const PackingOptions& o) {
                                " particles in the box; enlarge it or lower the count");
     }
   }
-  return out;
+  // Emit in spatial order (cells z, y, x; then insertion order) so that IDs assigned in output
+  // order are spatially coherent: loops in ID order then walk memory locally.
+  std::vector<std::size_t> order(out.size());
+  std::vector<std::uint64_t> key(out.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    order[k] = k;
+    const Vec3& x = out[k].position;
+    key[k] = (static_cast<std::uint64_t>(coord(x.z, o.box_min.z, nz)) << 42) |
+             (static_cast<std::uint64_t>(coord(x.y, o.box_min.y, ny)) << 21) |
+             static_cast<std::uint64_t>(coord(x.x, o.box_min.x, nx));
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  std::vector<PackedSphere> sorted;
+  sorted.reserve(out.size());
+  for (std::size_t k : order) sorted.push_back(out[k]);
+  return sorted;
 }
 
 }  // namespace aggfit

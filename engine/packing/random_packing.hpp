@@ -28,7 +28,8 @@ struct PackedSphere {
   Vec3 velocity;
 };
 
-// Throws std::runtime_error when the box is too small to place all spheres.
+// Spheres come out in spatial order (by cell), so IDs given in output order are spatially
+// coherent. Throws std::runtime_error when the box is too small to place all spheres.
 std::vector<PackedSphere> random_packing(const PackingOptions& options);
 
 }  // namespace aggfit

@@ -1,6 +1,7 @@
 #include "engine/particles/particles.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <numbers>
 #include <numeric>
 
@@ -27,6 +28,35 @@ std::vector<std::size_t> Particles::id_order() const {
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
   return order;
+}
+
+namespace {
+template <typename T>
+void apply(std::vector<T>& v, const std::vector<std::size_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+}  // namespace
+
+void Particles::permute(const std::vector<std::size_t>& order) {
+  assert(order.size() == size());
+  apply(id, order);
+  apply(position, order);
+  apply(velocity, order);
+  apply(omega, order);
+  apply(force, order);
+  apply(torque, order);
+  apply(radius, order);
+  apply(mass, order);
+  apply(inertia, order);
+  apply(material, order);
+}
+
+std::size_t Particles::index_of(ParticleId pid) const {
+  auto it = std::find(id.begin(), id.end(), pid);
+  assert(it != id.end());
+  return static_cast<std::size_t>(it - id.begin());
 }
 
 double Particles::max_radius() const {

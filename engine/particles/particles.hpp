@@ -32,6 +32,10 @@ struct Particles {
 
   // Storage indices sorted by ID: the fixed order of every global reduction.
   std::vector<std::size_t> id_order() const;
+  // Reorders storage: new index k holds what old index order[k] held.
+  void permute(const std::vector<std::size_t>& order);
+  // Storage index of a particle ID (linear search: for tests and setup, not for loops).
+  std::size_t index_of(ParticleId pid) const;
 
   // Largest and smallest radius (0 when empty).
   double max_radius() const;

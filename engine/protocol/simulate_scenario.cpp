@@ -16,7 +16,8 @@ std::unique_ptr<System> build_simulate_scenario(const Config& c) {
   Particles& p = system->particles();
   if (c.text("simulate.source") == "table") {
     std::string path = c.text("simulate.table");
-    if (path.empty()) throw ConfigError(c.origin() + ": simulate.table: required when source is 'table'");
+    if (path.empty())
+      throw ConfigError(c.origin() + ": simulate.table: required when source is 'table'");
     // Relative table paths are relative to the config file.
     if (std::filesystem::path(path).is_relative() && c.origin().find('/') != std::string::npos)
       path = (std::filesystem::path(c.origin()).parent_path() / path).string();
@@ -46,13 +47,16 @@ std::unique_ptr<System> build_simulate_scenario(const Config& c) {
       p.add(static_cast<ParticleId>(k), spheres[k].position, spheres[k].radius, density, 0,
             spheres[k].velocity);
   }
+  if (c.list_size("simulate.walls") > System::kMaxWalls)
+    throw ConfigError(c.origin() + ": simulate.walls: at most 64 walls");
   for (std::size_t w = 0; w < c.list_size("simulate.walls"); ++w) {
     const std::string k = "simulate.walls." + std::to_string(w) + ".";
     PlaneWall wall;
     wall.name = c.text(k + "name");
     wall.point = c.vector3(k + "point");
     wall.normal = c.vector3(k + "normal");
-    if (norm(wall.normal) == 0.0) throw ConfigError(c.origin() + ": " + k + "normal: must not be zero");
+    if (norm(wall.normal) == 0.0)
+      throw ConfigError(c.origin() + ": " + k + "normal: must not be zero");
     wall.material = material_index(c.text(k + "material"));
     const std::size_t index = system->add_wall(wall);
     const Vec3 v = c.vector3(k + "velocity");

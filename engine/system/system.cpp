@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "engine/contact/kinematics.hpp"
@@ -38,6 +39,7 @@ System::System(const SystemOptions& options, std::vector<Material> materials)
 }
 
 std::size_t System::add_wall(const PlaneWall& wall) {
+  if (walls_.size() >= kMaxWalls) throw std::length_error("at most 64 plane walls");
   walls_.push_back(wall);
   const double len = norm(walls_.back().normal);
   assert(len > 0.0);
@@ -87,6 +89,19 @@ void System::rebuild_neighbors() {
         pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]),
         pair_history_[q]);
   }
+  if (options_.sort_particles) sort_spatially();
+  // Wall candidates: within R + skin now, so a contact cannot begin before the next rebuild
+  // (particles and walls each move less than skin/2 in between).
+  const std::size_t nw = walls_.size();
+  near_walls_.assign(particles_.size(), 0);
+  wall_reference_.clear();
+  for (const PlaneWall& w : walls_) wall_reference_.push_back(w.point);
+  for (std::size_t a = 0; a < particles_.size(); ++a) {
+    for (std::size_t w = 0; w < nw; ++w) {
+      if (walls_[w].distance(particles_.position[a]) < particles_.radius[a] + options_.skin)
+        near_walls_[a] |= std::uint64_t{1} << w;
+    }
+  }
   NeighborList::Options o;
   o.skin = options_.skin;
   o.threads = options_.threads;
@@ -105,86 +120,166 @@ void System::rebuild_neighbors() {
   }
 }
 
-void System::compute_forces() {
+void System::sort_spatially() {
+  // Order storage by cell of a grid about one interaction range wide (z, then y, then x), ties
+  // by ID, so neighbors sit close in memory and each thread's block of particles is a compact
+  // region. Every result is summed in ID order, so this changes speed, never values.
   Particles& p = particles_;
-  const std::size_t pairs = neighbors_.pair_count();
-  const double dt = dt_;
-  const std::size_t nmat = materials_.size();
-  double max_ratio = 0.0;
+  const std::size_t n = p.size();
+  if (n < 2) return;
+  Vec3 lo = p.position[0];
+  for (const Vec3& x : p.position)
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+  const double cell = 2.0 * p.max_radius() + options_.skin;
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const Vec3 r = (p.position[a] - lo) * (1.0 / cell);
+    auto c = [](double v) {
+      return static_cast<std::uint64_t>(std::clamp(v, 0.0, 1048575.0));  // 20 bits per axis
+    };
+    key[a] = (c(r.z) << 40) | (c(r.y) << 20) | c(r.x);
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t a = 0; a < n; ++a) order[a] = a;
+  std::sort(order.begin(), order.end(), [&](std::size_t u, std::size_t v) {
+    return key[u] != key[v] ? key[u] < key[v] : p.id[u] < p.id[v];
+  });
+  p.permute(order);
+  const std::size_t nw = walls_.size();
+  if (nw > 0) {
+    auto permute_slots = [&](auto& slots) {
+      std::remove_reference_t<decltype(slots)> out(slots.size());
+      for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t w = 0; w < nw; ++w) out[k * nw + w] = slots[order[k] * nw + w];
+      slots.swap(out);
+    };
+    permute_slots(wall_history_);
+    permute_slots(wall_active_);
+    permute_slots(wall_force_);
+  }
+  id_order_ = p.id_order();
+}
 
-  // Pass 1: every pair into its own slot.
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-  for (std::size_t q = 0; q < pairs; ++q) {
-    const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
-    const Vec3 dx = p.position[j] - p.position[i];
-    const double reach = p.radius[i] + p.radius[j];
-    const double d2 = norm2(dx);
-    if (!(d2 < reach * reach)) {
+[[gnu::always_inline]] inline bool System::evaluate_pair(std::size_t q, PairLoad& load,
+                                                         double& max_ratio) {
+  const Particles& p = particles_;
+  const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+  const Vec3 dx = p.position[j] - p.position[i];
+  const double reach = p.radius[i] + p.radius[j];
+  const double d2 = norm2(dx);
+  if (!(d2 < reach * reach)) {
+    if (pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
       pair_active_[q] = 0;
       pair_history_[q] = Vec3{};
+    }
+    return false;
+  }
+  const double d = std::sqrt(d2);
+  const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
+  load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q]);
+  pair_active_[q] = 1;
+  max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+  return true;
+}
+
+[[gnu::always_inline]] inline void System::add_wall_loads(std::size_t a, Vec3& f, Vec3& t,
+                                                          double& max_ratio) {
+  const Particles& p = particles_;
+  const std::size_t nw = walls_.size();
+  for (std::uint64_t near = near_walls_[a]; near != 0; near &= near - 1) {
+    const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(near));
+    const PlaneWall& wall = walls_[w];
+    const double d = wall.distance(p.position[a]);
+    const std::size_t slot = a * nw + w;
+    if (!(d < p.radius[a])) {
+      if (wall_active_[slot]) {
+        wall_active_[slot] = 0;
+        wall_history_[slot] = Vec3{};
+      }
       continue;
     }
-    const double d = std::sqrt(d2);
-    const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt);
-    pair_load_[q] = laws_[p.material[i] * nmat + p.material[j]].evaluate(k, pair_history_[q]);
-    pair_active_[q] = 1;
+    const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt_);
+    const PairLoad l = law(p.material[a], wall.material).evaluate(k, wall_history_[slot]);
+    wall_active_[slot] = 1;
+    wall_force_[slot] = -l.force_i;
+    f += l.force_i;
+    t += l.torque_i;
     max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
   }
+  if (options_.global_damping > 0.0) f -= (options_.global_damping * p.mass[a]) * p.velocity[a];
+}
 
-  // Pass 2: per particle, in a fixed order (gravity, pairs by partner ID, walls by index).
-  const std::size_t nw = walls_.size();
+void System::compute_forces() {
+  // Every particle sums its loads in one fixed order: gravity, then its pairs by partner ID,
+  // then walls by index, then global damping. Both paths below keep that order exactly, so
+  // their results are bitwise identical (the determinism tests compare them).
+  Particles& p = particles_;
+  const std::size_t n = p.size();
   const Vec3 g = options_.gravity;
-  const double damping = options_.global_damping;
+  double max_ratio = 0.0;
+
+  if (options_.threads <= 1) {
+    // One thread: accumulate each pair straight into both particles, no per-pair storage.
+    // Rows visited in ID order, each sorted by partner ID, deliver every particle's pairs in
+    // partner-ID order: first those with smaller IDs (as second), then its own row.
+    for (std::size_t a = 0; a < n; ++a) {
+      p.force[a] = p.mass[a] * g;
+      p.torque[a] = Vec3{};
+    }
+    PairLoad l;
+    for (std::size_t a : id_order_) {
+      for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) {
+        if (!evaluate_pair(q, l, max_ratio)) continue;
+        const std::uint32_t j = neighbors_.second(q);
+        p.force[a] += l.force_i;
+        p.torque[a] += l.torque_i;
+        p.force[j] -= l.force_i;
+        p.torque[j] += l.torque_j;
+      }
+    }
+    for (std::size_t a = 0; a < n; ++a) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
+  } else {
+    // Several threads: pass 1 writes every pair into its own slot, pass 2 gathers per particle.
+    const std::size_t pairs = neighbors_.pair_count();
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    Vec3 f = p.mass[a] * g;
-    Vec3 t;
-    for (const std::uint32_t* e = neighbors_.incidence_begin(a); e != neighbors_.incidence_end(a);
-         ++e) {
-      const std::size_t q = *e >> 1;
-      if (!pair_active_[q]) continue;
-      const PairLoad& l = pair_load_[q];
-      if (*e & 1u) {
-        f -= l.force_i;
-        t += l.torque_j;
-      } else {
-        f += l.force_i;
-        t += l.torque_i;
-      }
-    }
-    for (std::size_t w = 0; w < nw; ++w) {
-      const PlaneWall& wall = walls_[w];
-      const double d = wall.distance(p.position[a]);
-      const std::size_t slot = a * nw + w;
-      if (!(d < p.radius[a])) {
-        if (wall_active_[slot]) {
-          wall_active_[slot] = 0;
-          wall_history_[slot] = Vec3{};
+    for (std::size_t q = 0; q < pairs; ++q) evaluate_pair(q, pair_load_[q], max_ratio);
+
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
+    for (std::size_t a = 0; a < n; ++a) {
+      Vec3 f = p.mass[a] * g;
+      Vec3 t;
+      for (const std::uint32_t* e = neighbors_.incidence_begin(a); e != neighbors_.incidence_end(a);
+           ++e) {
+        const std::size_t q = *e >> 1;
+        if (!pair_active_[q]) continue;
+        const PairLoad& l = pair_load_[q];
+        if (*e & 1u) {
+          f -= l.force_i;
+          t += l.torque_j;
+        } else {
+          f += l.force_i;
+          t += l.torque_i;
         }
-        continue;
       }
-      const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt);
-      const PairLoad l =
-          laws_[p.material[a] * nmat + wall.material].evaluate(k, wall_history_[slot]);
-      wall_active_[slot] = 1;
-      wall_force_[slot] = -l.force_i;
-      f += l.force_i;
-      t += l.torque_i;
-      max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+      add_wall_loads(a, f, t, max_ratio);
+      p.force[a] = f;
+      p.torque[a] = t;
     }
-    if (damping > 0.0) f -= (damping * p.mass[a]) * p.velocity[a];
-    p.force[a] = f;
-    p.torque[a] = t;
   }
   max_overlap_ratio_ = max_ratio;
 
-  // Wall totals in particle-ID order, over touching particles only.
+  // Wall totals in particle-ID order, over touching particles only: a sequential scan of the
+  // contact flags collects the few touching slots, which are then summed sorted by ID.
+  const std::size_t nw = walls_.size();
   for (PlaneWall& w : walls_) w.force = Vec3{};
   if (nw > 0) {
-    for (std::size_t a : id_order_) {
-      for (std::size_t w = 0; w < nw; ++w)
-        if (wall_active_[a * nw + w]) walls_[w].force += wall_force_[a * nw + w];
+    touching_.clear();
+    const std::size_t slots = wall_active_.size();
+    for (std::size_t k = 0; k < slots; ++k) {
+      if (wall_active_[k]) touching_.push_back({p.id[k / nw], static_cast<std::uint32_t>(k)});
     }
+    std::sort(touching_.begin(), touching_.end());
+    for (const auto& [pid, slot] : touching_) walls_[slot % nw].force += wall_force_[slot];
   }
 }
 
@@ -225,7 +320,11 @@ void System::step() {
   for (WallMotion& m : motions_) walls_[m.wall()].velocity = m.next_velocity(dt);
   for (PlaneWall& w : walls_) w.point += dt * w.velocity;
 
-  if (neighbors_.needs_rebuild(p)) {
+  bool walls_moved = false;
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    walls_moved = walls_moved || !(norm2(walls_[w].point - wall_reference_[w]) <=
+                                   0.25 * options_.skin * options_.skin);
+  if (walls_moved || neighbors_.needs_rebuild(p)) {
     check_finite();  // a rebuild on non-finite positions would be meaningless
     rebuild_neighbors();
   }

@@ -27,12 +27,14 @@ struct InteractionOptions {
 };
 
 struct SystemOptions {
-  double time_step = 0.0;           // s; 0 selects rayleigh_fraction x Rayleigh time
-  double rayleigh_fraction = 0.2;   // (0, 1]
-  Vec3 gravity;                     // m/s^2
-  double global_damping = 0.0;      // 1/s, >= 0; opt-in viscous drag -c m v, reported
-  double skin = 40e-9;              // m, > 0, neighbor-list skin
-  int threads = 1;                  // >= 1; results do not depend on it
+  double time_step = 0.0;          // s; 0 selects rayleigh_fraction x Rayleigh time
+  double rayleigh_fraction = 0.2;  // (0, 1]
+  Vec3 gravity;                    // m/s^2
+  double global_damping = 0.0;     // 1/s, >= 0; opt-in viscous drag -c m v, reported
+  double skin = 40e-9;             // m, > 0, neighbor-list skin
+  int threads = 1;                 // >= 1; results do not depend on it
+  bool sort_particles = true;      // re-sort storage spatially at each neighbor rebuild
+                                   // (locality); results do not depend on it either
   InteractionOptions interaction;
 };
 
@@ -45,6 +47,8 @@ class System {
   const Particles& particles() const { return particles_; }
   std::vector<PlaneWall>& walls() { return walls_; }
   const std::vector<PlaneWall>& walls() const { return walls_; }
+  static constexpr std::size_t kMaxWalls = 64;  // near-wall sets are 64-bit masks
+  // Throws std::length_error beyond kMaxWalls.
   std::size_t add_wall(const PlaneWall& wall);
   void add_motion(const WallMotion& motion) { motions_.push_back(motion); }
 
@@ -69,10 +73,10 @@ class System {
   void set_threads(int threads) { options_.threads = threads < 1 ? 1 : threads; }
 
   // Computes (read only), each summed in particle-ID order.
-  double kinetic_energy() const;        // translational + rotational, J
-  double contact_energy() const;        // strain energy in Hertz–Mindlin contacts, J
-  double gravity_energy() const;        // -m g . x summed, J
-  std::size_t contact_count() const;    // overlapping particle pairs
+  double kinetic_energy() const;      // translational + rotational, J
+  double contact_energy() const;      // strain energy in Hertz–Mindlin contacts, J
+  double gravity_energy() const;      // -m g . x summed, J
+  std::size_t contact_count() const;  // overlapping particle pairs
   std::size_t wall_contact_count() const;
   double max_overlap_ratio() const { return max_overlap_ratio_; }  // max delta / R* last step
   // Mean contacts per particle, each pair counted for both: 2 contacts / N.
@@ -85,7 +89,12 @@ class System {
 
  private:
   void compute_forces();
+  // Evaluates listed pair q into `load`; false (history cleared) when it does not touch.
+  bool evaluate_pair(std::size_t q, PairLoad& load, double& max_ratio);
+  // Adds particle a's wall contacts (recording each wall's share) and global damping.
+  void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);
   void rebuild_neighbors();
+  void sort_spatially();
   void check_finite() const;
 
   SystemOptions options_;
@@ -106,6 +115,11 @@ class System {
   std::vector<Vec3> wall_history_;
   std::vector<std::uint8_t> wall_active_;
   std::vector<Vec3> wall_force_;
+  std::vector<std::pair<ParticleId, std::uint32_t>> touching_;  // scratch: (ID, wall slot)
+  // Walls within reach of each particle at the last rebuild (bit w), and the wall positions
+  // then: a wall list with the same skin rule as the neighbor list.
+  std::vector<std::uint64_t> near_walls_;
+  std::vector<Vec3> wall_reference_;
 
   bool initialized_ = false;
   double dt_ = 0.0;

@@ -38,16 +38,21 @@ struct ImpactResult {
 // impact, returning peak overlap, interpolated duration and normal speeds.
 ImpactResult run_impact(System& s, bool wall, double max_time) {
   s.initialize();
+  // Storage may be re-sorted at neighbor rebuilds: address particles by ID.
   auto overlap = [&] {
     const Particles& p = s.particles();
-    if (wall) return p.radius[0] - s.walls()[0].distance(p.position[0]);
-    return p.radius[0] + p.radius[1] - norm(p.position[1] - p.position[0]);
+    const std::size_t a = p.index_of(0);
+    if (wall) return p.radius[a] - s.walls()[0].distance(p.position[a]);
+    const std::size_t b = p.index_of(1);
+    return p.radius[a] + p.radius[b] - norm(p.position[b] - p.position[a]);
   };
   auto normal_speed = [&] {
     const Particles& p = s.particles();
-    if (wall) return dot(p.velocity[0], s.walls()[0].normal);  // > 0 moving away
-    const Vec3 n = (p.position[1] - p.position[0]) * (1.0 / norm(p.position[1] - p.position[0]));
-    return dot(p.velocity[1] - p.velocity[0], n);
+    const std::size_t a = p.index_of(0);
+    if (wall) return dot(p.velocity[a], s.walls()[0].normal);  // > 0 moving away
+    const std::size_t b = p.index_of(1);
+    const Vec3 n = (p.position[b] - p.position[a]) * (1.0 / norm(p.position[b] - p.position[a]));
+    return dot(p.velocity[b] - p.velocity[a], n);
   };
   ImpactResult r;
   r.v_before = -normal_speed();

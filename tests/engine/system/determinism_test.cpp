@@ -20,9 +20,10 @@ struct Snapshot {
 
 // A compression: dense-ish gas squeezed by a moving lid, with friction, rolling and damping,
 // long enough for many neighbor rebuilds and contact-history carries.
-Snapshot run_compression(int threads, const std::vector<std::size_t>& order) {
+Snapshot run_compression(int threads, const std::vector<std::size_t>& order, bool sort = true) {
   SystemOptions o = options_with(0.85, 0.4, 0.01);
   o.threads = threads;
+  o.sort_particles = sort;
   auto ref = make_gas_in_box(o, 600, 5e-6, 1.0, 3);
   // Rebuild the same particles in the given storage order.
   auto s = make_system(o);
@@ -74,14 +75,17 @@ TEST(Determinism, SameTrajectoryAtOneAndTwoThreads) {
   expect_identical(run_compression(1, order), run_compression(2, order));
 }
 
-TEST(Determinism, SameTrajectoryAfterPermutingStorageOrder) {
+TEST(Determinism, SameTrajectoryWhateverTheStorageOrder) {
+  // Without spatial sorting the storage keeps the given (shuffled) order for the whole run;
+  // with it, storage is re-sorted at every rebuild. All must agree bit for bit.
   auto shuffled = identity(600);
   Random rng(99);
   for (std::size_t k = shuffled.size() - 1; k > 0; --k)
     std::swap(shuffled[k], shuffled[rng.next() % (k + 1)]);
-  const Snapshot a = run_compression(1, identity(600));
-  expect_identical(a, run_compression(1, shuffled));
-  expect_identical(a, run_compression(2, shuffled));
+  const Snapshot a = run_compression(1, identity(600), false);
+  expect_identical(a, run_compression(1, shuffled, false));
+  expect_identical(a, run_compression(2, shuffled, false));
+  expect_identical(a, run_compression(2, shuffled, true));
 }
 
 TEST(Determinism, TheComparisonCanFail) {

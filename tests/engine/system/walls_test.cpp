@@ -52,6 +52,23 @@ TEST(Walls, TotalMomentumChangeEqualsMinusWallImpulse) {
   EXPECT_TRUE(IsClose(norm(dp + impulse), 0.0, 0.0, 1e-9 * (norm(dp) + scale)));
 }
 
+TEST(Walls, MovingWallReachesADistantParticleAndBouncesIt) {
+  // A wall starting 1 um below a resting sphere and moving up at 1 m/s: contacts are found
+  // across many wall-list rebuilds, and an elastic bounce off an infinitely heavy wall gives
+  // the sphere twice the wall speed. Tolerance 1e-3: time discretization at 0.2 Rayleigh.
+  auto s = make_system(options_with(1.0, 0.0, 0.0));
+  PlaneWall w;
+  w.material = 1;
+  w.point = {0, 0, -1e-6};
+  w.velocity = {0, 0, 1.0};
+  s->add_wall(w);
+  s->particles().add(0, {0, 0, 200e-9}, 200e-9, silica().density);
+  s->initialize();
+  s->run(40000);  // 1.5 us: the wall travels 1.5 um
+  EXPECT_GT(s->neighbors().builds(), 20u) << "the wall moved past the skin many times";
+  EXPECT_TRUE(IsClose(s->particles().velocity[0].z, 2.0, 1e-3));
+}
+
 TEST(Walls, StaticSphereOnWallCarriesItsWeight) {
   SystemOptions o = options_with(0.3, 0.4, 0.01);
   o.gravity = {0, 0, -9.81};
