@@ -1,5 +1,6 @@
 // aggfit simulate CONFIG -o DIR: run the simulate scenario and write simulate.h5,
 // config.resolved.yaml and summary.json.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,10 +89,14 @@ int run_simulate(const CommonOptions& o) {
   j["coordination_number"] = system->coordination_number();
   j["kinetic_energy"] = system->kinetic_energy();
   j["max_overlap_ratio"] = system->max_overlap_ratio();
+  const auto& z = recorder.coordination_number();
+  j["peak_coordination_number"] = z.empty() ? 0.0 : *std::max_element(z.begin(), z.end());
   nlohmann::ordered_json walls = nlohmann::ordered_json::array();
-  for (const PlaneWall& w : system->walls()) {
+  for (std::size_t k = 0; k < system->walls().size(); ++k) {
+    const PlaneWall& w = system->walls()[k];
     walls.push_back({{"name", w.name},
                      {"force", {w.force.x, w.force.y, w.force.z}},
+                     {"peak_push", recorder.peak_push(k, w.normal)},
                      {"position", {w.point.x, w.point.y, w.point.z}}});
   }
   j["walls"] = walls;
@@ -108,12 +113,12 @@ int run_simulate(const CommonOptions& o) {
                 system->time_step(), system->time_step_source().c_str(), system->time());
     std::printf("  %.3g s wall, %.3g particle-steps/s on %d thread(s)\n", wall_seconds,
                 j["particle_steps_per_second"].get<double>(), system->options().threads);
-    std::printf("  contacts %zu (coordination %.2f), wall contacts %zu, max overlap/R* %.3g\n",
+    std::printf("  at the end: %zu contacts (coordination %.2f; peak %.2f), %zu wall contacts\n",
                 system->contact_count(), system->coordination_number(),
-                system->wall_contact_count(), system->max_overlap_ratio());
-    for (const PlaneWall& w : system->walls())
-      std::printf("  wall %-10s force (%.4g, %.4g, %.4g) N\n", w.name.c_str(), w.force.x,
-                  w.force.y, w.force.z);
+                j["peak_coordination_number"].get<double>(), system->wall_contact_count());
+    for (const auto& w : j["walls"])
+      std::printf("  wall %-10s peak push %.4g N\n", w["name"].get<std::string>().c_str(),
+                  w["peak_push"].get<double>());
     std::printf("  wrote %s/{simulate.h5, config.resolved.yaml, summary.json}\n",
                 out.path().c_str());
   }

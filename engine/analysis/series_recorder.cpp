@@ -1,5 +1,7 @@
 #include "engine/analysis/series_recorder.hpp"
 
+#include <algorithm>
+
 #include "engine/io/hdf5_file.hpp"
 
 namespace aggfit {
@@ -24,6 +26,15 @@ void SeriesRecorder::record(const System& s) {
       wall_position_.push_back(w.point[k]);
     }
   }
+}
+
+double SeriesRecorder::peak_push(std::size_t wall, const Vec3& normal) const {
+  double peak = 0.0;
+  for (std::size_t t = 0; t < time_.size(); ++t) {
+    const double* f = &wall_force_[(t * walls_ + wall) * 3];
+    peak = std::max(peak, -(f[0] * normal.x + f[1] * normal.y + f[2] * normal.z));
+  }
+  return peak;
 }
 
 void SeriesRecorder::write(Hdf5File& f, const std::string& group) const {

@@ -27,6 +27,9 @@ class SeriesRecorder {
 
   const std::vector<double>& time() const { return time_; }
   const std::vector<double>& kinetic_energy() const { return kinetic_; }
+  const std::vector<double>& coordination_number() const { return coordination_; }
+  // Largest recorded push of the particles on wall w, max over samples of -F_w . n_w (N).
+  double peak_push(std::size_t wall, const Vec3& normal) const;
 
  private:
   std::uint64_t interval_;
