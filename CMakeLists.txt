@@ -30,6 +30,10 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(aggfit_warnings INTERFACE)
 target_compile_options(aggfit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                  $<$<BOOL:${AGGFIT_WERROR}>:-Werror>)
+# GCC 12 reports a false -Wrestrict inside libstdc++'s std::string at -O3 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(aggfit_warnings INTERFACE -Wno-restrict)
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(app)
