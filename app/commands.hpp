@@ -9,12 +9,12 @@ namespace aggfit::cli {
 
 // Options every subcommand shares.
 struct CommonOptions {
-  std::string config;                // CONFIG file
-  std::string output;                // -o DIR
-  std::vector<std::string> sets;     // --set dotted.key=value
-  bool json = false;                 // --json: summary JSON on stdout
-  int threads = 0;                   // --threads (0: from config)
-  bool progress = true;              // --no-progress disables it
+  std::string config;             // CONFIG file
+  std::string output;             // -o DIR
+  std::vector<std::string> sets;  // --set dotted.key=value
+  bool json = false;              // --json: summary JSON on stdout
+  int threads = 0;                // --threads (0: from config)
+  bool progress = true;           // --no-progress disables it
 };
 
 int run_simulate(const CommonOptions& options);

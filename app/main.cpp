@@ -1,6 +1,5 @@
 // aggfit: calibrate DEM models of nanostructured aggregates against nanoindentation.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <iostream>
 

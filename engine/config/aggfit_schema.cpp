@@ -25,13 +25,13 @@ SchemaNode material_section() {
 }
 
 SchemaNode wall_material(const char* name, const char* doc, double e, double nu) {
-  return section(name, doc,
-                 {
-                     number("youngs_modulus", dim::kPressure, e, Rule::positive(),
-                            "Young's modulus E"),
-                     number("poisson_ratio", dim::kNone, nu, Rule::closed_open(0.0, 0.5),
-                            "Poisson's ratio nu"),
-                 });
+  return section(
+      name, doc,
+      {
+          number("youngs_modulus", dim::kPressure, e, Rule::positive(), "Young's modulus E"),
+          number("poisson_ratio", dim::kNone, nu, Rule::closed_open(0.0, 0.5),
+                 "Poisson's ratio nu"),
+      });
 }
 
 SchemaNode simulate_section() {

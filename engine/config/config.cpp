@@ -321,8 +321,8 @@ void Config::merge_yaml(const std::string& text) {
   try {
     doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(origin_ + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                      e.msg);
+    throw ConfigError(origin_ + ":" + std::to_string(e.mark.line + 1) +
+                      ": YAML syntax error: " + e.msg);
   }
   if (!doc.IsNull() && !doc.IsMap())
     throw ConfigError(origin_ + ": expected a mapping of sections at the top level");
@@ -348,8 +348,7 @@ void Config::apply_override(const std::string& assignment) {
       std::size_t& size = list_sizes_[walked];
       if (!parse_index(part, idx) || idx > size) {
         throw ConfigError("--set: " + join(walked, part) + ": list index must be 0.." +
-                          std::to_string(size) + " (" + std::to_string(size) +
-                          " appends an item)");
+                          std::to_string(size) + " (" + std::to_string(size) + " appends an item)");
       }
       if (idx == size) {
         fill_defaults(*node, join(walked, part));

@@ -11,7 +11,11 @@
 namespace aggfit {
 
 // Material table indices used by configs.
-enum MaterialIndex : std::uint16_t { kParticleMaterial = 0, kSubstrateMaterial = 1, kPunchMaterial = 2 };
+enum MaterialIndex : std::uint16_t {
+  kParticleMaterial = 0,
+  kSubstrateMaterial = 1,
+  kPunchMaterial = 2
+};
 
 SystemOptions system_options(const Config& c);
 // [particles, substrate, punch].

@@ -161,7 +161,8 @@ Unit parse_unit(std::string_view text) {
     if (i == start) throw std::invalid_argument("unexpected '" + std::string(1, c) + "' in unit");
     std::string_view sym = text.substr(start, i - start);
     Unit u;
-    if (!lookup_symbol(sym, u)) throw std::invalid_argument("unknown unit '" + std::string(sym) + "'");
+    if (!lookup_symbol(sym, u))
+      throw std::invalid_argument("unknown unit '" + std::string(sym) + "'");
     int power = 1;
     if (i < text.size() && text[i] == '^') {
       ++i;

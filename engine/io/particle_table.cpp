@@ -110,7 +110,8 @@ std::vector<TableSphere> read_particle_table(const std::string& path) {
     if (!(r > 0.0)) fail("radius must be > 0");
     out.push_back({{v[0], v[1], v[2]}, r});
   }
-  if (!have_header) throw DataFormatError(path + ": no header line (x [unit] y [unit] z [unit] radius [unit])");
+  if (!have_header)
+    throw DataFormatError(path + ": no header line (x [unit] y [unit] z [unit] radius [unit])");
   if (out.empty()) throw DataFormatError(path + ": no particles");
   return out;
 }

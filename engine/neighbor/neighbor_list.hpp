@@ -17,9 +17,9 @@ namespace aggfit {
 class NeighborList {
  public:
   struct Options {
-    double skin = 40e-9;      // m, > 0: extra range so the list stays valid for skin/2 of motion
-    double extra_gap = 0.0;   // m, >= 0: surface gap up to which pairs interact (vdW cut-off)
-    int threads = 1;          // OpenMP threads for the build, >= 1
+    double skin = 40e-9;     // m, > 0: extra range so the list stays valid for skin/2 of motion
+    double extra_gap = 0.0;  // m, >= 0: surface gap up to which pairs interact (vdW cut-off)
+    int threads = 1;         // OpenMP threads for the build, >= 1
   };
 
   // Lists every pair whose surface gap is below extra_gap + skin.

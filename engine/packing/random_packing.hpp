@@ -11,13 +11,13 @@
 namespace aggfit {
 
 struct PackingOptions {
-  std::size_t count = 500;        // particles, >= 1
-  double diameter_min = 400e-9;   // m, > 0
-  double diameter_max = 400e-9;   // m, >= diameter_min
-  Vec3 box_min{0, 0, 0};          // m
+  std::size_t count = 500;         // particles, >= 1
+  double diameter_min = 400e-9;    // m, > 0
+  double diameter_max = 400e-9;    // m, >= diameter_min
+  Vec3 box_min{0, 0, 0};           // m
   Vec3 box_max{8e-6, 8e-6, 8e-6};  // m; every sphere lies fully inside
-  double min_gap = 0.0;           // m, >= 0, surface gap kept between spheres
-  double speed = 0.0;             // m/s, >= 0: random initial velocities of this magnitude
+  double min_gap = 0.0;            // m, >= 0, surface gap kept between spheres
+  double speed = 0.0;              // m/s, >= 0: random initial velocities of this magnitude
   std::uint64_t seed = 1;
   std::size_t max_attempts_per_particle = 20000;
 };

@@ -26,7 +26,8 @@ std::size_t Particles::add(ParticleId pid, const Vec3& x, double r, double densi
 std::vector<std::size_t> Particles::id_order() const {
   std::vector<std::size_t> order(size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
   return order;
 }
 

@@ -13,22 +13,22 @@ namespace aggfit {
 using ParticleId = std::uint32_t;
 
 struct Particles {
-  std::vector<ParticleId> id;  // stable, unique
-  std::vector<Vec3> position;  // m
-  std::vector<Vec3> velocity;  // m/s
-  std::vector<Vec3> omega;     // angular velocity, rad/s
-  std::vector<Vec3> force;     // N, total on the particle after the force compute
-  std::vector<Vec3> torque;    // N m, about the particle centre
-  std::vector<double> radius;  // m
-  std::vector<double> mass;    // kg
-  std::vector<double> inertia;  // kg m^2, solid sphere 2/5 m R^2
+  std::vector<ParticleId> id;           // stable, unique
+  std::vector<Vec3> position;           // m
+  std::vector<Vec3> velocity;           // m/s
+  std::vector<Vec3> omega;              // angular velocity, rad/s
+  std::vector<Vec3> force;              // N, total on the particle after the force compute
+  std::vector<Vec3> torque;             // N m, about the particle centre
+  std::vector<double> radius;           // m
+  std::vector<double> mass;             // kg
+  std::vector<double> inertia;          // kg m^2, solid sphere 2/5 m R^2
   std::vector<std::uint16_t> material;  // index into the system's material table
 
   std::size_t size() const { return id.size(); }
 
   // Appends a solid sphere of the given density. Returns its storage index.
-  std::size_t add(ParticleId pid, const Vec3& x, double r, double density,
-                  std::uint16_t mat = 0, const Vec3& v = {}, const Vec3& w = {});
+  std::size_t add(ParticleId pid, const Vec3& x, double r, double density, std::uint16_t mat = 0,
+                  const Vec3& v = {}, const Vec3& w = {});
 
   // Storage indices sorted by ID: the fixed order of every global reduction.
   std::vector<std::size_t> id_order() const;

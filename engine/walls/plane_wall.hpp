@@ -12,11 +12,11 @@ namespace aggfit {
 
 struct PlaneWall {
   std::string name;
-  Vec3 point;           // a point on the plane, m
-  Vec3 normal{0, 0, 1};  // unit normal pointing into the particles' side
-  Vec3 velocity;        // m/s; set by updaters, applied by the integrator
+  Vec3 point;                  // a point on the plane, m
+  Vec3 normal{0, 0, 1};        // unit normal pointing into the particles' side
+  Vec3 velocity;               // m/s; set by updaters, applied by the integrator
   std::uint16_t material = 0;  // index into the system's material table
-  Vec3 force;           // N, received from the particles in the last force compute
+  Vec3 force;                  // N, received from the particles in the last force compute
 
   // Signed distance of x from the plane (positive on the particles' side).
   double distance(const Vec3& x) const { return dot(x - point, normal); }

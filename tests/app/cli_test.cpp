@@ -41,7 +41,9 @@ CliRun aggfit(const std::string& args) {
   return r;
 }
 
-fs::path temp(const std::string& name) { return fs::temp_directory_path() / ("aggfit_cli_" + name); }
+fs::path temp(const std::string& name) {
+  return fs::temp_directory_path() / ("aggfit_cli_" + name);
+}
 
 std::string write(const std::string& name, const std::string& text) {
   const fs::path p = temp(name);
@@ -105,7 +107,7 @@ TEST(Cli, SetOverridesAndTimeStepFromConfig) {
   const std::string cfg = write("tiny.yaml", kTiny);
   const fs::path dir = temp("out_set");
   const CliRun r = aggfit("simulate " + cfg + " -o " + dir.string() +
-                       " --json --set time.step=1e-11 --set 'simulate.duration=0.05 us'");
+                          " --json --set time.step=1e-11 --set 'simulate.duration=0.05 us'");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto s = nlohmann::json::parse(r.out);
   EXPECT_EQ(s["time_step"], 1e-11);
@@ -137,7 +139,8 @@ TEST(Cli, ConfigErrorsExitTwoWithOneLineNamingTheKey) {
 
 TEST(Cli, MalformedParticleTableExitsThreeNamingFileAndLine) {
   const std::string table = write("table.txt", "x [nm] y [nm] z [nm] r [nm]\n0 0 300 200\n1 2\n");
-  const std::string cfg = write("table.yaml", "simulate:\n  source: table\n  table: " + table + "\n");
+  const std::string cfg =
+      write("table.yaml", "simulate:\n  source: table\n  table: " + table + "\n");
   const CliRun r = aggfit("simulate " + cfg + " -o " + temp("out_table").string());
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "aggfit: data error: " + table + ":3: expected 4 values, found 2\n");
@@ -165,8 +168,9 @@ TEST(Cli, BitwiseSameResultAtOneAndTwoThreads) {
   std::vector<double> x[2];
   for (int t = 1; t <= 2; ++t) {
     const fs::path dir = temp("out_threads" + std::to_string(t));
-    ASSERT_EQ(aggfit("simulate " + cfg + " -o " + dir.string() + " --threads " +
-                     std::to_string(t)).code, 0);
+    ASSERT_EQ(
+        aggfit("simulate " + cfg + " -o " + dir.string() + " --threads " + std::to_string(t)).code,
+        0);
     Hdf5File h5((dir / "simulate.h5").string(), Hdf5File::Mode::kRead);
     x[t - 1] = h5.read_doubles("/particles/position");
     const auto w = h5.read_doubles("/series/wall_force");

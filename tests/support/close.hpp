@@ -7,6 +7,7 @@
 
 namespace aggfit::testing {
 
-::testing::AssertionResult IsClose(double actual, double expected, double rel, double abs_floor = 0);
+::testing::AssertionResult IsClose(double actual, double expected, double rel,
+                                   double abs_floor = 0);
 
 }  // namespace aggfit::testing

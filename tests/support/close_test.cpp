@@ -1,7 +1,7 @@
 // The closeness helper must fail when it should: a helper that cannot fail hides every bug.
-#include <limits>
-
 #include "tests/support/close.hpp"
+
+#include <limits>
 
 namespace aggfit::testing {
 namespace {

@@ -1,10 +1,11 @@
 // Config loading: defaults, units, overrides, the resolved round trip, and one test per error
 // class checking that the message names the file, the line and the dotted key.
+#include "engine/config/config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 
 namespace aggfit::testing {
@@ -94,8 +95,9 @@ TEST(Config, OutOfRangeNamesTheKeyAndTheRule) {
             "case.yaml:2: material.restitution: 0: must be in (0, 1]");
   EXPECT_EQ(error_of("particles: {diameter: -1 nm}\n"),
             "case.yaml:1: particles.diameter: -1e-09: must be > 0");
-  EXPECT_EQ(error_of("simulate:\n  walls:\n    - name: a\n    - velocity: [0, 0]\n"),
-            "case.yaml:4: simulate.walls.1.velocity: expected a list of three numbers, e.g. [0, 0, 1]");
+  EXPECT_EQ(
+      error_of("simulate:\n  walls:\n    - name: a\n    - velocity: [0, 0]\n"),
+      "case.yaml:4: simulate.walls.1.velocity: expected a list of three numbers, e.g. [0, 0, 1]");
 }
 
 TEST(Config, YamlSyntaxErrorNamesFileAndLine) {
@@ -129,8 +131,7 @@ TEST(Config, OverridesSetAnyKeyIncludingListItems) {
 TEST(Config, OverrideErrorsNameTheKey) {
   EXPECT_EQ(override_error("material.sheer_modulus=1"),
             "--set: material.sheer_modulus: unknown key (did you mean 'shear_modulus'?)");
-  EXPECT_EQ(override_error("material.density=-5"),
-            "--set: material.density: -5: must be > 0");
+  EXPECT_EQ(override_error("material.density=-5"), "--set: material.density: -5: must be > 0");
   EXPECT_EQ(override_error("particles.diameter=3 s"),
             "--set: particles.diameter: unit 's' is a time (s), expected a length (m)");
   EXPECT_EQ(override_error("simulate.walls.3.name=x"),

@@ -1,9 +1,11 @@
 // The Hertz–Mindlin law in isolation: potential, action = reaction, torque balance, and every
 // branch (in/out of contact is the engine's; stick, slip and rolling-limit are the law's).
-#include <cmath>
+#include "engine/contact/hertz_mindlin.hpp"
+
 #include <gtest/gtest.h>
 
-#include "engine/contact/hertz_mindlin.hpp"
+#include <cmath>
+
 #include "engine/contact/kinematics.hpp"
 #include "engine/core/random.hpp"
 #include "tests/support/close.hpp"
@@ -37,8 +39,8 @@ TEST(HertzNormal, ForceIsMinusEnergyDerivative) {
 TEST(Damping, RatioFromRestitution) {
   EXPECT_TRUE(IsClose(damping_ratio_from_restitution(1.0), 0.0, 0.0, 1e-15));
   const double l = std::log(0.5);
-  EXPECT_TRUE(IsClose(damping_ratio_from_restitution(0.5), l / std::sqrt(l * l + M_PI * M_PI),
-                      1e-15));
+  EXPECT_TRUE(
+      IsClose(damping_ratio_from_restitution(0.5), l / std::sqrt(l * l + M_PI * M_PI), 1e-15));
   EXPECT_LT(damping_ratio_from_restitution(0.85), 0.0);
 }
 
@@ -55,7 +57,9 @@ RandomPair random_pair(Random& rng, double dt) {
   Vec3 dir{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
   dir *= 1.0 / norm(dir);
   const double d = (ri + rj) * (1.0 - rng.uniform(1e-4, 1e-2));
-  auto rv = [&](double s) { return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)}; };
+  auto rv = [&](double s) {
+    return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)};
+  };
   rp.p.add(0, xi, ri, 2200, 0, rv(1.0), rv(1e7));
   rp.p.add(1, xi + d * dir, rj, 2200, 0, rv(1.0), rv(1e7));
   rp.k = particle_pair_kinematics(rp.p, 0, 1, dir, d, dt);

@@ -2,12 +2,14 @@
 //
 // Hertz (Johnson, Contact Mechanics §11.4): for approach speed v,
 //   delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5),
-//   t_c = 2 (delta_max / v) * integral_0^1 dx / sqrt(1 - x^(5/2)) = (4/5) B(2/5, 1/2) delta_max / v.
+//   t_c = 2 (delta_max / v) * integral_0^1 dx / sqrt(1 - x^(5/2)) = (4/5) B(2/5, 1/2) delta_max /
+//   v.
 // Tests use a time step of 0.02 x Rayleigh (~300 steps per contact at 1 m/s) so the discrete
 // sampling error is far below the stated tolerances; contact start and end are located by
 // linear interpolation of the overlap between steps.
-#include <cmath>
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <numbers>
 
 #include "tests/support/close.hpp"

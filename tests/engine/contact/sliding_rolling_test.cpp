@@ -3,8 +3,9 @@
 //   gained equals that impulse times the lever arm over I;
 // - a sphere launched sliding on a wall reaches rolling at 5/7 of its initial speed;
 // - with rolling friction it then decelerates at dv/dt = -mu_r F_n R'^2 / (I + m R'^2).
-#include <cmath>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "tests/support/close.hpp"
 #include "tests/support/scenarios.hpp"

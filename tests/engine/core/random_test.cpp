@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "engine/core/random.hpp"
+
+#include <gtest/gtest.h>
 
 namespace aggfit::testing {
 namespace {

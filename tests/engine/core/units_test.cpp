@@ -1,8 +1,9 @@
+#include "engine/core/units.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-#include "engine/core/units.hpp"
 #include "tests/support/close.hpp"
 
 namespace aggfit::testing {
@@ -16,14 +17,22 @@ TEST(Units, ConvertsTheUnitsConfigsUse) {
     double si;
   };
   const Case cases[] = {
-      {"400 nm", dim::kLength, 400e-9},       {"3.1e10 Pa", dim::kPressure, 3.1e10},
-      {"2200 kg/m^3", dim::kDensity, 2200.0}, {"1 m/s", dim::kVelocity, 1.0},
-      {"9.81 m/s^2", dim::kAcceleration, 9.81}, {"50 um", dim::kLength, 50e-6},
-      {"50 \xC2\xB5m", dim::kLength, 50e-6},  {"6.5e-20 J", dim::kEnergy, 6.5e-20},
-      {"0.05 GPa", dim::kPressure, 0.05e9},   {"2.2 g/cm^3", dim::kDensity, 2200.0},
-      {"12 uN", dim::kForce, 12e-6},          {"3 ms", dim::kTime, 3e-3},
-      {"5e3 1/s", dim::kRate, 5e3},           {"100 nm/s", dim::kVelocity, 100e-9},
-      {"1e13 N/m^3", {-2, 1, -2}, 1e13},      {"7", dim::kNone, 7.0},
+      {"400 nm", dim::kLength, 400e-9},
+      {"3.1e10 Pa", dim::kPressure, 3.1e10},
+      {"2200 kg/m^3", dim::kDensity, 2200.0},
+      {"1 m/s", dim::kVelocity, 1.0},
+      {"9.81 m/s^2", dim::kAcceleration, 9.81},
+      {"50 um", dim::kLength, 50e-6},
+      {"50 \xC2\xB5m", dim::kLength, 50e-6},
+      {"6.5e-20 J", dim::kEnergy, 6.5e-20},
+      {"0.05 GPa", dim::kPressure, 0.05e9},
+      {"2.2 g/cm^3", dim::kDensity, 2200.0},
+      {"12 uN", dim::kForce, 12e-6},
+      {"3 ms", dim::kTime, 3e-3},
+      {"5e3 1/s", dim::kRate, 5e3},
+      {"100 nm/s", dim::kVelocity, 100e-9},
+      {"1e13 N/m^3", {-2, 1, -2}, 1e13},
+      {"7", dim::kNone, 7.0},
       {"  42.5e-9  ", dim::kLength, 42.5e-9},  // a plain number is SI
   };
   for (const Case& c : cases)

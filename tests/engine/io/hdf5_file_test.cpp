@@ -1,9 +1,9 @@
+#include "engine/io/hdf5_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <stdexcept>
-
-#include "engine/io/hdf5_file.hpp"
 
 namespace aggfit::testing {
 namespace {
@@ -26,8 +26,7 @@ TEST(Hdf5File, WritesAndReadsBackDatasetsExactly) {
   EXPECT_EQ(f.read_doubles("/series/table", &cols), (std::vector<double>{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(cols, 3u);
   EXPECT_EQ(f.read_integers("/particles/id"), (std::vector<std::int64_t>{5, 3, 9}));
-  EXPECT_EQ(f.read_doubles("/particles/position", &cols),
-            (std::vector<double>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(f.read_doubles("/particles/position", &cols), (std::vector<double>{1, 2, 3, 4, 5, 6}));
   EXPECT_TRUE(f.exists("/series"));
   EXPECT_FALSE(f.exists("/nothing"));
   EXPECT_THROW(f.read_doubles("/nothing"), std::runtime_error);

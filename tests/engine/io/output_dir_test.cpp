@@ -1,12 +1,12 @@
 // Outputs appear complete or not at all; an earlier run's files survive a failed run.
+#include "engine/io/output_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include "engine/io/output_dir.hpp"
 
 namespace aggfit::testing {
 namespace {

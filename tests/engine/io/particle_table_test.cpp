@@ -1,10 +1,11 @@
+#include "engine/io/particle_table.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "engine/core/errors.hpp"
-#include "engine/io/particle_table.hpp"
 
 namespace aggfit::testing {
 namespace {

@@ -1,12 +1,14 @@
 // The Verlet half list against an O(N^2) brute force on random polydisperse configurations,
 // also after particles drift within and past the skin (Cabana's neighbor-list tests).
-#include <algorithm>
+#include "engine/neighbor/neighbor_list.hpp"
+
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <set>
 #include <utility>
 
 #include "engine/core/random.hpp"
-#include "engine/neighbor/neighbor_list.hpp"
 
 namespace aggfit::testing {
 namespace {

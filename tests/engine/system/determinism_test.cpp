@@ -1,9 +1,10 @@
 // Bitwise determinism (STYLE.md): the same input gives the same trajectory bit for bit at 1
 // and 2 threads and after the particle storage order is permuted (compared by ID).
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <gtest/gtest.h>
 #include <numeric>
 
 #include "engine/core/random.hpp"
@@ -29,8 +30,7 @@ Snapshot run_compression(int threads, const std::vector<std::size_t>& order, boo
   auto s = make_system(o);
   const Particles& rp = ref->particles();
   for (std::size_t k : order)
-    s->particles().add(rp.id[k], rp.position[k], rp.radius[k], silica().density, 0,
-                       rp.velocity[k]);
+    s->particles().add(rp.id[k], rp.position[k], rp.radius[k], silica().density, 0, rp.velocity[k]);
   for (const PlaneWall& w : ref->walls()) s->add_wall(w);
   s->add_motion(WallMotion(5, {0, 0, -10.0}, 3.0e-6, false));  // the lid (normal -z)
   s->initialize();
