@@ -29,6 +29,7 @@ std::string cpu_model() {
 std::unique_ptr<System> make_packing(int threads) {
   SystemOptions o;  // MODEL.md §1 silica: e = 0.85, mu_s = 0.4, mu_r = 0.01
   o.threads = threads;
+  o.vdw.hamaker = 0.0;  // Hertz–Mindlin only
   const Material silica{2.0 * 3.1e10 * 1.17, 0.17, 2200.0}, glass{6.3e10, 0.22, 2500.0},
       steel{2.1e11, 0.30, 7800.0};
   auto s = std::make_unique<System>(o, std::vector<Material>{silica, glass, steel});

@@ -10,6 +10,21 @@ material:                 # primary particles: Stöber silica
   rolling_friction: 0.01  # mu_r, EDEM constant directional torque
 particles:
   diameter: 400 nm
+bond:                     # solid bonds, MODEL.md §3
+  radius: 20 nm
+  normal_strength: 0.05e9 Pa    # tensile, x strength_factor
+  shear_strength: 1.1e9 Pa      # x strength_factor
+  strength_factor: 1            # N, the main calibration parameter
+  stiffness_factor: 1           # Nsf
+  shear_stiffness_ratio: 0.886  # k_t / k_n, Saint-Venant factor for glass
+  youngs_modulus: 0 Pa          # 0: E of the particles, k_n = E_b / L0
+  create_gap: 4 nm              # 0.01 x the 400 nm diameter
+  damping_ratio: 0              # no bond damping (MODEL.md §6)
+vdw:                      # van der Waals, MODEL.md §4
+  hamaker: 6.5e-20 J            # silica in air
+  min_separation: 0.4 nm
+  cutoff: 10 nm
+  wall_hamaker: 0 J             # no particle-wall vdW
 substrate:                # glass (not in the paper)
   youngs_modulus: 6.3e10 Pa
   poisson_ratio: 0.22
@@ -20,5 +35,6 @@ punch:                    # hardened steel flat punch (not in the paper)
 time:
   step: 0 s               # 0: 0.2 x Rayleigh time of the smallest particle
   rayleigh_fraction: 0.2
+  bond_fraction: 0.2      # and at most 0.2 x the bond limit 2/sqrt(k/m*)
 damping:
   global: 0 1/s           # no artificial damping (MODEL.md §6)

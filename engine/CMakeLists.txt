@@ -13,6 +13,8 @@ add_library(aggfit_engine STATIC
   neighbor/neighbor_list.cpp
   walls/plane_wall.cpp
   system/system.cpp
+  bonds/solid_bond.cpp
+  bonds/bond_table.cpp
   packing/random_packing.cpp
   io/output_dir.cpp
   io/hdf5_file.cpp

@@ -34,6 +34,45 @@ SchemaNode wall_material(const char* name, const char* doc, double e, double nu)
       });
 }
 
+SchemaNode bond_section() {
+  return section(
+      "bond", "solid bonds, MODEL.md §3 (paper Eq. 8-15)",
+      {
+          number("radius", dim::kLength, 20e-9, Rule::positive(), "bond radius R_b"),
+          number("normal_strength", dim::kPressure, 0.05e9, Rule::positive(),
+                 "tensile strength sigma_n,max (multiplied by strength_factor)"),
+          number("shear_strength", dim::kPressure, 1.1e9, Rule::positive(),
+                 "shear strength sigma_t,max (multiplied by strength_factor)"),
+          number("strength_factor", dim::kNone, 1.0, Rule::positive(),
+                 "bond strength proportionality N"),
+          number("stiffness_factor", dim::kNone, 1.0, Rule::positive(),
+                 "bond stiffness proportionality Nsf"),
+          number("shear_stiffness_ratio", dim::kNone, 0.886, Rule::positive(),
+                 "k_t / k_n (Saint-Venant factor for glass)"),
+          number("youngs_modulus", dim::kPressure, 0.0, Rule::nonnegative(),
+                 "E_b in k_n = E_b / L0; 0 = the particles' E = 2 G (1 + nu)"),
+          number("create_gap", dim::kLength, 4e-9, Rule::nonnegative(),
+                 "bonds join pairs whose surface gap is at most this (0.01 x 400 nm)"),
+          number("damping_ratio", dim::kNone, 0.0, Rule::nonnegative(),
+                 "viscous bond damping zeta, c = 2 zeta sqrt(m* k) (MODEL.md §6; default off)"),
+      });
+}
+
+SchemaNode vdw_section() {
+  return section(
+      "vdw", "van der Waals attraction between unbonded particles, MODEL.md §4 (Eq. 16)",
+      {
+          number("hamaker", dim::kEnergy, 6.5e-20, Rule::nonnegative(),
+                 "Hamaker constant A_H (silica in air); 0 switches vdW off"),
+          number("min_separation", dim::kLength, 0.4e-9, Rule::positive(),
+                 "minimum separation z: a' = max(a, z)"),
+          number("cutoff", dim::kLength, 10e-9, Rule::positive(),
+                 "surface gap beyond which vdW is zero"),
+          number("wall_hamaker", dim::kEnergy, 0.0, Rule::nonnegative(),
+                 "particle-wall Hamaker constant; 0 = no particle-wall vdW"),
+      });
+}
+
 SchemaNode simulate_section() {
   return section(
       "simulate", "aggfit simulate: particles between plane walls with prescribed motion",
@@ -66,6 +105,8 @@ SchemaNode simulate_section() {
                           "distance after which the wall stops (0 = never)"),
                    boolean("reverse", false, "after `travel`, move back to the start and stop"),
                }),
+          boolean("create_bonds", false,
+                  "bond all pairs within bond.create_gap of touching before the run"),
           number("duration", dim::kTime, 1e-8, Rule::positive(), "simulated time"),
           integer("records", 200, Rule::closed(1, 1e7), "number of recorded samples"),
       });
@@ -79,6 +120,8 @@ SchemaNode build_schema() {
           section("particles", "primary particles",
                   {number("diameter", dim::kLength, 400e-9, Rule::positive(),
                           "primary particle diameter x = 2R")}),
+          bond_section(),
+          vdw_section(),
           wall_material("substrate", "substrate plane (glass), not in the paper", 6.3e10, 0.22),
           [] {
             SchemaNode punch = wall_material(
@@ -94,6 +137,8 @@ SchemaNode build_schema() {
                              "time step; 0 = rayleigh_fraction x Rayleigh time"),
                       number("rayleigh_fraction", dim::kNone, 0.2, Rule::open_closed(0.0, 1.0),
                              "fraction of the Rayleigh time of the smallest particle"),
+                      number("bond_fraction", dim::kNone, 0.2, Rule::open_closed(0.0, 1.0),
+                             "fraction of the bond limit 2/sqrt(k/m*) (the smaller step wins)"),
                   }),
           vector3("gravity", dim::kAcceleration, {0, 0, 0}, "body acceleration"),
           section("damping", "numerical damping (off by default; never silent)",

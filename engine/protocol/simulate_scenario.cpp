@@ -62,6 +62,7 @@ std::unique_ptr<System> build_simulate_scenario(const Config& c) {
     const Vec3 v = c.vector3(k + "velocity");
     system->add_motion(WallMotion(index, v, c.number(k + "travel"), c.boolean(k + "reverse")));
   }
+  if (c.boolean("simulate.create_bonds")) system->create_bonds(c.number("bond.create_gap"));
   return system;
 }
 

@@ -21,7 +21,7 @@ std::uint64_t pair_key(ParticleId a, ParticleId b) {
 }  // namespace
 
 System::System(const SystemOptions& options, std::vector<Material> materials)
-    : options_(options), materials_(std::move(materials)) {
+    : options_(options), materials_(std::move(materials)), bond_law_(options.bond) {
   assert(!materials_.empty());
   const std::size_t m = materials_.size();
   laws_.resize(m * m);
@@ -60,6 +60,26 @@ double System::rayleigh_time() const {
   return t;
 }
 
+double System::bond_time() const {
+  std::vector<double> stiffness(particles_.size(), 0.0);
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (!bonds_.intact[b]) continue;
+    const double k = bond_law_.axial_stiffness(bonds_.state[b].length0);
+    stiffness[bonds_.index_i[b]] += k;
+    stiffness[bonds_.index_j[b]] += k;
+  }
+  double omega2 = 0.0;
+  for (std::size_t a = 0; a < particles_.size(); ++a)
+    omega2 = std::max(omega2, 2.0 * stiffness[a] / particles_.mass[a]);
+  return omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
+}
+
+std::size_t System::create_bonds(double create_gap) {
+  const std::size_t made = bonds_.create(particles_, create_gap, steps_);
+  initialized_ = false;
+  return made;
+}
+
 void System::initialize() {
   if (options_.time_step > 0.0) {
     dt_ = options_.time_step;
@@ -67,7 +87,13 @@ void System::initialize() {
   } else {
     dt_ = options_.rayleigh_fraction * rayleigh_time();
     dt_source_ = "rayleigh";
+    const double bond_dt = options_.bond_fraction * bond_time();
+    if (bond_dt < dt_) {
+      dt_ = bond_dt;
+      dt_source_ = "bond";
+    }
   }
+  bonds_.remap(particles_);
   id_order_ = particles_.id_order();
   const std::size_t n = particles_.size();
   wall_history_.assign(n * walls_.size(), Vec3{});
@@ -96,20 +122,38 @@ void System::rebuild_neighbors() {
   near_walls_.assign(particles_.size(), 0);
   wall_reference_.clear();
   for (const PlaneWall& w : walls_) wall_reference_.push_back(w.point);
+  const double wall_reach =
+      options_.skin + (options_.wall_hamaker > 0.0 ? options_.vdw.cutoff : 0.0);
   for (std::size_t a = 0; a < particles_.size(); ++a) {
     for (std::size_t w = 0; w < nw; ++w) {
-      if (walls_[w].distance(particles_.position[a]) < particles_.radius[a] + options_.skin)
+      if (walls_[w].distance(particles_.position[a]) < particles_.radius[a] + wall_reach)
         near_walls_[a] |= std::uint64_t{1} << w;
     }
   }
+  bonds_.remap(particles_);
   NeighborList::Options o;
   o.skin = options_.skin;
+  o.extra_gap = options_.vdw.active() ? options_.vdw.cutoff : 0.0;  // vdW pairs are listed too
   o.threads = options_.threads;
   neighbors_.build(particles_, o);
   const std::size_t pairs = neighbors_.pair_count();
   pair_load_.assign(pairs, PairLoad{});
   pair_history_.assign(pairs, Vec3{});
   pair_active_.assign(pairs, 0);
+  pair_loaded_.assign(pairs, 0);
+  pair_bond_.assign(pairs, -1);
+  if (bonds_.intact_count() > 0) {
+    std::unordered_map<std::uint64_t, std::int32_t> bonded;
+    bonded.reserve(bonds_.intact_count());
+    for (std::size_t b = 0; b < bonds_.size(); ++b)
+      if (bonds_.intact[b])
+        bonded.emplace(pair_key(bonds_.id_i[b], bonds_.id_j[b]), static_cast<std::int32_t>(b));
+    for (std::size_t q = 0; q < pairs; ++q) {
+      auto it = bonded.find(
+          pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]));
+      if (it != bonded.end()) pair_bond_[q] = it->second;
+    }
+  }
   if (carried.empty()) return;
   for (std::size_t q = 0; q < pairs; ++q) {
     auto it = carried.find(
@@ -161,25 +205,54 @@ void System::sort_spatially() {
 }
 
 [[gnu::always_inline]] inline bool System::evaluate_pair(std::size_t q, PairLoad& load,
-                                                         double& max_ratio) {
+                                                          double& max_ratio) {
+  // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), vdW only when unbonded.
   const Particles& p = particles_;
   const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
   const Vec3 dx = p.position[j] - p.position[i];
   const double reach = p.radius[i] + p.radius[j];
   const double d2 = norm2(dx);
-  if (!(d2 < reach * reach)) {
-    if (pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
-      pair_active_[q] = 0;
-      pair_history_[q] = Vec3{};
-    }
-    return false;
+  const std::int32_t bond = pair_bond_[q];
+  const bool vdw = options_.vdw.active() && (bond < 0 || !bonds_.intact[bond]);
+  const double vdw_reach = reach + options_.vdw.cutoff;
+  const bool touching = d2 < reach * reach;
+  if (!touching && pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
+    pair_active_[q] = 0;
+    pair_history_[q] = Vec3{};
   }
+  if (!touching && !(vdw && d2 < vdw_reach * vdw_reach)) return false;
   const double d = std::sqrt(d2);
-  const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
-  load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q]);
-  pair_active_[q] = 1;
-  max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+  const Vec3 n = dx * (1.0 / d);
+  const double r_eff = p.radius[i] * p.radius[j] / reach;
+  if (touching) {
+    const PairKinematics k = particle_pair_kinematics(p, i, j, n, d, dt_);
+    load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q]);
+    pair_active_[q] = 1;
+    max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+  } else {
+    load = PairLoad{};
+  }
+  if (vdw) load.force_i += options_.vdw.force(r_eff, d - reach) * n;  // attraction: i towards j
   return true;
+}
+
+[[gnu::always_inline]] inline BondResult System::evaluate_bond(std::size_t b) {
+  const Particles& p = particles_;
+  const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
+  const Vec3 dx = p.position[j] - p.position[i];
+  const double d = std::sqrt(norm2(dx));
+  const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
+  return bond_law_.evaluate(k, bonds_.state[b]);
+}
+
+void System::break_bond(std::size_t b, BondBreakMode mode) {
+  const Particles& p = particles_;
+  const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
+  const Vec3 dx = p.position[j] - p.position[i];
+  const double d = norm(dx);
+  const double arm_i = p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j]);
+  broken_bond_energy_ += bond_law_.energy(bonds_.state[b]);
+  bonds_.mark_broken(b, mode, steps_, p.position[i] + (arm_i / d) * dx);
 }
 
 [[gnu::always_inline]] inline void System::add_wall_loads(std::size_t a, Vec3& f, Vec3& t,
@@ -191,20 +264,34 @@ void System::sort_spatially() {
     const PlaneWall& wall = walls_[w];
     const double d = wall.distance(p.position[a]);
     const std::size_t slot = a * nw + w;
-    if (!(d < p.radius[a])) {
+    const double gap = d - p.radius[a];
+    const bool vdw = options_.wall_hamaker > 0.0 && gap < options_.vdw.cutoff;
+    if (!(gap < 0.0) && !vdw) {
       if (wall_active_[slot]) {
         wall_active_[slot] = 0;
         wall_history_[slot] = Vec3{};
       }
       continue;
     }
-    const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt_);
-    const PairLoad l = law(p.material[a], wall.material).evaluate(k, wall_history_[slot]);
-    wall_active_[slot] = 1;
-    wall_force_[slot] = -l.force_i;
-    f += l.force_i;
-    t += l.torque_i;
-    max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+    Vec3 force, torque;
+    if (gap < 0.0) {
+      const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt_);
+      const PairLoad l = law(p.material[a], wall.material).evaluate(k, wall_history_[slot]);
+      force = l.force_i;
+      torque = l.torque_i;
+      max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+    } else {
+      wall_history_[slot] = Vec3{};  // vdW only: no contact history
+    }
+    if (vdw) {
+      VanDerWaals wall_vdw = options_.vdw;
+      wall_vdw.hamaker = options_.wall_hamaker;
+      force -= wall_vdw.force(p.radius[a], gap) * wall.normal;  // towards the wall
+    }
+    wall_active_[slot] = 1;  // the wall exchanges a force with this particle
+    wall_force_[slot] = -force;
+    f += force;
+    t += torque;
   }
   if (options_.global_damping > 0.0) f -= (options_.global_damping * p.mass[a]) * p.velocity[a];
 }
@@ -237,12 +324,41 @@ void System::compute_forces() {
         p.torque[j] += l.torque_j;
       }
     }
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {  // table order = (id_i, id_j) order
+      if (!bonds_.intact[b]) continue;
+      const BondResult r = evaluate_bond(b);
+      if (r.broken != BondBreakMode::kIntact) {
+        break_bond(b, r.broken);
+        continue;
+      }
+      const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
+      p.force[i] += r.load.force_i;
+      p.torque[i] += r.load.torque_i;
+      p.force[j] -= r.load.force_i;
+      p.torque[j] += r.load.torque_j;
+    }
     for (std::size_t a = 0; a < n; ++a) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
   } else {
     // Several threads: pass 1 writes every pair into its own slot, pass 2 gathers per particle.
     const std::size_t pairs = neighbors_.pair_count();
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-    for (std::size_t q = 0; q < pairs; ++q) evaluate_pair(q, pair_load_[q], max_ratio);
+    for (std::size_t q = 0; q < pairs; ++q)
+      pair_loaded_[q] = evaluate_pair(q, pair_load_[q], max_ratio) ? 1 : 0;
+    const std::size_t nb = bonds_.size();
+    bond_load_.resize(nb);
+    bond_flag_.resize(nb);
+    bond_mode_.resize(nb);
+#pragma omp parallel for schedule(static) num_threads(options_.threads)
+    for (std::size_t b = 0; b < nb; ++b) {
+      bond_flag_[b] = 0;
+      if (!bonds_.intact[b]) continue;
+      const BondResult r = evaluate_bond(b);
+      bond_load_[b] = r.load;
+      bond_mode_[b] = r.broken;
+      bond_flag_[b] = r.broken == BondBreakMode::kIntact ? 1 : 2;
+    }
+    for (std::size_t b = 0; b < nb; ++b)  // breakage recorded in table order
+      if (bond_flag_[b] == 2) break_bond(b, bond_mode_[b]);
 
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
     for (std::size_t a = 0; a < n; ++a) {
@@ -251,9 +367,20 @@ void System::compute_forces() {
       for (const std::uint32_t* e = neighbors_.incidence_begin(a); e != neighbors_.incidence_end(a);
            ++e) {
         const std::size_t q = *e >> 1;
-        if (!pair_active_[q]) continue;
+        if (!pair_loaded_[q]) continue;
         const PairLoad& l = pair_load_[q];
         if (*e & 1u) {
+          f -= l.force_i;
+          t += l.torque_j;
+        } else {
+          f += l.force_i;
+          t += l.torque_i;
+        }
+      }
+      for (const std::uint32_t* e = bonds_.incidence_begin(a); e != bonds_.incidence_end(a); ++e) {
+        if (bond_flag_[*e] != 1) continue;
+        const PairLoad& l = bond_load_[*e];
+        if (bonds_.index_j[*e] == a) {
           f -= l.force_i;
           t += l.torque_j;
         } else {
@@ -389,6 +516,33 @@ double System::contact_energy() const {
       const double d = walls_[w].distance(p.position[a]);
       const PairKinematics k = wall_pair_kinematics(p, a, walls_[w], d, dt_);
       e += laws_[p.material[a] * nmat + walls_[w].material].energy(k, wall_history_[a * nw + w]);
+    }
+  }
+  return e;
+}
+
+double System::bond_energy() const {
+  double e = 0.0;
+  for (std::size_t b = 0; b < bonds_.size(); ++b)
+    if (bonds_.intact[b]) e += bond_law_.energy(bonds_.state[b]);
+  return e;
+}
+
+double System::vdw_energy() const {
+  if (!options_.vdw.active()) return 0.0;
+  const Particles& p = particles_;
+  double e = 0.0;
+  for (std::size_t a : id_order_) {
+    for (const std::uint32_t* it = neighbors_.incidence_begin(a); it != neighbors_.incidence_end(a);
+         ++it) {
+      const std::size_t q = *it >> 1;
+      if (*it & 1u) continue;
+      const std::int32_t bond = pair_bond_[q];
+      if (bond >= 0 && bonds_.intact[bond]) continue;
+      const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+      const double reach = p.radius[i] + p.radius[j];
+      e += options_.vdw.energy(p.radius[i] * p.radius[j] / reach,
+                               norm(p.position[j] - p.position[i]) - reach);
     }
   }
   return e;

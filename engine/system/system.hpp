@@ -10,8 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "engine/bonds/bond_table.hpp"
+#include "engine/bonds/solid_bond.hpp"
 #include "engine/contact/hertz_mindlin.hpp"
 #include "engine/contact/material.hpp"
+#include "engine/contact/van_der_waals.hpp"
 #include "engine/neighbor/neighbor_list.hpp"
 #include "engine/particles/particles.hpp"
 #include "engine/walls/plane_wall.hpp"
@@ -35,7 +38,11 @@ struct SystemOptions {
   int threads = 1;                 // >= 1; results do not depend on it
   bool sort_particles = true;      // re-sort storage spatially at each neighbor rebuild
                                    // (locality); results do not depend on it either
+  double bond_fraction = 0.2;      // (0, 1]: time step <= bond_fraction x bond limit
   InteractionOptions interaction;
+  SolidBond::Params bond;          // MODEL.md §3
+  VanDerWaals vdw;                 // MODEL.md §4, between unbonded particles
+  double wall_hamaker = 0.0;       // J, >= 0: particle–wall vdW (0 = off)
 };
 
 class System {
@@ -63,10 +70,21 @@ class System {
   double time() const { return time_; }
   std::uint64_t step_count() const { return steps_; }
   double time_step() const { return dt_; }
-  // "rayleigh" (0.2 x Rayleigh time of the smallest particle) or "user".
+  // "rayleigh" (rayleigh_fraction x Rayleigh time of the smallest particle), "bond"
+  // (bond_fraction x the bond limit) or "user".
   const std::string& time_step_source() const { return dt_source_; }
   // Rayleigh time step of the smallest particle, MODEL.md §6, s.
   double rayleigh_time() const;
+  // Bond limit 2 / sqrt(max_p 2 sum_b k_axial,b / m_p) over intact bonds (for a dimer this is
+  // MODEL.md §6's 2 / sqrt(k_axial / m*); for networks a Gershgorin bound), s; inf without bonds.
+  double bond_time() const;
+
+  // Bonds every pair within `create_gap` of touching (MODEL.md §3), loads zero. Call before
+  // the run; the time step is chosen again. Returns the number of bonds.
+  std::size_t create_bonds(double create_gap);
+  const BondTable& bonds() const { return bonds_; }
+  BondTable& bonds() { return bonds_; }  // for tests and generators; call initialize() after
+  const SolidBond& bond_law() const { return bond_law_; }
   const NeighborList& neighbors() const { return neighbors_; }
   const SystemOptions& options() const { return options_; }
   // Threads for the following steps; results are bitwise independent of it.
@@ -76,6 +94,9 @@ class System {
   double kinetic_energy() const;      // translational + rotational, J
   double contact_energy() const;      // strain energy in Hertz–Mindlin contacts, J
   double gravity_energy() const;      // -m g . x summed, J
+  double bond_energy() const;         // strain energy of intact bonds, J
+  double broken_bond_energy() const { return broken_bond_energy_; }  // released so far, J
+  double vdw_energy() const;          // van der Waals potential of unbonded pairs, J
   std::size_t contact_count() const;  // overlapping particle pairs
   std::size_t wall_contact_count() const;
   double max_overlap_ratio() const { return max_overlap_ratio_; }  // max delta / R* last step
@@ -89,8 +110,11 @@ class System {
 
  private:
   void compute_forces();
-  // Evaluates listed pair q into `load`; false (history cleared) when it does not touch.
+  // Evaluates listed pair q (Hertz–Mindlin and vdW) into `load`; false when it exerts none.
   bool evaluate_pair(std::size_t q, PairLoad& load, double& max_ratio);
+  // Evaluates bond b; returns its state change (see BondResult).
+  BondResult evaluate_bond(std::size_t b);
+  void break_bond(std::size_t b, BondBreakMode mode);
   // Adds particle a's wall contacts (recording each wall's share) and global damping.
   void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);
   void rebuild_neighbors();
@@ -109,7 +133,16 @@ class System {
   // Per-pair slots (indexed like the neighbor list): loads and tangential history.
   std::vector<PairLoad> pair_load_;
   std::vector<Vec3> pair_history_;
-  std::vector<std::uint8_t> pair_active_;
+  std::vector<std::uint8_t> pair_active_;  // Hertz contact alive (history valid)
+  std::vector<std::uint8_t> pair_loaded_;  // load slot valid this step (several threads)
+  std::vector<std::int32_t> pair_bond_;    // bond index of the pair, or -1
+  // Bonds: the table, the law, per-bond load slots and flags (several threads).
+  BondTable bonds_;
+  SolidBond bond_law_;
+  std::vector<PairLoad> bond_load_;
+  std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (mode in bond_mode_)
+  std::vector<BondBreakMode> bond_mode_;
+  double broken_bond_energy_ = 0.0;
   // Per particle (storage index) and wall, flat [a * walls + w]: tangential history, contact
   // flag and the force the wall receives.
   std::vector<Vec3> wall_history_;

@@ -12,6 +12,7 @@ SystemOptions options_with(double restitution, double friction, double rolling_f
   o.interaction.restitution = restitution;
   o.interaction.friction = friction;
   o.interaction.rolling_friction = rolling_friction;
+  o.vdw.hamaker = 0.0;  // Hertz–Mindlin only unless a test switches vdW on
   return o;
 }
 

@@ -11,7 +11,7 @@ namespace aggfit::testing {
 Material silica();
 Material glass();
 
-// Options with the given interaction coefficients and everything else at defaults.
+// Options with the given interaction coefficients, van der Waals off, the rest at defaults.
 SystemOptions options_with(double restitution, double friction, double rolling_friction);
 
 // A system with materials {silica, glass}: particles use 0, walls 1.
