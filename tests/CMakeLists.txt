@@ -15,7 +15,8 @@ function(aggfit_test name)
 endfunction()
 
 aggfit_test(support_test support/close_test.cpp)
-aggfit_test(contact_test engine/contact/impact_test.cpp engine/contact/sliding_rolling_test.cpp engine/contact/hertz_mindlin_test.cpp)
+aggfit_test(contact_test engine/contact/impact_test.cpp engine/contact/sliding_rolling_test.cpp
+                         engine/contact/hertz_mindlin_test.cpp engine/contact/van_der_waals_test.cpp)
 aggfit_test(neighbor_test engine/neighbor/neighbor_list_test.cpp)
 aggfit_test(system_test engine/system/energy_test.cpp engine/system/determinism_test.cpp engine/system/walls_test.cpp)
 aggfit_test(core_test engine/core/units_test.cpp engine/core/random_test.cpp)
@@ -24,3 +25,4 @@ aggfit_test(io_test engine/io/particle_table_test.cpp engine/io/output_dir_test.
 aggfit_test(cli_test app/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_test aggfit)
+aggfit_test(bond_test engine/bonds/solid_bond_test.cpp)

@@ -14,6 +14,11 @@ inline void reproject(Vec3& v, const Vec3& n, double old_len2, bool along) {
   if (len2 > 0.0) v *= std::sqrt(old_len2 / len2);
 }
 
+// Rotates v about the unit axis k by the angle with the given cosine and sine (Rodrigues).
+inline Vec3 rotate(const Vec3& v, const Vec3& k, double c, double s) {
+  return c * v + s * cross(k, v) + ((1.0 - c) * dot(k, v)) * k;
+}
+
 }  // namespace
 
 const char* BondBreakModeToString(BondBreakMode m) {
@@ -36,13 +41,32 @@ SolidBond::SolidBond(const Params& p)
 BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
   const Vec3& n = k.n;
   const double dt = k.dt;
-  // 1. Turn the stored vectors with the pair: tumble n_prev -> n (unit vectors) plus the mean
-  //    spin about the axis, in the sense the pair spins; then re-project at the old lengths.
-  const Vec3 turn = cross(s.normal_prev, n) + (0.5 * dot(n, k.omega_i + k.omega_j) * dt) * n;
+  // 1. Turn the stored vectors with the pair (MODEL.md §3): the tumble n_prev -> n, then the
+  //    mean spin (n . (w_i + w_j)/2) dt about n, in the sense the pair spins. Both are applied
+  //    as exact rotations (Rodrigues for the tumble, whose cosine and sine are n_prev . n and
+  //    |n_prev x n|; a Cayley rotation for the spin), so a rigidly rotating pair keeps its loads
+  //    in the body frame to O(dt^3) per step rather than drifting at O(dt^2) as the linear
+  //    update V += theta x V does. Then re-project at the old lengths.
   const double ft2 = norm2(s.shear_force), mn2 = norm2(s.twist_moment), mt2 = norm2(s.bend_moment);
-  s.shear_force += cross(turn, s.shear_force);
-  s.twist_moment += cross(turn, s.twist_moment);
-  s.bend_moment += cross(turn, s.bend_moment);
+  if (ft2 + mn2 + mt2 > 0.0) {
+    const Vec3 axis = cross(s.normal_prev, n);
+    const double sin_t = std::sqrt(norm2(axis));
+    if (sin_t > 0.0) {
+      const Vec3 k_t = axis * (1.0 / sin_t);
+      const double cos_t = dot(s.normal_prev, n);
+      s.shear_force = rotate(s.shear_force, k_t, cos_t, sin_t);
+      s.twist_moment = rotate(s.twist_moment, k_t, cos_t, sin_t);
+      s.bend_moment = rotate(s.bend_moment, k_t, cos_t, sin_t);
+    }
+    const double spin = 0.5 * dot(n, k.omega_i + k.omega_j) * dt;
+    if (spin != 0.0) {
+      const double h = 0.25 * spin * spin;  // Cayley: cos = (1-h)/(1+h), sin = spin/(1+h)
+      const double cos_s = (1.0 - h) / (1.0 + h), sin_s = spin / (1.0 + h);
+      s.shear_force = rotate(s.shear_force, n, cos_s, sin_s);
+      s.bend_moment = rotate(s.bend_moment, n, cos_s, sin_s);
+      // The twist lies along n: the spin leaves it unchanged.
+    }
+  }
   reproject(s.shear_force, n, ft2, false);
   reproject(s.bend_moment, n, mt2, false);
   reproject(s.twist_moment, n, mn2, true);

@@ -20,6 +20,7 @@ std::size_t Particles::add(ParticleId pid, const Vec3& x, double r, double densi
   mass.push_back(m);
   inertia.push_back(0.4 * m * r * r);
   material.push_back(mat);
+  fixed.push_back(0);
   return id.size() - 1;
 }
 
@@ -52,6 +53,7 @@ void Particles::permute(const std::vector<std::size_t>& order) {
   apply(mass, order);
   apply(inertia, order);
   apply(material, order);
+  apply(fixed, order);
 }
 
 std::size_t Particles::index_of(ParticleId pid) const {

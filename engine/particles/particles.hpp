@@ -23,6 +23,7 @@ struct Particles {
   std::vector<double> mass;             // kg
   std::vector<double> inertia;          // kg m^2, solid sphere 2/5 m R^2
   std::vector<std::uint16_t> material;  // index into the system's material table
+  std::vector<std::uint8_t> fixed;  // 1: kinematic, keeps its velocity and spin (clamps, drives)
 
   std::size_t size() const { return id.size(); }
 

@@ -439,8 +439,10 @@ void System::step() {
   // Integrator, first half: kick with the forces of the last step, then drift.
 #pragma omp parallel for schedule(static) num_threads(options_.threads)
   for (std::size_t a = 0; a < p.size(); ++a) {
-    p.velocity[a] += (half / p.mass[a]) * p.force[a];
-    p.omega[a] += (half / p.inertia[a]) * p.torque[a];
+    if (!p.fixed[a]) {
+      p.velocity[a] += (half / p.mass[a]) * p.force[a];
+      p.omega[a] += (half / p.inertia[a]) * p.torque[a];
+    }
     p.position[a] += dt * p.velocity[a];
   }
   // Updaters: prescribed wall motion for this step; walls drift with the particles.
@@ -460,6 +462,7 @@ void System::step() {
   // Integrator, second half kick.
 #pragma omp parallel for schedule(static) num_threads(options_.threads)
   for (std::size_t a = 0; a < p.size(); ++a) {
+    if (p.fixed[a]) continue;
     p.velocity[a] += (half / p.mass[a]) * p.force[a];
     p.omega[a] += (half / p.inertia[a]) * p.torque[a];
   }

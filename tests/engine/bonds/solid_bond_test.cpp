@@ -1,0 +1,244 @@
+// The solid bond law under prescribed kinematics, against the closed forms of MODEL.md §3:
+// axial, shear, bending and twisting stiffness (beam theory with k_n = E_b / L0), breakage at
+// the strength limit, and objectivity under rigid rotation (MUSEN's pitfalls).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/bonds/solid_bond.hpp"
+#include "engine/contact/kinematics.hpp"
+#include "tests/support/close.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+constexpr double kR = 200e-9, kGap = 2e-9, kDt = 1e-11;
+
+// Two spheres whose motion the test prescribes; the bond law sees their kinematics.
+struct DrivenPair {
+  Particles p;
+  BondState s;
+  DrivenPair() {
+    p.add(0, {0, 0, 0}, kR, 2200);
+    p.add(1, {2 * kR + kGap, 0, 0}, kR, 2200);
+    s.length0 = 2 * kR + kGap;
+    s.normal_prev = {1, 0, 0};
+  }
+  // Advances positions by the current velocities over dt, then evaluates the bond.
+  BondResult step(const SolidBond& law) {
+    for (std::size_t a = 0; a < 2; ++a) p.position[a] += kDt * p.velocity[a];
+    const Vec3 dx = p.position[1] - p.position[0];
+    const double d = norm(dx);
+    return law.evaluate(particle_pair_kinematics(p, 0, 1, dx * (1.0 / d), d, kDt), s);
+  }
+};
+
+SolidBond::Params params(double n_factor = 1.0, double nsf = 0.5) {
+  SolidBond::Params b;
+  b.stiffness_factor = nsf;
+  b.strength_factor = n_factor;
+  return b;
+}
+
+TEST(SolidBond, AxialForceIsNsfKnAbTimesElongation) {
+  // Total form: exact up to round-off (tolerance 1e-9; the issue asks 0.5 %).
+  const SolidBond law(params(1e6));  // unbreakable
+  DrivenPair dp;
+  dp.p.velocity[1] = {1e-3, 0, 0};
+  BondResult r;
+  for (int k = 0; k < 1000; ++k) r = dp.step(law);
+  const double delta = norm(dp.p.position[1] - dp.p.position[0]) - dp.s.length0;
+  const double expected = law.axial_stiffness(dp.s.length0) * delta;
+  EXPECT_TRUE(IsClose(r.load.force_i.x, expected, 1e-9)) << "tension pulls i towards j (+x)";
+  EXPECT_TRUE(IsClose(law.axial_stiffness(dp.s.length0),
+                      0.5 * 7.254e10 / dp.s.length0 * std::numbers::pi * 20e-9 * 20e-9, 1e-12))
+      << "Nsf E_b A_b / L0";
+}
+
+TEST(SolidBond, BreaksInTensionAtTheStrengthWithinOneIncrement) {
+  const double n_factor = 0.01;
+  const SolidBond law(params(n_factor));
+  DrivenPair dp;
+  const double v = 1e-2;
+  dp.p.velocity[1] = {v, 0, 0};
+  const double increment = law.axial_stiffness(dp.s.length0) * v * kDt / law.area();  // Pa/step
+  double last_sigma = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const BondResult r = dp.step(law);
+    if (r.broken != BondBreakMode::kIntact) {
+      EXPECT_EQ(r.broken, BondBreakMode::kTension);
+      const double limit = n_factor * 0.05e9;
+      EXPECT_GT(r.sigma, limit);
+      EXPECT_LE(last_sigma, limit);
+      EXPECT_LE(r.sigma - limit, increment * (1 + 1e-9)) << "within one step's load increment";
+      EXPECT_EQ(norm(r.load.force_i), 0.0) << "a broken bond carries nothing";
+      return;
+    }
+    last_sigma = r.sigma;
+  }
+  FAIL() << "never broke";
+}
+
+TEST(SolidBond, CompressionDoesNotBreakInTension) {
+  const SolidBond law(params(0.01));
+  DrivenPair dp;
+  dp.p.velocity[1] = {-1e-2, 0, 0};
+  for (int k = 0; k < 5000; ++k) ASSERT_EQ(dp.step(law).broken, BondBreakMode::kIntact);
+  EXPECT_LT(dp.s.normal_force, 0.0) << "compression is negative";
+}
+
+TEST(SolidBond, ShearStiffnessIsNsfKtAb) {
+  // Moving j sideways by delta << L0 turns the axis by delta / L0; the shear force follows
+  // kt A_b delta up to O((delta/L0)^2) (tolerance 1e-5).
+  const SolidBond law(params(1e6));
+  DrivenPair dp;
+  dp.p.velocity[1] = {0, 1e-3, 0};
+  BondResult r;
+  for (int k = 0; k < 400; ++k) r = dp.step(law);
+  const double delta = dp.p.position[1].y;
+  EXPECT_TRUE(IsClose(norm(dp.s.shear_force), law.shear_stiffness(dp.s.length0) * delta, 1e-5));
+  EXPECT_TRUE(IsClose(law.shear_stiffness(dp.s.length0),
+                      0.886 * law.axial_stiffness(dp.s.length0), 1e-12));
+  EXPECT_GT(r.load.force_i.y, 0.0) << "drags i along with j";
+}
+
+TEST(SolidBond, BendingMomentIsNsfKnITimesRotation) {
+  // Opposite spins about y: the contact points move together (v_rel = 0), pure bending.
+  const SolidBond law(params(1e6));
+  DrivenPair dp;
+  const double w = 1e5;
+  dp.p.omega[0] = {0, -0.5 * w, 0};
+  dp.p.omega[1] = {0, 0.5 * w, 0};
+  for (int k = 0; k < 1000; ++k) dp.step(law);
+  const double theta = w * 1000 * kDt;  // 1e-3 rad
+  EXPECT_TRUE(IsClose(dp.s.bend_moment.y, law.bending_stiffness(dp.s.length0) * theta, 1e-9));
+  EXPECT_TRUE(IsClose(norm(dp.s.shear_force), 0.0, 0.0, 1e-30)) << "no shear in pure bending";
+  EXPECT_TRUE(IsClose(law.bending_stiffness(dp.s.length0),
+                      0.5 * 7.254e10 * law.second_moment() / dp.s.length0, 1e-12))
+      << "beam theory: E I / L";
+}
+
+TEST(SolidBond, TwistingMomentIsNsfKtJTimesRotation) {
+  const SolidBond law(params(1e6));
+  DrivenPair dp;
+  const double w = 1e5;
+  dp.p.omega[0] = {-0.5 * w, 0, 0};
+  dp.p.omega[1] = {0.5 * w, 0, 0};
+  for (int k = 0; k < 1000; ++k) dp.step(law);
+  const double theta = w * 1000 * kDt;
+  EXPECT_TRUE(IsClose(dp.s.twist_moment.x, law.twisting_stiffness(dp.s.length0) * theta, 1e-9));
+  EXPECT_TRUE(IsClose(law.twisting_stiffness(dp.s.length0),
+                      0.886 * 0.5 * 7.254e10 * law.polar_moment() / dp.s.length0, 1e-12));
+}
+
+TEST(SolidBond, BendingAloneBreaksAtMtRbOverIEqualsNSigmaN) {
+  const double n_factor = 0.002;
+  const SolidBond law(params(n_factor));
+  DrivenPair dp;
+  const double w = 1e5;
+  dp.p.omega[0] = {0, -0.5 * w, 0};
+  dp.p.omega[1] = {0, 0.5 * w, 0};
+  const double increment =
+      law.bending_stiffness(dp.s.length0) * w * kDt * 20e-9 / law.second_moment();
+  for (int k = 0; k < 1000000; ++k) {
+    const BondResult r = dp.step(law);
+    if (r.broken == BondBreakMode::kIntact) continue;
+    EXPECT_EQ(r.broken, BondBreakMode::kTension) << "bending breaks by the normal criterion";
+    const double sigma = norm(dp.s.bend_moment) * 20e-9 / law.second_moment();
+    EXPECT_GT(sigma, n_factor * 0.05e9);
+    EXPECT_LE(sigma - n_factor * 0.05e9, increment * (1 + 1e-9));
+    return;
+  }
+  FAIL() << "never broke";
+}
+
+// Rigid-body motion of a set of particles about the origin with angular velocity W: the
+// positions are rotated exactly (Rodrigues), velocities and spins set to the rigid field.
+Vec3 rotate(const Vec3& v, const Vec3& axis_angle) {
+  const double a = norm(axis_angle);
+  if (a == 0) return v;
+  const Vec3 k = axis_angle * (1.0 / a);
+  return v * std::cos(a) + cross(k, v) * std::sin(a) + k * (dot(k, v) * (1 - std::cos(a)));
+}
+
+TEST(SolidBond, RigidRotationAddsNoLoadAndTurnsPreloadsWithThePair) {
+  // A bonded triangle tumbling and spinning at |W| = 3e8 rad/s (0.003 rad per step) for 20000
+  // steps (about 10 turns): bonds starting unloaded stay below 1e-8 of the bond force scale,
+  // and pre-loaded bonds keep their magnitudes (to 1e-10: round-off of 2e4 re-projections) and
+  // follow the body's rotation (direction error below 1e-4 rad; measured ~1e-6).
+  const SolidBond law(params(1e6));
+  const Vec3 w{1.3e8, -2.1e8, 1.7e8};
+  Particles p;
+  const double s = 2 * kR + kGap;
+  const Vec3 x0[3] = {{0, 0, 0}, {s, 0, 0}, {0.5 * s, 0.5 * std::sqrt(3.0) * s, 0}};
+  for (int a = 0; a < 3; ++a) p.add(a, x0[a], kR, 2200);
+  const int pairs[3][2] = {{0, 1}, {1, 2}, {0, 2}};
+  BondState unloaded[3], loaded[3];
+  Vec3 ft0[3], mt0[3], mn0[3];
+  const double force_scale = law.axial_stiffness(s) * 1e-9;  // load of a 1 nm stretch
+  for (int b = 0; b < 3; ++b) {
+    const Vec3 n = (x0[pairs[b][1]] - x0[pairs[b][0]]) * (1.0 / s);
+    unloaded[b].length0 = s;
+    unloaded[b].normal_prev = n;
+    loaded[b] = unloaded[b];
+    // A tangential preload perpendicular to n, a bending moment and a twist.
+    const Vec3 t = cross(n, Vec3{0, 0, 1});
+    ft0[b] = t * force_scale;
+    mt0[b] = cross(n, t) * (force_scale * 1e-8);
+    mn0[b] = n * (force_scale * 2e-8);
+    loaded[b].shear_force = ft0[b];
+    loaded[b].bend_moment = mt0[b];
+    loaded[b].twist_moment = mn0[b];
+  }
+  for (int step = 1; step <= 20000; ++step) {
+    const Vec3 angle = w * (step * kDt);
+    for (int a = 0; a < 3; ++a) {
+      p.position[a] = rotate(x0[a], angle);
+      p.velocity[a] = cross(w, p.position[a]);
+      p.omega[a] = w;
+    }
+    for (int b = 0; b < 3; ++b) {
+      const std::size_t i = pairs[b][0], j = pairs[b][1];
+      const Vec3 dx = p.position[j] - p.position[i];
+      const double d = norm(dx);
+      const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, kDt);
+      law.evaluate(k, unloaded[b]);
+      law.evaluate(k, loaded[b]);
+    }
+  }
+  const Vec3 angle = w * (20000 * kDt);
+  for (int b = 0; b < 3; ++b) {
+    const double gained = std::fabs(unloaded[b].normal_force) + norm(unloaded[b].shear_force) +
+                          norm(unloaded[b].bend_moment) / kR + norm(unloaded[b].twist_moment) / kR;
+    EXPECT_LT(gained, 1e-8 * force_scale) << "bond " << b;
+    EXPECT_TRUE(IsClose(norm(loaded[b].shear_force), norm(ft0[b]), 1e-10));
+    EXPECT_TRUE(IsClose(norm(loaded[b].bend_moment), norm(mt0[b]), 1e-10));
+    EXPECT_TRUE(IsClose(norm(loaded[b].twist_moment), norm(mn0[b]), 1e-10));
+    auto angle_between = [](const Vec3& a, const Vec3& c) {
+      return std::atan2(norm(cross(a, c)), dot(a, c));
+    };
+    EXPECT_LT(angle_between(loaded[b].shear_force, rotate(ft0[b], angle)), 1e-4);
+    EXPECT_LT(angle_between(loaded[b].bend_moment, rotate(mt0[b], angle)), 1e-4);
+    EXPECT_LT(angle_between(loaded[b].twist_moment, rotate(mn0[b], angle)), 1e-4)
+        << "spin sense must follow the pair";
+  }
+}
+
+TEST(SolidBond, LoadsBalanceForcesAndMoments) {
+  // Action = reaction and angular momentum balance about the origin for a loaded bond.
+  const SolidBond law(params(1e6));
+  DrivenPair dp;
+  dp.p.velocity[1] = {1e-2, 3e-3, -2e-3};
+  dp.p.omega[0] = {1e4, -2e4, 3e4};
+  dp.p.omega[1] = {-3e4, 1e4, 2e4};
+  BondResult r;
+  for (int k = 0; k < 500; ++k) r = dp.step(law);
+  const Vec3 total = cross(dp.p.position[0], r.load.force_i) + r.load.torque_i +
+                     cross(dp.p.position[1], -r.load.force_i) + r.load.torque_j;
+  const double scale = norm(r.load.torque_i) + norm(cross(dp.p.position[1], r.load.force_i));
+  EXPECT_TRUE(IsClose(norm(total), 0.0, 0.0, 1e-12 * scale));
+}
+
+}  // namespace
+}  // namespace aggfit::testing
