@@ -16,6 +16,7 @@ add_library(aggfit_engine STATIC
   bonds/solid_bond.cpp
   bonds/bond_table.cpp
   packing/random_packing.cpp
+  packing/lattice.cpp
   io/output_dir.cpp
   io/hdf5_file.cpp
   io/particle_table.cpp

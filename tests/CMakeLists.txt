@@ -25,4 +25,4 @@ aggfit_test(io_test engine/io/particle_table_test.cpp engine/io/output_dir_test.
 aggfit_test(cli_test app/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_test aggfit)
-aggfit_test(bond_test engine/bonds/solid_bond_test.cpp)
+aggfit_test(bond_test engine/bonds/solid_bond_test.cpp engine/bonds/bonded_system_test.cpp)

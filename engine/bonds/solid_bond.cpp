@@ -94,8 +94,11 @@ BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
   const double sigma_max = p_.strength_factor * p_.normal_strength;
   const double tau_max = p_.strength_factor * p_.shear_strength;
   if (r.sigma > sigma_max || r.tau > tau_max) {
-    r.broken = r.sigma / sigma_max >= r.tau / tau_max ? BondBreakMode::kTension
-                                                      : BondBreakMode::kShear;
+    r.broken =
+        r.sigma / sigma_max >= r.tau / tau_max ? BondBreakMode::kTension : BondBreakMode::kShear;
+    const double power =
+        s.normal_force * v_n + dot(s.shear_force, v_t) + dot(s.twist_moment + s.bend_moment, w_rel);
+    r.released_energy = energy(s) - 0.5 * dt * power;
     return r;
   }
 

@@ -20,49 +20,58 @@ const char* BondBreakModeToString(BondBreakMode m);
 
 // The per-bond state the law advances (the bond table owns it).
 struct BondState {
-  double length0 = 0;  // L0, centre distance at creation, m
+  double length0 = 0;       // L0, centre distance at creation, m
   double normal_force = 0;  // F_n, tension > 0, N
-  Vec3 shear_force;    // F_t, on i, N
-  Vec3 twist_moment;   // M_n (along n), on i, N m
-  Vec3 bend_moment;    // M_t (across n), on i, N m
-  Vec3 normal_prev;    // unit normal of the last step
+  Vec3 shear_force;         // F_t, on i, N
+  Vec3 twist_moment;        // M_n (along n), on i, N m
+  Vec3 bend_moment;         // M_t (across n), on i, N m
+  Vec3 normal_prev;         // unit normal of the last step
 };
 
 struct BondResult {
-  PairLoad load;      // on i (and torque on j); j gets -load.force_i
-  double sigma = 0;   // F_n / A_b + |M_t| R_b / I, Pa (Eq. 12)
-  double tau = 0;     // |F_t| / A_b + |M_n| R_b / J, Pa (Eq. 13)
+  PairLoad load;     // on i (and torque on j); j gets -load.force_i
+  double sigma = 0;  // F_n / A_b + |M_t| R_b / I, Pa (Eq. 12)
+  double tau = 0;    // |F_t| / A_b + |M_n| R_b / J, Pa (Eq. 13)
   BondBreakMode broken = BondBreakMode::kIntact;
+  // When broken: the strain energy released, U(state) - dt/2 (F_n v_n + F_t.v_t + M.w_rel):
+  // with velocity Verlet the last half kick of the removed load never happens, and this is the
+  // energy that keeps kinetic + strain + released constant to second order.
+  double released_energy = 0;
 };
 
 class SolidBond {
  public:
   struct Params {
-    double radius = 20e-9;             // R_b, m, > 0
-    double youngs_modulus = 7.254e10;  // E_b, Pa, > 0; k_n = E_b / L0
+    double radius = 20e-9;                 // R_b, m, > 0
+    double youngs_modulus = 7.254e10;      // E_b, Pa, > 0; k_n = E_b / L0
     double shear_stiffness_ratio = 0.886;  // kappa: k_t = kappa k_n
-    double stiffness_factor = 1.0;     // Nsf, > 0
-    double normal_strength = 0.05e9;   // sigma_n,max, Pa, > 0
-    double shear_strength = 1.1e9;     // sigma_t,max, Pa, > 0
-    double strength_factor = 1.0;      // N, > 0: strengths are N x sigma_max
-    double damping_ratio = 0.0;        // zeta >= 0: c = 2 zeta sqrt(m* k) on v_n and v_t
+    double stiffness_factor = 1.0;         // Nsf, > 0
+    double normal_strength = 0.05e9;       // sigma_n,max, Pa, > 0
+    double shear_strength = 1.1e9;         // sigma_t,max, Pa, > 0
+    double strength_factor = 1.0;          // N, > 0: strengths are N x sigma_max
+    double damping_ratio = 0.0;            // zeta >= 0: c = 2 zeta sqrt(m* k) on v_n and v_t
   };
 
   SolidBond() : SolidBond(Params{}) {}
   explicit SolidBond(const Params& p);
 
   const Params& params() const { return p_; }
-  double area() const { return area_; }                    // A_b = pi R_b^2
-  double second_moment() const { return inertia_; }        // I = pi R_b^4 / 4
-  double polar_moment() const { return 2.0 * inertia_; }   // J = 2 I
+  double area() const { return area_; }                   // A_b = pi R_b^2
+  double second_moment() const { return inertia_; }       // I = pi R_b^4 / 4
+  double polar_moment() const { return 2.0 * inertia_; }  // J = 2 I
   // Spring constants of a bond of initial length L0 (N/m and N m/rad).
-  double axial_stiffness(double length0) const { return p_.stiffness_factor * p_.youngs_modulus / length0 * area_; }
-  double shear_stiffness(double length0) const { return p_.shear_stiffness_ratio * axial_stiffness(length0); }
+  double axial_stiffness(double length0) const {
+    return p_.stiffness_factor * p_.youngs_modulus / length0 * area_;
+  }
+  double shear_stiffness(double length0) const {
+    return p_.shear_stiffness_ratio * axial_stiffness(length0);
+  }
   double bending_stiffness(double length0) const {
     return p_.stiffness_factor * p_.youngs_modulus / length0 * inertia_;
   }
   double twisting_stiffness(double length0) const {
-    return p_.shear_stiffness_ratio * p_.stiffness_factor * p_.youngs_modulus / length0 * 2.0 * inertia_;
+    return p_.shear_stiffness_ratio * p_.stiffness_factor * p_.youngs_modulus / length0 * 2.0 *
+           inertia_;
   }
 
   // Advances `s` by one step of the pair described by `k` and returns the loads and stresses.

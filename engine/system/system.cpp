@@ -205,7 +205,7 @@ void System::sort_spatially() {
 }
 
 [[gnu::always_inline]] inline bool System::evaluate_pair(std::size_t q, PairLoad& load,
-                                                          double& max_ratio) {
+                                                         double& max_ratio) {
   // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), vdW only when unbonded.
   const Particles& p = particles_;
   const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
@@ -245,14 +245,14 @@ void System::sort_spatially() {
   return bond_law_.evaluate(k, bonds_.state[b]);
 }
 
-void System::break_bond(std::size_t b, BondBreakMode mode) {
+void System::break_bond(std::size_t b, const BondResult& r) {
   const Particles& p = particles_;
   const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
   const Vec3 dx = p.position[j] - p.position[i];
   const double d = norm(dx);
   const double arm_i = p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j]);
-  broken_bond_energy_ += bond_law_.energy(bonds_.state[b]);
-  bonds_.mark_broken(b, mode, steps_, p.position[i] + (arm_i / d) * dx);
+  broken_bond_energy_ += r.released_energy;
+  bonds_.mark_broken(b, r.broken, steps_, p.position[i] + (arm_i / d) * dx);
 }
 
 [[gnu::always_inline]] inline void System::add_wall_loads(std::size_t a, Vec3& f, Vec3& t,
@@ -328,7 +328,7 @@ void System::compute_forces() {
       if (!bonds_.intact[b]) continue;
       const BondResult r = evaluate_bond(b);
       if (r.broken != BondBreakMode::kIntact) {
-        break_bond(b, r.broken);
+        break_bond(b, r);
         continue;
       }
       const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
@@ -347,18 +347,18 @@ void System::compute_forces() {
     const std::size_t nb = bonds_.size();
     bond_load_.resize(nb);
     bond_flag_.resize(nb);
-    bond_mode_.resize(nb);
+    bond_broken_.resize(nb);
 #pragma omp parallel for schedule(static) num_threads(options_.threads)
     for (std::size_t b = 0; b < nb; ++b) {
       bond_flag_[b] = 0;
       if (!bonds_.intact[b]) continue;
       const BondResult r = evaluate_bond(b);
       bond_load_[b] = r.load;
-      bond_mode_[b] = r.broken;
       bond_flag_[b] = r.broken == BondBreakMode::kIntact ? 1 : 2;
+      if (bond_flag_[b] == 2) bond_broken_[b] = r;
     }
     for (std::size_t b = 0; b < nb; ++b)  // breakage recorded in table order
-      if (bond_flag_[b] == 2) break_bond(b, bond_mode_[b]);
+      if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);
 
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
     for (std::size_t a = 0; a < n; ++a) {

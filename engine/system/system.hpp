@@ -40,9 +40,9 @@ struct SystemOptions {
                                    // (locality); results do not depend on it either
   double bond_fraction = 0.2;      // (0, 1]: time step <= bond_fraction x bond limit
   InteractionOptions interaction;
-  SolidBond::Params bond;          // MODEL.md §3
-  VanDerWaals vdw;                 // MODEL.md §4, between unbonded particles
-  double wall_hamaker = 0.0;       // J, >= 0: particle–wall vdW (0 = off)
+  SolidBond::Params bond;     // MODEL.md §3
+  VanDerWaals vdw;            // MODEL.md §4, between unbonded particles
+  double wall_hamaker = 0.0;  // J, >= 0: particle–wall vdW (0 = off)
 };
 
 class System {
@@ -91,10 +91,10 @@ class System {
   void set_threads(int threads) { options_.threads = threads < 1 ? 1 : threads; }
 
   // Computes (read only), each summed in particle-ID order.
-  double kinetic_energy() const;      // translational + rotational, J
-  double contact_energy() const;      // strain energy in Hertz–Mindlin contacts, J
-  double gravity_energy() const;      // -m g . x summed, J
-  double bond_energy() const;         // strain energy of intact bonds, J
+  double kinetic_energy() const;  // translational + rotational, J
+  double contact_energy() const;  // strain energy in Hertz–Mindlin contacts, J
+  double gravity_energy() const;  // -m g . x summed, J
+  double bond_energy() const;     // strain energy of intact bonds, J
   double broken_bond_energy() const { return broken_bond_energy_; }  // released so far, J
   double vdw_energy() const;          // van der Waals potential of unbonded pairs, J
   std::size_t contact_count() const;  // overlapping particle pairs
@@ -114,7 +114,7 @@ class System {
   bool evaluate_pair(std::size_t q, PairLoad& load, double& max_ratio);
   // Evaluates bond b; returns its state change (see BondResult).
   BondResult evaluate_bond(std::size_t b);
-  void break_bond(std::size_t b, BondBreakMode mode);
+  void break_bond(std::size_t b, const BondResult& r);
   // Adds particle a's wall contacts (recording each wall's share) and global damping.
   void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);
   void rebuild_neighbors();
@@ -140,8 +140,8 @@ class System {
   BondTable bonds_;
   SolidBond bond_law_;
   std::vector<PairLoad> bond_load_;
-  std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (mode in bond_mode_)
-  std::vector<BondBreakMode> bond_mode_;
+  std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (see bond_broken_)
+  std::vector<BondResult> bond_broken_;  // results of bonds breaking this step
   double broken_bond_energy_ = 0.0;
   // Per particle (storage index) and wall, flat [a * walls + w]: tangential history, contact
   // flag and the force the wall receives.
