@@ -25,8 +25,16 @@ struct CliRun {
   std::string out, err;
 };
 
+// Per-test temporary paths: ctest runs tests in parallel processes.
+fs::path temp(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / ("aggfit_cli_" + std::string(info->name()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
 CliRun aggfit(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / "aggfit_cli_stderr.txt";
+  const fs::path err_file = temp("stderr.txt");
   const std::string cmd = std::string(AGGFIT_BINARY) + " " + args + " 2>" + err_file.string();
   CliRun r;
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -39,10 +47,6 @@ CliRun aggfit(const std::string& args) {
   ss << in.rdbuf();
   r.err = ss.str();
   return r;
-}
-
-fs::path temp(const std::string& name) {
-  return fs::temp_directory_path() / ("aggfit_cli_" + name);
 }
 
 std::string write(const std::string& name, const std::string& text) {
