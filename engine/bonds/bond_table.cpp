@@ -27,10 +27,9 @@ std::size_t BondTable::create(const Particles& p, double create_gap, std::uint64
 void BondTable::add(const Particles& p, std::size_t a, std::size_t b, std::uint64_t step) {
   if (p.id[a] > p.id[b]) std::swap(a, b);
   assert(p.id[a] != p.id[b]);
-  BondState s;
   const Vec3 dx = p.position[b] - p.position[a];
-  s.length0 = norm(dx);  // L0 is the centre distance, never the surface gap (MODEL.md §3)
-  s.normal_prev = dx * (1.0 / s.length0);
+  const double l0 = norm(dx);  // L0 is the centre distance, never the surface gap (MODEL.md §3)
+  const BondState s = BondState::at_rest(l0, dx * (1.0 / l0));
   id_i.push_back(p.id[a]);
   id_j.push_back(p.id[b]);
   index_i.push_back(static_cast<std::uint32_t>(a));

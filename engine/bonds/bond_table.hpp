@@ -40,7 +40,7 @@ class BondTable {
   double coordination_number(std::size_t particles) const;
 
   // Columns (one entry per bond).
-  std::vector<ParticleId> id_i, id_j;     // id_i < id_j
+  std::vector<ParticleId> id_i, id_j;           // id_i < id_j
   std::vector<std::uint32_t> index_i, index_j;  // current storage indices
   std::vector<BondState> state;
   std::vector<std::uint64_t> created_step;

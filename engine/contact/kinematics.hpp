@@ -34,6 +34,26 @@ inline PairKinematics particle_pair_kinematics(const Particles& p, std::size_t i
   return k;
 }
 
+// Bond kinematics: as particle_pair_kinematics but without the effective radius and mass
+// (two divisions) unless the bond law needs m* for its damping.
+inline PairKinematics bond_kinematics(const Particles& p, std::size_t i, std::size_t j,
+                                      const Vec3& n, double d, double dt, bool with_mass) {
+  PairKinematics k;
+  const double ri = p.radius[i], rj = p.radius[j];
+  k.n = n;
+  k.distance = d;
+  k.overlap = ri + rj - d;
+  k.arm_i = ri - 0.5 * k.overlap;
+  k.arm_j = rj - 0.5 * k.overlap;
+  k.v_rel = (p.velocity[j] + cross(p.omega[j], -k.arm_j * n)) -
+            (p.velocity[i] + cross(p.omega[i], k.arm_i * n));
+  k.omega_i = p.omega[i];
+  k.omega_j = p.omega[j];
+  if (with_mass) k.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+  k.dt = dt;
+  return k;
+}
+
 // Particle i against a wall at signed distance d (< R_i when touching). The wall is "j".
 inline PairKinematics wall_pair_kinematics(const Particles& p, std::size_t i, const PlaneWall& w,
                                            double d, double dt) {

@@ -241,7 +241,8 @@ void System::sort_spatially() {
   const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
   const Vec3 dx = p.position[j] - p.position[i];
   const double d = std::sqrt(norm2(dx));
-  const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
+  const PairKinematics k = bond_kinematics(p, i, j, dx * (1.0 / d), d, dt_,
+                                           bond_law_.params().damping_ratio > 0.0);
   return bond_law_.evaluate(k, bonds_.state[b]);
 }
 

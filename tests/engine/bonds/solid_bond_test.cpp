@@ -1,12 +1,13 @@
 // The solid bond law under prescribed kinematics, against the closed forms of MODEL.md §3:
 // axial, shear, bending and twisting stiffness (beam theory with k_n = E_b / L0), breakage at
 // the strength limit, and objectivity under rigid rotation (MUSEN's pitfalls).
+#include "engine/bonds/solid_bond.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "engine/bonds/solid_bond.hpp"
 #include "engine/contact/kinematics.hpp"
 #include "tests/support/close.hpp"
 
@@ -22,8 +23,7 @@ struct DrivenPair {
   DrivenPair() {
     p.add(0, {0, 0, 0}, kR, 2200);
     p.add(1, {2 * kR + kGap, 0, 0}, kR, 2200);
-    s.length0 = 2 * kR + kGap;
-    s.normal_prev = {1, 0, 0};
+    s = BondState::at_rest(2 * kR + kGap, {1, 0, 0});
   }
   // Advances positions by the current velocities over dt, then evaluates the bond.
   BondResult step(const SolidBond& law) {
@@ -66,18 +66,57 @@ TEST(SolidBond, BreaksInTensionAtTheStrengthWithinOneIncrement) {
   double last_sigma = 0;
   for (int k = 0; k < 100000; ++k) {
     const BondResult r = dp.step(law);
+    const double sigma = law.stresses(dp.s).sigma;
     if (r.broken != BondBreakMode::kIntact) {
       EXPECT_EQ(r.broken, BondBreakMode::kTension);
       const double limit = n_factor * 0.05e9;
-      EXPECT_GT(r.sigma, limit);
+      EXPECT_GT(sigma, limit);
       EXPECT_LE(last_sigma, limit);
-      EXPECT_LE(r.sigma - limit, increment * (1 + 1e-9)) << "within one step's load increment";
+      EXPECT_LE(sigma - limit, increment * (1 + 1e-9)) << "within one step's load increment";
       EXPECT_EQ(norm(r.load.force_i), 0.0) << "a broken bond carries nothing";
       return;
     }
-    last_sigma = r.sigma;
+    last_sigma = sigma;
   }
   FAIL() << "never broke";
+}
+
+TEST(SolidBond, ShearAloneBreaksAtFtOverAbEqualsNSigmaT) {
+  const double n_factor = 0.01;
+  const SolidBond law(params(n_factor));
+  DrivenPair dp;
+  const double v = 1e-2;
+  dp.p.velocity[1] = {0, v, 0};
+  const double increment = law.shear_stiffness(dp.s.length0) * v * kDt / law.area();
+  for (int k = 0; k < 1000000; ++k) {
+    if (dp.step(law).broken == BondBreakMode::kIntact) continue;
+    const double tau = law.stresses(dp.s).tau;
+    EXPECT_GT(tau, n_factor * 1.1e9);
+    EXPECT_LE(tau - n_factor * 1.1e9, 1.01 * increment);
+    return;
+  }
+  FAIL() << "never broke";
+}
+
+TEST(SolidBond, QuickCriterionAgreesWithTheExactStresses) {
+  // breaks() clears far-from-limit bonds without square roots; it must agree with the exact
+  // stresses of Eq. 12–15 everywhere, including just below and above both limits.
+  const SolidBond law(params(1.0));
+  BondState s = BondState::at_rest(402e-9, {1, 0, 0});
+  const double a = law.area(), rb = 20e-9, i = law.second_moment();
+  for (double fn : {-1e-6, 0.0, 0.5, 0.999, 1.001}) {
+    for (double mt : {0.0, 0.3, 0.6}) {
+      for (double ft : {0.0, 0.5, 0.999, 1.001}) {
+        s.normal_force = fn * 0.05e9 * a;
+        s.bend_moment = {0, mt * 0.05e9 * i / rb, 0};
+        s.shear_force = {0, 0, ft * 1.1e9 * a};
+        s.twist_moment = 0;
+        const BondStress st = law.stresses(s);
+        const bool exact = st.sigma > 0.05e9 || st.tau > 1.1e9;
+        EXPECT_EQ(law.breaks(s) != BondBreakMode::kIntact, exact) << fn << " " << mt << " " << ft;
+      }
+    }
+  }
 }
 
 TEST(SolidBond, CompressionDoesNotBreakInTension) {
@@ -98,8 +137,8 @@ TEST(SolidBond, ShearStiffnessIsNsfKtAb) {
   for (int k = 0; k < 400; ++k) r = dp.step(law);
   const double delta = dp.p.position[1].y;
   EXPECT_TRUE(IsClose(norm(dp.s.shear_force), law.shear_stiffness(dp.s.length0) * delta, 1e-5));
-  EXPECT_TRUE(IsClose(law.shear_stiffness(dp.s.length0),
-                      0.886 * law.axial_stiffness(dp.s.length0), 1e-12));
+  EXPECT_TRUE(
+      IsClose(law.shear_stiffness(dp.s.length0), 0.886 * law.axial_stiffness(dp.s.length0), 1e-12));
   EXPECT_GT(r.load.force_i.y, 0.0) << "drags i along with j";
 }
 
@@ -127,7 +166,7 @@ TEST(SolidBond, TwistingMomentIsNsfKtJTimesRotation) {
   dp.p.omega[1] = {0.5 * w, 0, 0};
   for (int k = 0; k < 1000; ++k) dp.step(law);
   const double theta = w * 1000 * kDt;
-  EXPECT_TRUE(IsClose(dp.s.twist_moment.x, law.twisting_stiffness(dp.s.length0) * theta, 1e-9));
+  EXPECT_TRUE(IsClose(dp.s.twist_moment, law.twisting_stiffness(dp.s.length0) * theta, 1e-9));
   EXPECT_TRUE(IsClose(law.twisting_stiffness(dp.s.length0),
                       0.886 * 0.5 * 7.254e10 * law.polar_moment() / dp.s.length0, 1e-12));
 }
@@ -145,6 +184,7 @@ TEST(SolidBond, BendingAloneBreaksAtMtRbOverIEqualsNSigmaN) {
     const BondResult r = dp.step(law);
     if (r.broken == BondBreakMode::kIntact) continue;
     EXPECT_EQ(r.broken, BondBreakMode::kTension) << "bending breaks by the normal criterion";
+    EXPECT_LT(law.stresses(dp.s).tau, 1e-6 * n_factor * 1.1e9) << "no shear";
     const double sigma = norm(dp.s.bend_moment) * 20e-9 / law.second_moment();
     EXPECT_GT(sigma, n_factor * 0.05e9);
     EXPECT_LE(sigma - n_factor * 0.05e9, increment * (1 + 1e-9));
@@ -179,8 +219,7 @@ TEST(SolidBond, RigidRotationAddsNoLoadAndTurnsPreloadsWithThePair) {
   const double force_scale = law.axial_stiffness(s) * 1e-9;  // load of a 1 nm stretch
   for (int b = 0; b < 3; ++b) {
     const Vec3 n = (x0[pairs[b][1]] - x0[pairs[b][0]]) * (1.0 / s);
-    unloaded[b].length0 = s;
-    unloaded[b].normal_prev = n;
+    unloaded[b] = BondState::at_rest(s, n);
     loaded[b] = unloaded[b];
     // A tangential preload perpendicular to n, a bending moment and a twist.
     const Vec3 t = cross(n, Vec3{0, 0, 1});
@@ -189,7 +228,7 @@ TEST(SolidBond, RigidRotationAddsNoLoadAndTurnsPreloadsWithThePair) {
     mn0[b] = n * (force_scale * 2e-8);
     loaded[b].shear_force = ft0[b];
     loaded[b].bend_moment = mt0[b];
-    loaded[b].twist_moment = mn0[b];
+    loaded[b].twist_moment = norm(mn0[b]);
   }
   for (int step = 1; step <= 20000; ++step) {
     const Vec3 angle = w * (step * kDt);
@@ -210,17 +249,18 @@ TEST(SolidBond, RigidRotationAddsNoLoadAndTurnsPreloadsWithThePair) {
   const Vec3 angle = w * (20000 * kDt);
   for (int b = 0; b < 3; ++b) {
     const double gained = std::fabs(unloaded[b].normal_force) + norm(unloaded[b].shear_force) +
-                          norm(unloaded[b].bend_moment) / kR + norm(unloaded[b].twist_moment) / kR;
+                          norm(unloaded[b].bend_moment) / kR +
+                          std::fabs(unloaded[b].twist_moment) / kR;
     EXPECT_LT(gained, 1e-8 * force_scale) << "bond " << b;
     EXPECT_TRUE(IsClose(norm(loaded[b].shear_force), norm(ft0[b]), 1e-10));
     EXPECT_TRUE(IsClose(norm(loaded[b].bend_moment), norm(mt0[b]), 1e-10));
-    EXPECT_TRUE(IsClose(norm(loaded[b].twist_moment), norm(mn0[b]), 1e-10));
+    EXPECT_TRUE(IsClose(loaded[b].twist_moment, norm(mn0[b]), 1e-10));
     auto angle_between = [](const Vec3& a, const Vec3& c) {
       return std::atan2(norm(cross(a, c)), dot(a, c));
     };
     EXPECT_LT(angle_between(loaded[b].shear_force, rotate(ft0[b], angle)), 1e-4);
     EXPECT_LT(angle_between(loaded[b].bend_moment, rotate(mt0[b], angle)), 1e-4);
-    EXPECT_LT(angle_between(loaded[b].twist_moment, rotate(mn0[b], angle)), 1e-4)
+    EXPECT_LT(angle_between(loaded[b].twist_vector(), rotate(mn0[b], angle)), 1e-4)
         << "spin sense must follow the pair";
   }
 }
