@@ -64,6 +64,28 @@ int run_simulate(const CommonOptions& o) {
     h5.write("/particles/velocity", v, "m/s");
     h5.write("/particles/omega", w, "rad/s");
     h5.write("/particles/radius", r, 1, "m");
+    // The bond table, intact and broken (MODEL.md §3: broken bonds keep step, mode, position).
+    const BondTable& bt = system->bonds();
+    h5.create_group("/bonds");
+    h5.write("/bonds/id_i", std::vector<std::int64_t>(bt.id_i.begin(), bt.id_i.end()));
+    h5.write("/bonds/id_j", std::vector<std::int64_t>(bt.id_j.begin(), bt.id_j.end()));
+    h5.write("/bonds/intact", std::vector<std::int64_t>(bt.intact.begin(), bt.intact.end()));
+    std::vector<std::int64_t> created, broken, mode;
+    std::vector<double> length0, normal_force;
+    for (std::size_t b = 0; b < bt.size(); ++b) {
+      created.push_back(static_cast<std::int64_t>(bt.created_step[b]));
+      broken.push_back(bt.intact[b] ? -1 : static_cast<std::int64_t>(bt.broken_step[b]));
+      mode.push_back(static_cast<std::int64_t>(bt.mode[b]));
+      length0.push_back(bt.state[b].length0);
+      normal_force.push_back(bt.state[b].normal_force);
+    }
+    h5.write("/bonds/created_step", created);
+    h5.write("/bonds/broken_step", broken);
+    h5.write("/bonds/mode", mode);
+    h5.write_attribute("/bonds/mode", "values", "0 intact, 1 tension, 2 shear");
+    h5.write("/bonds/broken_at", bt.broken_at, "m");
+    h5.write("/bonds/length0", length0, 1, "m");
+    h5.write("/bonds/normal_force", normal_force, 1, "N");
     h5.write_attribute("/", "time_step", system->time_step());
     h5.write_attribute("/", "time_step_source", system->time_step_source());
     h5.write_attribute("/", "aggfit_command", "simulate");
@@ -89,6 +111,16 @@ int run_simulate(const CommonOptions& o) {
   j["coordination_number"] = system->coordination_number();
   j["kinetic_energy"] = system->kinetic_energy();
   j["max_overlap_ratio"] = system->max_overlap_ratio();
+  const BondTable& bonds = system->bonds();
+  std::size_t tension = 0;
+  for (std::size_t b = 0; b < bonds.size(); ++b)
+    tension += bonds.mode[b] == BondBreakMode::kTension;
+  j["bond_count"] = bonds.size();
+  j["intact_bonds"] = bonds.intact_count();
+  j["broken_bonds"] = {{"tension", tension},
+                       {"shear", bonds.size() - bonds.intact_count() - tension}};
+  j["bond_coordination_number"] = bonds.coordination_number(p.size());
+  j["released_bond_energy"] = system->broken_bond_energy();
   const auto& z = recorder.coordination_number();
   j["peak_coordination_number"] = z.empty() ? 0.0 : *std::max_element(z.begin(), z.end());
   nlohmann::ordered_json walls = nlohmann::ordered_json::array();
@@ -113,6 +145,10 @@ int run_simulate(const CommonOptions& o) {
                 system->time_step(), system->time_step_source().c_str(), system->time());
     std::printf("  %.3g s wall, %.3g particle-steps/s on %d thread(s)\n", wall_seconds,
                 j["particle_steps_per_second"].get<double>(), system->options().threads);
+    if (system->bonds().size() > 0)
+      std::printf("  bonds: %zu made, %zu intact, %zu broke\n", system->bonds().size(),
+                  system->bonds().intact_count(),
+                  system->bonds().size() - system->bonds().intact_count());
     std::printf("  at the end: %zu contacts (coordination %.2f; peak %.2f), %zu wall contacts\n",
                 system->contact_count(), system->coordination_number(),
                 j["peak_coordination_number"].get<double>(), system->wall_contact_count());

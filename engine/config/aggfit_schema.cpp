@@ -59,26 +59,25 @@ SchemaNode bond_section() {
 }
 
 SchemaNode vdw_section() {
-  return section(
-      "vdw", "van der Waals attraction between unbonded particles, MODEL.md §4 (Eq. 16)",
-      {
-          number("hamaker", dim::kEnergy, 6.5e-20, Rule::nonnegative(),
-                 "Hamaker constant A_H (silica in air); 0 switches vdW off"),
-          number("min_separation", dim::kLength, 0.4e-9, Rule::positive(),
-                 "minimum separation z: a' = max(a, z)"),
-          number("cutoff", dim::kLength, 10e-9, Rule::positive(),
-                 "surface gap beyond which vdW is zero"),
-          number("wall_hamaker", dim::kEnergy, 0.0, Rule::nonnegative(),
-                 "particle-wall Hamaker constant; 0 = no particle-wall vdW"),
-      });
+  return section("vdw", "van der Waals attraction between unbonded particles, MODEL.md §4 (Eq. 16)",
+                 {
+                     number("hamaker", dim::kEnergy, 6.5e-20, Rule::nonnegative(),
+                            "Hamaker constant A_H (silica in air); 0 switches vdW off"),
+                     number("min_separation", dim::kLength, 0.4e-9, Rule::positive(),
+                            "minimum separation z: a' = max(a, z)"),
+                     number("cutoff", dim::kLength, 10e-9, Rule::positive(),
+                            "surface gap beyond which vdW is zero"),
+                     number("wall_hamaker", dim::kEnergy, 0.0, Rule::nonnegative(),
+                            "particle-wall Hamaker constant; 0 = no particle-wall vdW"),
+                 });
 }
 
 SchemaNode simulate_section() {
   return section(
       "simulate", "aggfit simulate: particles between plane walls with prescribed motion",
       {
-          choice("source", "packing", {"packing", "table"},
-                 "where the particles come from: a random packing or a table file"),
+          choice("source", "packing", {"packing", "table", "lattice"},
+                 "where the particles come from: a random packing, a table file or a lattice ball"),
           text("table", "", "particle table (x y z radius with units in the header)"),
           section("packing", "random sequential addition in a box",
                   {
@@ -92,6 +91,15 @@ SchemaNode simulate_section() {
                       number("speed", dim::kVelocity, 0.0, Rule::nonnegative(),
                              "initial speed in random directions"),
                       integer("seed", 1, Rule::closed(0, 9.007199254740992e15), "random seed"),
+                  }),
+          section("lattice", "a ball cut from an FCC or HCP lattice of particles.diameter spheres",
+                  {
+                      choice("structure", "fcc", {"fcc", "hcp"}, "lattice"),
+                      number("gap", dim::kLength, 1e-9, Rule::nonnegative(),
+                             "surface gap between nearest neighbors"),
+                      number("ball_radius", dim::kLength, 1e-6, Rule::positive(),
+                             "keep sites within this distance of the centre"),
+                      vector3("centre", dim::kLength, {0, 0, 0}, "ball centre"),
                   }),
           list("walls", "plane walls (normal points to the particles' side)",
                {

@@ -6,6 +6,7 @@
 #include "engine/config/system_from_config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/particle_table.hpp"
+#include "engine/packing/lattice.hpp"
 #include "engine/packing/random_packing.hpp"
 
 namespace aggfit {
@@ -24,6 +25,18 @@ std::unique_ptr<System> build_simulate_scenario(const Config& c) {
     const auto spheres = read_particle_table(path);
     for (std::size_t k = 0; k < spheres.size(); ++k)
       p.add(static_cast<ParticleId>(k), spheres[k].position, spheres[k].radius, density);
+  } else if (c.text("simulate.source") == "lattice") {
+    LatticeOptions o;
+    o.lattice = c.text("simulate.lattice.structure") == "hcp" ? Lattice::kHcp : Lattice::kFcc;
+    o.diameter = c.number("particles.diameter");
+    o.gap = c.number("simulate.lattice.gap");
+    o.ball_radius = c.number("simulate.lattice.ball_radius");
+    o.centre = c.vector3("simulate.lattice.centre");
+    const auto sites = lattice_ball(o);
+    if (sites.empty())
+      throw ConfigError(c.origin() + ": simulate.lattice.ball_radius: the ball holds no site");
+    for (std::size_t k = 0; k < sites.size(); ++k)
+      p.add(static_cast<ParticleId>(k), sites[k], 0.5 * o.diameter, density);
   } else {
     PackingOptions o;
     o.count = static_cast<std::size_t>(c.integer("simulate.packing.count"));

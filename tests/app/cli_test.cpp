@@ -167,6 +167,27 @@ TEST(Cli, DivergedRunExitsFourAndLeavesEarlierOutputsIntact) {
   EXPECT_EQ(nlohmann::json::parse(after_in), before) << "earlier result untouched";
 }
 
+TEST(Cli, BondedLatticeBallReportsAndWritesItsBonds) {
+  const fs::path dir = temp("out");
+  const CliRun r =
+      aggfit("simulate " + std::string(AGGFIT_SOURCE_DIR) + "/configs/bonded-ball.yaml -o " +
+             dir.string() + " --json --set 'simulate.duration=0.9 us'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out);
+  EXPECT_EQ(s["particle_count"], 141);
+  EXPECT_EQ(s["bond_count"], 624) << "every nearest-neighbor pair of the FCC ball";
+  const int broken =
+      s["broken_bonds"]["tension"].get<int>() + s["broken_bonds"]["shear"].get<int>();
+  EXPECT_GT(broken, 0) << "the punch breaks bonds";
+  EXPECT_EQ(s["intact_bonds"].get<int>() + broken, 624);
+  Hdf5File h5((dir / "simulate.h5").string(), Hdf5File::Mode::kRead);
+  const auto intact = h5.read_integers("/bonds/intact");
+  const auto step = h5.read_integers("/bonds/broken_step");
+  ASSERT_EQ(intact.size(), 624u);
+  for (std::size_t b = 0; b < intact.size(); ++b)
+    EXPECT_EQ(intact[b] == 1, step[b] == -1) << "broken bonds keep their breaking step";
+}
+
 TEST(Cli, BitwiseSameResultAtOneAndTwoThreads) {
   const std::string cfg = write("tiny.yaml", kTiny);
   std::vector<double> x[2];
