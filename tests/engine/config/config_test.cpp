@@ -78,7 +78,7 @@ TEST(Config, WrongTypeNamesTheKey) {
   EXPECT_EQ(error_of("simulate: {walls: [{reverse: maybe}]}\n"),
             "case.yaml:1: simulate.walls.0.reverse: expected true or false");
   EXPECT_EQ(error_of("simulate: {source: file}\n"),
-            "case.yaml:1: simulate.source: 'file' is not one of: packing, table");
+            "case.yaml:1: simulate.source: 'file' is not one of: packing, table, lattice");
 }
 
 TEST(Config, BadUnitNamesTheKeyAndTheDimension) {
