@@ -162,8 +162,8 @@ BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
   BondResult r;
   r.broken = breaks(s);
   if (r.broken != BondBreakMode::kIntact) {
-    const double power = s.normal_force * v_n + dot(s.shear_force, v_t) +
-                         s.twist_moment * w_n + dot(s.bend_moment, w_rel);
+    const double power = s.normal_force * v_n + dot(s.shear_force, v_t) + s.twist_moment * w_n +
+                         dot(s.bend_moment, w_rel);
     r.released_energy = energy(s) - 0.5 * dt * power;
     return r;
   }

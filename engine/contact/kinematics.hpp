@@ -21,9 +21,8 @@ inline PairKinematics particle_pair_kinematics(const Particles& p, std::size_t i
   k.overlap = ri + rj - d;
   k.arm_i = ri - 0.5 * k.overlap;
   k.arm_j = rj - 0.5 * k.overlap;
-  const Vec3 vci = p.velocity[i] + cross(p.omega[i], k.arm_i * n);
-  const Vec3 vcj = p.velocity[j] + cross(p.omega[j], -k.arm_j * n);
-  k.v_rel = vcj - vci;
+  // v_cj - v_ci = v_j + w_j x (-R_j' n) - v_i - w_i x (R_i' n), with one cross product.
+  k.v_rel = (p.velocity[j] - p.velocity[i]) - cross(k.arm_j * p.omega[j] + k.arm_i * p.omega[i], n);
   k.omega_i = p.omega[i];
   k.omega_j = p.omega[j];
   k.r_eff = ri * rj / (ri + rj);
@@ -45,8 +44,7 @@ inline PairKinematics bond_kinematics(const Particles& p, std::size_t i, std::si
   k.overlap = ri + rj - d;
   k.arm_i = ri - 0.5 * k.overlap;
   k.arm_j = rj - 0.5 * k.overlap;
-  k.v_rel = (p.velocity[j] + cross(p.omega[j], -k.arm_j * n)) -
-            (p.velocity[i] + cross(p.omega[i], k.arm_i * n));
+  k.v_rel = (p.velocity[j] - p.velocity[i]) - cross(k.arm_j * p.omega[j] + k.arm_i * p.omega[i], n);
   k.omega_i = p.omega[i];
   k.omega_j = p.omega[j];
   if (with_mass) k.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
