@@ -1,16 +1,18 @@
 // Engine throughput with bonds: an FCC ball of silica spheres of 400 nm, 1 nm apart, with a
 // third of the sites left empty so that ~3300 particles remain with about 8 bonds each (all
 // nearest neighbors bonded), pressed between a substrate and a flat punch so that bonds break;
-// Hertz–Mindlin, solid bonds and van der Waals all active. Prints particle-steps per second and ns per
-// particle-step on one thread (and on all threads) with the machine.
+// Hertz–Mindlin, solid bonds and van der Waals all active. Prints particle-steps per second and ns
+// per particle-step on one thread (and on all threads) with the machine.
 //
 //   build/release/bench/bonded_bench [timed_steps [max_threads]]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "engine/core/random.hpp"
 #include "engine/packing/lattice.hpp"
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
   const int all =
       argc > 2 ? std::atoi(argv[2]) : static_cast<int>(std::thread::hardware_concurrency());
 
-  SystemOptions o;  // MODEL.md §1 defaults: vdW 6.5e-20 J, bonds R_b = 20 nm
+  SystemOptions o;               // MODEL.md §1 defaults: vdW 6.5e-20 J, bonds R_b = 20 nm
   o.bond.strength_factor = 1.0;  // MODEL.md §1 default; bonds under the punch break
   const Material silica{2.0 * 3.1e10 * 1.17, 0.17, 2200.0}, glass{6.3e10, 0.22, 2500.0},
       steel{2.1e11, 0.30, 7800.0};
@@ -79,15 +81,25 @@ int main(int argc, char** argv) {
   for (int threads : {1, all}) {
     s.set_threads(threads);
     const std::size_t intact0 = s.bonds().intact_count();
+    // The timed phase runs in five chunks; the median chunk is reported (this VM's speed
+    // varies by up to ~15 % from one second to the next).
+    std::vector<double> chunk_seconds;
     const auto t0 = std::chrono::steady_clock::now();
-    s.run(static_cast<std::uint64_t>(timed_steps));
-    const double wall = seconds_since(t0);
+    for (int c = 0; c < 5; ++c) {
+      const auto tc = std::chrono::steady_clock::now();
+      s.run(static_cast<std::uint64_t>(timed_steps / 5));
+      chunk_seconds.push_back(seconds_since(tc));
+    }
+    const double total_wall = seconds_since(t0);
+    std::sort(chunk_seconds.begin(), chunk_seconds.end());
+    const double wall = 5.0 * chunk_seconds[2];
     const double ps = static_cast<double>(s.particles().size()) * timed_steps;
     std::printf(
-        "threads %d: %ld steps in %.2f s: %.3g particle-steps/s, %.1f ns/particle-step "
+        "threads %d: %ld steps in %.2f s, median chunk: %.3g particle-steps/s, %.1f "
+        "ns/particle-step "
         "(%zu bonds broke, %zu contacts, punch force %.3g N)\n",
-        threads, timed_steps, wall, ps / wall, 1e9 * wall / ps, intact0 - s.bonds().intact_count(),
-        s.contact_count(), s.walls()[1].force.z);
+        threads, timed_steps, total_wall, ps / wall, 1e9 * wall / ps,
+        intact0 - s.bonds().intact_count(), s.contact_count(), s.walls()[1].force.z);
     if (threads == all) break;
   }
   return 0;

@@ -4,12 +4,14 @@
 // all threads), the coordination number during the timed phase, and the machine.
 //
 //   build/release/bench/compress_bench [timed_steps [max_threads]]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "engine/packing/random_packing.hpp"
 #include "engine/system/system.hpp"
@@ -139,14 +141,24 @@ int main(int argc, char** argv) {
     s->set_threads(threads);
     const double z0 = s->coordination_number();
     const std::size_t builds0 = s->neighbors().builds();
+    // The timed phase runs in five chunks; the median chunk is reported (this VM's speed
+    // varies by up to ~15 % from one second to the next).
+    std::vector<double> chunk_seconds;
     const auto t0 = std::chrono::steady_clock::now();
-    s->run(static_cast<std::uint64_t>(timed_steps));
-    const double wall = seconds_since(t0);
+    for (int c = 0; c < 5; ++c) {
+      const auto tc = std::chrono::steady_clock::now();
+      s->run(static_cast<std::uint64_t>(timed_steps / 5));
+      chunk_seconds.push_back(seconds_since(tc));
+    }
+    const double total_wall = seconds_since(t0);
+    std::sort(chunk_seconds.begin(), chunk_seconds.end());
+    const double wall = 5.0 * chunk_seconds[2];
     const double ps = static_cast<double>(s->particles().size()) * timed_steps;
     std::printf(
-        "threads %d: %ld steps in %.2f s: %.3g particle-steps/s, %.1f ns/particle-step "
+        "threads %d: %ld steps in %.2f s, median chunk: %.3g particle-steps/s, %.1f "
+        "ns/particle-step "
         "(coordination %.2f -> %.2f, %zu neighbor builds, %zu listed pairs)\n",
-        threads, timed_steps, wall, ps / wall, 1e9 * wall / ps, z0, s->coordination_number(),
+        threads, timed_steps, total_wall, ps / wall, 1e9 * wall / ps, z0, s->coordination_number(),
         s->neighbors().builds() - builds0, s->neighbors().pair_count());
     if (threads == all) break;
   }

@@ -212,27 +212,29 @@ void System::sort_spatially() {
   const Vec3 dx = p.position[j] - p.position[i];
   const double reach = p.radius[i] + p.radius[j];
   const double d2 = norm2(dx);
-  const std::int32_t bond = pair_bond_[q];
-  const bool vdw = options_.vdw.active() && (bond < 0 || !bonds_.intact[bond]);
-  const double vdw_reach = reach + options_.vdw.cutoff;
-  const bool touching = d2 < reach * reach;
-  if (!touching && pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
-    pair_active_[q] = 0;
-    pair_history_[q] = Vec3{};
-  }
-  if (!touching && !(vdw && d2 < vdw_reach * vdw_reach)) return false;
-  const double d = std::sqrt(d2);
-  const Vec3 n = dx * (1.0 / d);
-  const double r_eff = p.radius[i] * p.radius[j] / reach;
-  if (touching) {
-    const PairKinematics k = particle_pair_kinematics(p, i, j, n, d, dt_);
-    load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q]);
-    pair_active_[q] = 1;
-    max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
-  } else {
+  auto unbonded = [&] {
+    const std::int32_t bond = pair_bond_[q];
+    return bond < 0 || !bonds_.intact[bond];
+  };
+  if (!(d2 < reach * reach)) {
+    if (pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
+      pair_active_[q] = 0;
+      pair_history_[q] = Vec3{};
+    }
+    const double vdw_reach = reach + options_.vdw.cutoff;
+    if (!options_.vdw.active() || !(d2 < vdw_reach * vdw_reach) || !unbonded()) return false;
+    const double d = std::sqrt(d2);
     load = PairLoad{};
+    load.force_i = (options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
+    return true;
   }
-  if (vdw) load.force_i += options_.vdw.force(r_eff, d - reach) * n;  // attraction: i towards j
+  const double d = std::sqrt(d2);
+  const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
+  load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q]);
+  pair_active_[q] = 1;
+  max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+  if (options_.vdw.active() && unbonded())  // attraction through overlap, a' = z
+    load.force_i += options_.vdw.force(k.r_eff, -k.overlap) * k.n;
   return true;
 }
 
@@ -241,8 +243,8 @@ void System::sort_spatially() {
   const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
   const Vec3 dx = p.position[j] - p.position[i];
   const double d = std::sqrt(norm2(dx));
-  const PairKinematics k = bond_kinematics(p, i, j, dx * (1.0 / d), d, dt_,
-                                           bond_law_.params().damping_ratio > 0.0);
+  const PairKinematics k =
+      bond_kinematics(p, i, j, dx * (1.0 / d), d, dt_, bond_law_.params().damping_ratio > 0.0);
   return bond_law_.evaluate(k, bonds_.state[b]);
 }
 
