@@ -14,27 +14,14 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_util.hpp"
 #include "engine/core/random.hpp"
 #include "engine/packing/lattice.hpp"
 #include "engine/system/system.hpp"
 
 using namespace aggfit;
-
-namespace {
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
+using aggfit::bench::cpu_model;
+using aggfit::bench::seconds_since;
 
 int main(int argc, char** argv) {
   const long timed_steps = argc > 1 ? std::atol(argv[1]) : 20000;
@@ -81,18 +68,9 @@ int main(int argc, char** argv) {
   for (int threads : {1, all}) {
     s.set_threads(threads);
     const std::size_t intact0 = s.bonds().intact_count();
-    // The timed phase runs in five chunks; the median chunk is reported (this VM's speed
-    // varies by up to ~15 % from one second to the next).
-    std::vector<double> chunk_seconds;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int c = 0; c < 5; ++c) {
-      const auto tc = std::chrono::steady_clock::now();
-      s.run(static_cast<std::uint64_t>(timed_steps / 5));
-      chunk_seconds.push_back(seconds_since(tc));
-    }
-    const double total_wall = seconds_since(t0);
-    std::sort(chunk_seconds.begin(), chunk_seconds.end());
-    const double wall = 5.0 * chunk_seconds[2];
+    const bench::Timing timing =
+        bench::time_in_chunks(5, [&] { s.run(static_cast<std::uint64_t>(timed_steps / 5)); });
+    const double total_wall = timing.total_seconds, wall = timing.median_seconds;
     const double ps = static_cast<double>(s.particles().size()) * timed_steps;
     std::printf(
         "threads %d: %ld steps in %.2f s, median chunk: %.3g particle-steps/s, %.1f "

@@ -13,20 +13,15 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_util.hpp"
 #include "engine/packing/random_packing.hpp"
 #include "engine/system/system.hpp"
 
 using namespace aggfit;
+using aggfit::bench::cpu_model;
+using aggfit::bench::seconds_since;
 
 namespace {
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
 
 std::unique_ptr<System> make_packing(int threads) {
   SystemOptions o;  // MODEL.md §1 silica: e = 0.85, mu_s = 0.4, mu_r = 0.01
@@ -58,10 +53,6 @@ std::unique_ptr<System> make_packing(int threads) {
   wall({0, side, 0}, {0, -1, 0}, 1);
   wall({0, 0, height}, {0, 0, -1}, 2);  // the lid: last wall, velocity set by main()
   return s;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -141,18 +132,9 @@ int main(int argc, char** argv) {
     s->set_threads(threads);
     const double z0 = s->coordination_number();
     const std::size_t builds0 = s->neighbors().builds();
-    // The timed phase runs in five chunks; the median chunk is reported (this VM's speed
-    // varies by up to ~15 % from one second to the next).
-    std::vector<double> chunk_seconds;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int c = 0; c < 5; ++c) {
-      const auto tc = std::chrono::steady_clock::now();
-      s->run(static_cast<std::uint64_t>(timed_steps / 5));
-      chunk_seconds.push_back(seconds_since(tc));
-    }
-    const double total_wall = seconds_since(t0);
-    std::sort(chunk_seconds.begin(), chunk_seconds.end());
-    const double wall = 5.0 * chunk_seconds[2];
+    const bench::Timing timing =
+        bench::time_in_chunks(5, [&] { s->run(static_cast<std::uint64_t>(timed_steps / 5)); });
+    const double total_wall = timing.total_seconds, wall = timing.median_seconds;
     const double ps = static_cast<double>(s->particles().size()) * timed_steps;
     std::printf(
         "threads %d: %ld steps in %.2f s, median chunk: %.3g particle-steps/s, %.1f "

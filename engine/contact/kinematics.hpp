@@ -11,9 +11,11 @@
 
 namespace aggfit {
 
-// Pair (i, j) at centre distance d > 0 with unit normal n from i to j.
-inline PairKinematics particle_pair_kinematics(const Particles& p, std::size_t i, std::size_t j,
-                                               const Vec3& n, double d, double dt) {
+// Kinematics of pair (i, j) at centre distance d > 0 with unit normal n from i to j, without
+// the effective radius and mass (two divisions a bond does not need unless it is damped:
+// `with_mass`).
+inline PairKinematics bond_kinematics(const Particles& p, std::size_t i, std::size_t j,
+                                      const Vec3& n, double d, double dt, bool with_mass) {
   PairKinematics k;
   const double ri = p.radius[i], rj = p.radius[j];
   k.n = n;
@@ -25,30 +27,18 @@ inline PairKinematics particle_pair_kinematics(const Particles& p, std::size_t i
   k.v_rel = (p.velocity[j] - p.velocity[i]) - cross(k.arm_j * p.omega[j] + k.arm_i * p.omega[i], n);
   k.omega_i = p.omega[i];
   k.omega_j = p.omega[j];
-  k.r_eff = ri * rj / (ri + rj);
-  k.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-  k.inertia_i = p.inertia[i];
-  k.inertia_j = p.inertia[j];
+  if (with_mass) k.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
   k.dt = dt;
   return k;
 }
 
-// Bond kinematics: as particle_pair_kinematics but without the effective radius and mass
-// (two divisions) unless the bond law needs m* for its damping.
-inline PairKinematics bond_kinematics(const Particles& p, std::size_t i, std::size_t j,
-                                      const Vec3& n, double d, double dt, bool with_mass) {
-  PairKinematics k;
-  const double ri = p.radius[i], rj = p.radius[j];
-  k.n = n;
-  k.distance = d;
-  k.overlap = ri + rj - d;
-  k.arm_i = ri - 0.5 * k.overlap;
-  k.arm_j = rj - 0.5 * k.overlap;
-  k.v_rel = (p.velocity[j] - p.velocity[i]) - cross(k.arm_j * p.omega[j] + k.arm_i * p.omega[i], n);
-  k.omega_i = p.omega[i];
-  k.omega_j = p.omega[j];
-  if (with_mass) k.m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-  k.dt = dt;
+// Full kinematics of a contact pair: adds R*, m* and the inertias for rolling resistance.
+inline PairKinematics particle_pair_kinematics(const Particles& p, std::size_t i, std::size_t j,
+                                               const Vec3& n, double d, double dt) {
+  PairKinematics k = bond_kinematics(p, i, j, n, d, dt, true);
+  k.r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+  k.inertia_i = p.inertia[i];
+  k.inertia_j = p.inertia[j];
   return k;
 }
 
