@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "engine/core/errors.hpp"
+#include "engine/core/format.hpp"
 
 namespace aggfit {
 namespace {
@@ -50,12 +51,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 std::string join(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;
-}
-
-std::string shortest(double v) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
 }
 
 std::string with_unit(double v, const Dimension& d) {

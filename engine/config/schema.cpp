@@ -3,17 +3,9 @@
 #include <charconv>
 #include <cmath>
 
+#include "engine/core/format.hpp"
+
 namespace aggfit {
-namespace {
-
-std::string format_bound(double v) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-}  // namespace
-
 const char* ValueKindToString(ValueKind k) {
   switch (k) {
     case ValueKind::kNumber:
@@ -42,11 +34,11 @@ bool Rule::admits(double v) const {
 std::string Rule::describe() const {
   bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (has_lo && has_hi) {
-    return std::string("must be in ") + (lo_open ? "(" : "[") + format_bound(lo) + ", " +
-           format_bound(hi) + (hi_open ? ")" : "]");
+    return std::string("must be in ") + (lo_open ? "(" : "[") + shortest(lo) + ", " + shortest(hi) +
+           (hi_open ? ")" : "]");
   }
-  if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + format_bound(lo);
-  if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + format_bound(hi);
+  if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + shortest(lo);
+  if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + shortest(hi);
   return "must be a finite number";
 }
 

@@ -43,11 +43,16 @@ struct SystemOptions {
   SolidBond::Params bond;     // MODEL.md §3
   VanDerWaals vdw;            // MODEL.md §4, between unbonded particles
   double wall_hamaker = 0.0;  // J, >= 0: particle–wall vdW (0 = off)
+
+  // The first field out of its range as "field = value: rule" (e.g.
+  // "bond.radius = -1e-09: must be > 0"), or "" when all are valid.
+  std::string validate() const;
 };
 
 class System {
  public:
   // materials[0] is the particles' default material; walls and particles refer to indices.
+  // Throws std::invalid_argument naming the field when options.validate() finds one.
   System(const SystemOptions& options, std::vector<Material> materials);
 
   Particles& particles() { return particles_; }

@@ -85,5 +85,23 @@ TEST(Walls, StaticSphereOnWallCarriesItsWeight) {
   EXPECT_TRUE(IsClose(s->particles().velocity[0].z, 0.0, 0.0, 1e-6)) << "at rest";
 }
 
+TEST(SystemOptions, ValidationNamesTheFieldTheValueAndTheRule) {
+  EXPECT_EQ(SystemOptions{}.validate(), "");
+  SystemOptions o;
+  o.bond.radius = -1e-9;
+  EXPECT_EQ(o.validate(), "bond.radius = -1e-09: must be > 0");
+  o = SystemOptions{};
+  o.vdw.cutoff = 0.1e-9;
+  EXPECT_EQ(o.validate().rfind("vdw.cutoff = ", 0), 0u);
+  o = SystemOptions{};
+  o.interaction.restitution = 0.0;
+  try {
+    System s(o, {silica()});
+    FAIL() << "accepted e = 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "SystemOptions.interaction.restitution = 0: must be in (0, 1]");
+  }
+}
+
 }  // namespace
 }  // namespace aggfit::testing
