@@ -95,6 +95,43 @@ TEST(BondedDimer, BondAndContactActInParallelWhenOverlapping) {
   EXPECT_TRUE(IsClose(-s->particles().force[0].x, f_hertz, 1e-12));
 }
 
+TEST(BondedDimer, StiffBondsSetTheTimeStep) {
+  // A bond 100x stiffer than the default (Nsf = 100, R_b = 25 nm) limits the step below the
+  // Rayleigh one: dt = 0.2 x 2 / sqrt(2 k / m) = 0.2 x 2 / sqrt(k / m*) for a dimer (MODEL.md §6).
+  SystemOptions o = options_with(1.0, 0.0, 0.0);
+  o.bond.stiffness_factor = 100.0;
+  o.bond.radius = 25e-9;
+  auto s = bonded_dimer(o, 2e-9, 0.0);
+  const double k = s->bond_law().axial_stiffness(2 * kR + 2e-9);
+  const double m_eff = 0.5 * s->particles().mass[0];
+  EXPECT_EQ(s->time_step_source(), "bond");
+  EXPECT_TRUE(IsClose(s->time_step(), 0.2 * 2.0 / std::sqrt(k / m_eff), 1e-12));
+  EXPECT_LT(s->time_step(), 0.2 * s->rayleigh_time());
+  // Without bonds the Rayleigh step is back.
+  SystemOptions plain = o;
+  auto t = make_system(plain);
+  t->particles() = s->particles();
+  t->initialize();
+  EXPECT_EQ(t->time_step_source(), "rayleigh");
+}
+
+TEST(VanDerWaalsRange, PairsBeyondTheSkinButWithinTheCutOffAreFound) {
+  // With a 1 nm skin, two spheres 8 nm apart are listed only because the neighbor search
+  // reaches the vdW cut-off (10 nm); they must attract with A_H R* / (6 a^2).
+  SystemOptions o = options_with(1.0, 0.0, 0.0);
+  o.vdw.hamaker = 6.5e-20;
+  o.skin = 1e-9;
+  auto s = make_system(o);
+  s->particles().add(0, {0, 0, 0}, kR, silica().density);
+  s->particles().add(1, {2 * kR + 8e-9, 0, 0}, kR, silica().density);
+  s->initialize();
+  EXPECT_TRUE(IsClose(s->particles().force[s->particles().index_of(0)].x,
+                      6.5e-20 * 0.5 * kR / (6 * 64e-18), 1e-12));
+  s->particles().position[s->particles().index_of(1)].x = 2 * kR + 10.5e-9;  // beyond a_cut
+  s->initialize();
+  EXPECT_EQ(s->particles().force[s->particles().index_of(0)].x, 0.0);
+}
+
 TEST(BondedChain, ClampedCantileverDeflectsAsBeamTheorySays) {
   // Ten spheres bonded in a row from a clamped (fixed) sphere, loaded by their weight. Each
   // joint m (at s_m = (m + 1/2) L0) turns by M_m / k_b with k_b = Nsf E_b I / L0 and shears by
