@@ -29,3 +29,5 @@ target_link_libraries(aggfit_engine
   PUBLIC OpenMP::OpenMP_CXX
   PRIVATE HDF5::HDF5
   PRIVATE yaml-cpp aggfit_warnings)
+# The 4-lane bond update (bond_math.hpp) is inline-only; GCC's ABI note does not apply.
+set_source_files_properties(bonds/solid_bond.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)

@@ -1,5 +1,7 @@
 #include "engine/bonds/solid_bond.hpp"
 
+#include "engine/bonds/bond_math.hpp"
+
 #include <numbers>
 
 namespace aggfit {
@@ -25,7 +27,9 @@ SolidBond::SolidBond(const Params& p)
       sigma_max_(p.strength_factor * p.normal_strength),
       tau_max_(p.strength_factor * p.shear_strength),
       bend_stress_(p.radius / inertia_),
-      twist_stress_(p.radius / (2.0 * inertia_)) {}
+      twist_stress_(p.radius / (2.0 * inertia_)),
+      constants_{kn_l0_,     p.shear_stiffness_ratio, area_,        inv_area_,     inertia_,
+                 sigma_max_, tau_max_,                bend_stress_, twist_stress_, p.damping_ratio} {}
 
 BondStress SolidBond::stresses(const BondState& s) const {
   const double rb = p_.radius;
@@ -48,6 +52,56 @@ double SolidBond::energy(const BondState& s) const {
          0.5 * norm2(s.shear_force) / (kt * area_) +
          0.5 * s.twist_moment * s.twist_moment / (kt * 2.0 * inertia_) +
          0.5 * norm2(s.bend_moment) / (kn * inertia_);
+}
+
+namespace {
+inline bond_math::V3<double> v3(const Vec3& v) { return {v.x, v.y, v.z}; }
+inline Vec3 vec(const bond_math::V3<double>& v) { return {v.x, v.y, v.z}; }
+}  // namespace
+
+BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
+  // The update itself is bond_math::step (shared with the batched engine loop).
+    bond_math::Kinematics<double> bk{v3(k.n), k.distance, k.arm_i, k.arm_j, v3(k.v_rel),
+                                   v3(k.omega_i), v3(k.omega_j), k.m_eff};
+  bond_math::State<double> bs{s.length0, s.inv_length0, s.normal_force, s.twist_moment,
+                              v3(s.shear_force), v3(s.bend_moment), v3(s.normal_prev)};
+  bond_math::Out<double> o;
+  bond_math::step(constants_, k.dt, bk, bs, o);
+  s.normal_force = bs.normal_force;
+  s.twist_moment = bs.twist;
+  s.shear_force = vec(bs.shear);
+  s.bend_moment = vec(bs.bend);
+  s.normal_prev = vec(bs.normal_prev);
+  return finish(s, o.room, o.m2, o.t2w2, o.v_n, vec(o.v_t), o.w_n, vec(o.w_rel),
+                k.dt, {vec(o.force_i), vec(o.torque_i), vec(o.torque_j)});
+}
+
+BondResult SolidBond::finish(const BondState& s, double room, double m2, double t2w2, double v_n,
+                             const Vec3& v_t, double w_n, const Vec3& w_rel, double dt,
+                             const PairLoad& load) const {
+  BondResult r;
+  const bool safe = room > 0.0 && m2 <= room * room && t2w2 <= tau_max_ * tau_max_;
+  r.broken = safe ? BondBreakMode::kIntact : classify(s);
+  if (r.broken == BondBreakMode::kIntact) {
+    r.load = load;
+    return r;
+  }
+  const double power = s.normal_force * v_n + dot(s.shear_force, v_t) + s.twist_moment * w_n +
+                       dot(s.bend_moment, w_rel);
+  r.released_energy = energy(s) - 0.5 * dt * power;
+  return r;
+}
+
+BondBreakMode SolidBond::breaks(const BondState& s) const {
+  // sigma = F_n/A + |M_t| R_b/I and tau = |F_t|/A + |M_n| R_b/J against N x strength. Bonds far
+  // from breaking are cleared without square roots, using a + b <= sqrt(2 (a^2 + b^2)).
+  const double room = sigma_max_ - s.normal_force * inv_area_;  // room left for bending
+  const double m2 = norm2(s.bend_moment) * bend_stress_ * bend_stress_;
+  const double t2w2 = 2.0 * (norm2(s.shear_force) * inv_area_ * inv_area_ +
+                             s.twist_moment * s.twist_moment * twist_stress_ * twist_stress_);
+  if (room > 0.0 && m2 <= room * room && t2w2 <= tau_max_ * tau_max_)
+    return BondBreakMode::kIntact;
+  return classify(s);
 }
 
 }  // namespace aggfit

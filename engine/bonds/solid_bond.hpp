@@ -53,6 +53,20 @@ struct BondResult {
   double released_energy = 0;
 };
 
+// Derived constants of a bond law, as the update (bond_math.hpp) uses them.
+struct BondConstants {
+  double kn_l0;         // Nsf E_b = k_n L0, Pa
+  double kappa;         // k_t / k_n
+  double area;          // A_b
+  double inv_area;      // 1 / A_b
+  double inertia;       // I
+  double sigma_max;     // N sigma_n,max
+  double tau_max;       // N sigma_t,max
+  double bend_stress;   // R_b / I
+  double twist_stress;  // R_b / J
+  double damping;       // zeta
+};
+
 class SolidBond {
  public:
   struct Params {
@@ -91,16 +105,24 @@ class SolidBond {
   // Advances `s` by one step of the pair described by `k` and returns the loads on the pair.
   // When the bond breaks, `broken` tells how and the returned loads are zero. Inline: it runs
   // in the bond loop.
-  [[gnu::always_inline]] inline BondResult evaluate(const PairKinematics& k, BondState& s) const;
+  BondResult evaluate(const PairKinematics& k, BondState& s) const;
 
   // Stresses of a bond state (Eq. 12–13).
   BondStress stresses(const BondState& s) const;
   // Breakage criterion (Eq. 14–15): sigma > N sigma_n,max (tension) or tau > N sigma_t,max
   // (shear); when both, the larger ratio names the mode.
-  [[gnu::always_inline]] inline BondBreakMode breaks(const BondState& s) const;
+  BondBreakMode breaks(const BondState& s) const;
 
   // Strain energy of a bond state: F^2 / (2 k) for each of its four springs, J.
   double energy(const BondState& s) const;
+
+  // The derived constants bond_math::step works with.
+  const BondConstants& constants() const { return constants_; }
+  // Completes a step computed by bond_math::step: the breakage decision (pre-check, then the
+  // exact criterion), the released energy when the bond breaks, otherwise the loads.
+  BondResult finish(const BondState& s, double room, double m2, double t2w2, double v_n,
+                    const Vec3& v_t, double w_n, const Vec3& w_rel, double dt,
+                    const PairLoad& load) const;
 
  private:
   BondBreakMode classify(const BondState& s) const;  // exact criterion with square roots
@@ -114,86 +136,7 @@ class SolidBond {
   double tau_max_;       // N sigma_t,max
   double bend_stress_;   // R_b / I
   double twist_stress_;  // R_b / J
+  BondConstants constants_;
 };
-
-// ---- inline implementation -------------------------------------------------------------
-
-BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
-  const Vec3& n = k.n;
-  const double dt = k.dt;
-  // 1. Turn the stored vectors with the pair (MODEL.md §3): the tumble n_prev -> n, then the
-  //    mean spin (n . (w_i + w_j)/2) dt about n, in the sense the pair spins. Both are exact
-  //    rotations, so vectors keep their lengths: the tumble is the minimal rotation taking
-  //    n_prev to n, which maps a vector v normal to n_prev to v - (v.n)/(1 + c) (n_prev + n)
-  //    with c = n_prev . n (Rodrigues restricted to the tangent plane); the spin is a Cayley
-  //    rotation about n. The re-projection onto the tangent plane then removes round-off only,
-  //    and a rigidly rotating pair keeps its loads in the body frame to O(dt^3) per step (the
-  //    linear update V += theta x V drifts at O(dt^2)). The twist M_n is stored as a scalar
-  //    along n, which every rotation of the pair leaves unchanged.
-  const double inv_1c = 1.0 / (1.0 + dot(s.normal_prev, n));
-  const Vec3 sum = s.normal_prev + n;
-  const double spin = 0.5 * dot(n, k.omega_i + k.omega_j) * dt;
-  const double h = 0.25 * spin * spin;
-  const double inv_1h = 1.0 / (1.0 + h);
-  const double cos_s = (1.0 - h) * inv_1h, sin_s = spin * inv_1h;
-  auto turn = [&](Vec3 v) {
-    v -= (dot(v, n) * inv_1c) * sum;         // tumble
-    v -= dot(v, n) * n;                      // round-off
-    return cos_s * v + sin_s * cross(n, v);  // spin
-  };
-  s.shear_force = turn(s.shear_force);
-  s.bend_moment = turn(s.bend_moment);
-  s.normal_prev = n;
-
-  // 2. Increments (Eq. 8–11), stiffnesses per area k_n = Nsf E_b / L0 and k_t = kappa k_n.
-  const double kn = kn_l0_ * s.inv_length0;
-  const double kt = p_.shear_stiffness_ratio * kn;
-  const double v_n = dot(k.v_rel, n);
-  const Vec3 v_t = k.v_rel - v_n * n;
-  const Vec3 w_rel = k.omega_j - k.omega_i;
-  const double w_n = dot(w_rel, n);
-  const Vec3 w_t = w_rel - w_n * n;
-  s.normal_force = kn * area_ * (k.distance - s.length0);  // total form: no drift
-  s.shear_force += (kt * area_ * dt) * v_t;
-  s.twist_moment += kt * 2.0 * inertia_ * w_n * dt;
-  s.bend_moment += (kn * inertia_ * dt) * w_t;
-
-  // 3. Breakage (Eq. 12–15): compression (F_n < 0) lowers sigma.
-  BondResult r;
-  r.broken = breaks(s);
-  if (r.broken != BondBreakMode::kIntact) {
-    const double power = s.normal_force * v_n + dot(s.shear_force, v_t) + s.twist_moment * w_n +
-                         dot(s.bend_moment, w_rel);
-    r.released_energy = energy(s) - 0.5 * dt * power;
-    return r;
-  }
-
-  // 4. Loads on i: tension pulls i towards j; shear and moments drag i along with j.
-  double f_n = s.normal_force;
-  Vec3 f_t = s.shear_force;
-  if (p_.damping_ratio > 0.0) {  // optional viscous bond damping (MODEL.md §6), off by default
-    f_n += 2.0 * p_.damping_ratio * std::sqrt(k.m_eff * kn * area_) * v_n;
-    f_t += (2.0 * p_.damping_ratio * std::sqrt(k.m_eff * kt * area_)) * v_t;
-  }
-  // (k.m_eff is read only here: bond kinematics may leave it unset when damping is off.)
-  const Vec3 moment = s.twist_moment * n + s.bend_moment;
-  const Vec3 n_x_ft = cross(n, f_t);
-  r.load.force_i = f_n * n + f_t;
-  r.load.torque_i = moment + k.arm_i * n_x_ft;
-  r.load.torque_j = -moment + k.arm_j * n_x_ft;
-  return r;
-}
-
-BondBreakMode SolidBond::breaks(const BondState& s) const {
-  // sigma = F_n/A + |M_t| R_b/I and tau = |F_t|/A + |M_n| R_b/J against N x strength. Bonds far
-  // from breaking are cleared without square roots, using a + b <= sqrt(2 (a^2 + b^2)).
-  const double sigma_room = sigma_max_ - s.normal_force * inv_area_;  // room left for bending
-  const double m2 = norm2(s.bend_moment) * bend_stress_ * bend_stress_;
-  const double t2 = norm2(s.shear_force) * inv_area_ * inv_area_;
-  const double w2 = s.twist_moment * s.twist_moment * twist_stress_ * twist_stress_;
-  if (sigma_room > 0.0 && m2 <= sigma_room * sigma_room && 2.0 * (t2 + w2) <= tau_max_ * tau_max_)
-    return BondBreakMode::kIntact;
-  return classify(s);
-}
 
 }  // namespace aggfit
