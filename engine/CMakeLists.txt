@@ -15,6 +15,7 @@ add_library(aggfit_engine STATIC
   system/system.cpp
   bonds/solid_bond.cpp
   bonds/bond_table.cpp
+  bonds/bond_batch.cpp
   packing/random_packing.cpp
   packing/lattice.cpp
   io/output_dir.cpp
@@ -30,4 +31,5 @@ target_link_libraries(aggfit_engine
   PRIVATE HDF5::HDF5
   PRIVATE yaml-cpp aggfit_warnings)
 # The 4-lane bond update (bond_math.hpp) is inline-only; GCC's ABI note does not apply.
-set_source_files_properties(bonds/solid_bond.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+set_source_files_properties(bonds/solid_bond.cpp bonds/bond_batch.cpp PROPERTIES COMPILE_OPTIONS
+                                                                       -Wno-psabi)

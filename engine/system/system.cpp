@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "engine/bonds/bond_batch.hpp"
 #include "engine/contact/kinematics.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/format.hpp"
@@ -277,15 +278,6 @@ void System::sort_spatially() {
   return true;
 }
 
-[[gnu::always_inline]] inline BondResult System::evaluate_bond(std::size_t b) {
-  const Particles& p = particles_;
-  const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
-  const Vec3 dx = p.position[j] - p.position[i];
-  const double d = std::sqrt(norm2(dx));
-  const PairKinematics k =
-      bond_kinematics(p, i, j, dx * (1.0 / d), d, dt_, bond_law_.params().damping_ratio > 0.0);
-  return bond_law_.evaluate(k, bonds_.state[b]);
-}
 
 void System::break_bond(std::size_t b, const BondResult& r) {
   const Particles& p = particles_;
@@ -366,19 +358,33 @@ void System::compute_forces() {
         p.torque[j] += l.torque_j;
       }
     }
-    for (std::size_t b = 0; b < bonds_.size(); ++b) {  // table order = (id_i, id_j) order
-      if (!bonds_.intact[b]) continue;
-      const BondResult r = evaluate_bond(b);
-      if (r.broken != BondBreakMode::kIntact) {
-        break_bond(b, r);
-        continue;
+    // Bonds in table order = (id_i, id_j) order, four at a time.
+    std::uint32_t batch[4];
+    BondResult results[4];
+    int filled = 0;
+    auto flush = [&] {
+      if (filled == 0) return;
+      evaluate_bond_batch(bond_law_, p, bonds_, batch, filled, dt_, results);
+      for (int lane = 0; lane < filled; ++lane) {
+        const BondResult& r = results[lane];
+        if (r.broken != BondBreakMode::kIntact) {
+          break_bond(batch[lane], r);
+          continue;
+        }
+        const std::uint32_t i = bonds_.index_i[batch[lane]], j = bonds_.index_j[batch[lane]];
+        p.force[i] += r.load.force_i;
+        p.torque[i] += r.load.torque_i;
+        p.force[j] -= r.load.force_i;
+        p.torque[j] += r.load.torque_j;
       }
-      const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
-      p.force[i] += r.load.force_i;
-      p.torque[i] += r.load.torque_i;
-      p.force[j] -= r.load.force_i;
-      p.torque[j] += r.load.torque_j;
+      filled = 0;
+    };
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+      if (!bonds_.intact[b]) continue;
+      batch[filled++] = static_cast<std::uint32_t>(b);
+      if (filled == 4) flush();
     }
+    flush();
     for (std::size_t a = 0; a < n; ++a) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
   } else {
     // Several threads: pass 1 writes every pair into its own slot, pass 2 gathers per particle.
@@ -390,14 +396,24 @@ void System::compute_forces() {
     bond_load_.resize(nb);
     bond_flag_.resize(nb);
     bond_broken_.resize(nb);
-#pragma omp parallel for schedule(static) num_threads(options_.threads)
+    intact_list_.clear();
     for (std::size_t b = 0; b < nb; ++b) {
       bond_flag_[b] = 0;
-      if (!bonds_.intact[b]) continue;
-      const BondResult r = evaluate_bond(b);
-      bond_load_[b] = r.load;
-      bond_flag_[b] = r.broken == BondBreakMode::kIntact ? 1 : 2;
-      if (bond_flag_[b] == 2) bond_broken_[b] = r;
+      if (bonds_.intact[b]) intact_list_.push_back(static_cast<std::uint32_t>(b));
+    }
+    const std::size_t batches = (intact_list_.size() + 3) / 4;
+#pragma omp parallel for schedule(static) num_threads(options_.threads)
+    for (std::size_t k = 0; k < batches; ++k) {
+      const std::uint32_t* list = intact_list_.data() + 4 * k;
+      const int count = static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - 4 * k));
+      BondResult results[4];
+      evaluate_bond_batch(bond_law_, p, bonds_, list, count, dt_, results);
+      for (int l = 0; l < count; ++l) {
+        const std::uint32_t b = list[l];
+        bond_load_[b] = results[l].load;
+        bond_flag_[b] = results[l].broken == BondBreakMode::kIntact ? 1 : 2;
+        if (bond_flag_[b] == 2) bond_broken_[b] = results[l];
+      }
     }
     for (std::size_t b = 0; b < nb; ++b)  // breakage recorded in table order
       if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);

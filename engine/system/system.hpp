@@ -117,8 +117,6 @@ class System {
   void compute_forces();
   // Evaluates listed pair q (Hertz–Mindlin and vdW) into `load`; false when it exerts none.
   bool evaluate_pair(std::size_t q, PairLoad& load, double& max_ratio);
-  // Evaluates bond b; returns its state change (see BondResult).
-  BondResult evaluate_bond(std::size_t b);
   void break_bond(std::size_t b, const BondResult& r);
   // Adds particle a's wall contacts (recording each wall's share) and global damping.
   void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);
@@ -147,6 +145,7 @@ class System {
   std::vector<PairLoad> bond_load_;
   std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (see bond_broken_)
   std::vector<BondResult> bond_broken_;  // results of bonds breaking this step
+  std::vector<std::uint32_t> intact_list_;  // scratch: intact bonds in table order
   double broken_bond_energy_ = 0.0;
   // Per particle (storage index) and wall, flat [a * walls + w]: tangential history, contact
   // flag and the force the wall receives.
