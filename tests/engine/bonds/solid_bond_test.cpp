@@ -1,11 +1,14 @@
 // The solid bond law under prescribed kinematics, against the closed forms of MODEL.md §3:
 // axial, shear, bending and twisting stiffness (beam theory with k_n = E_b / L0), breakage at
 // the strength limit, and objectivity under rigid rotation (MUSEN's pitfalls).
+#include "engine/bonds/bond_batch.hpp"
 #include "engine/bonds/solid_bond.hpp"
+#include "engine/core/random.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "engine/contact/kinematics.hpp"
@@ -278,6 +281,55 @@ TEST(SolidBond, LoadsBalanceForcesAndMoments) {
                      cross(dp.p.position[1], -r.load.force_i) + r.load.torque_j;
   const double scale = norm(r.load.torque_i) + norm(cross(dp.p.position[1], r.load.force_i));
   EXPECT_TRUE(IsClose(norm(total), 0.0, 0.0, 1e-12 * scale));
+}
+
+TEST(SolidBond, BatchedEngineLoopIsBitwiseTheScalarLaw) {
+  // The engine evaluates bonds four at a time (AVX2 where available); every lane must give
+  // exactly what SolidBond::evaluate gives for that bond alone, including a partial batch, a
+  // damped law and a bond that breaks.
+  for (double damping : {0.0, 0.3}) {
+    SolidBond::Params bp = params(0.05);
+    bp.damping_ratio = damping;
+    const SolidBond law(bp);
+    Random rng(17);
+    Particles p;
+    for (int a = 0; a < 8; ++a) {
+      auto rv = [&](double s) {
+        return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)};
+      };
+      p.add(a, Vec3{a * 401e-9, 0, 0} + rv(2e-9), kR, 2200, 0, rv(0.05), rv(1e6));
+    }
+    BondTable batched;
+    for (int a = 0; a + 1 < 8; ++a) batched.add(p, a, a + 1, 0);  // 7 bonds: 4 + 3
+    batched.finish(p);
+    for (std::size_t b = 0; b < batched.size(); ++b) {  // preloads, one near its limit
+      BondState& st = batched.state[b];
+      st.shear_force = cross(st.normal_prev, Vec3{0, 0, 1}) * (1e-9 * (b + 1));
+      st.bend_moment = cross(st.normal_prev, Vec3{0, 1, 0}) * (1e-19 * (b + 1));
+      st.twist_moment = 1e-19 * b;
+      st.normal_force = 0;
+    }
+    batched.state[5].shear_force = batched.state[5].shear_force * 200.0;  // breaks in shear
+    BondTable scalar = batched;
+    std::uint32_t list[7] = {0, 1, 2, 3, 4, 5, 6};
+    BondResult r_batch[7];
+    evaluate_bond_batch(law, p, batched, list, 4, kDt, r_batch);
+    evaluate_bond_batch(law, p, batched, list + 4, 3, kDt, r_batch + 4);
+    int broke = 0;
+    for (std::size_t b = 0; b < 7; ++b) {
+      const std::size_t i = scalar.index_i[b], j = scalar.index_j[b];
+      const Vec3 dx = p.position[j] - p.position[i];
+      const double d = std::sqrt(norm2(dx));
+      const PairKinematics k = bond_kinematics(p, i, j, dx * (1.0 / d), d, kDt, damping > 0);
+      const BondResult r = law.evaluate(k, scalar.state[b]);
+      EXPECT_EQ(r.broken, r_batch[b].broken) << b;
+      broke += r.broken != BondBreakMode::kIntact;
+      EXPECT_EQ(0, std::memcmp(&r.load, &r_batch[b].load, sizeof(PairLoad))) << b;
+      EXPECT_EQ(0, std::memcmp(&r.released_energy, &r_batch[b].released_energy, sizeof(double)));
+      EXPECT_EQ(0, std::memcmp(&scalar.state[b], &batched.state[b], sizeof(BondState))) << b;
+    }
+    EXPECT_EQ(broke, 1) << "the comparison covers a breaking bond";
+  }
 }
 
 }  // namespace
