@@ -63,9 +63,11 @@ int main(int argc, char** argv) {
       argc > 2 ? std::atoi(argv[2]) : static_cast<int>(std::thread::hardware_concurrency());
   const bool verbose = std::getenv("BENCH_VERBOSE") != nullptr;
 
-  // Preparation (not timed, all threads): squeeze fast until contacts form, then slowly until
+  // Preparation (not timed): squeeze fast until contacts form, then slowly until
   // the coordination number reaches 5, so the timed phase is a quasi-static compression.
-  auto s = make_packing(all);
+  // Prepared on one thread: a single-thread measurement right after an OpenMP team of two ran
+  // is ~15 % slower on this VM (measured; cause not pinned down), so one thread comes first.
+  auto s = make_packing(1);
   PlaneWall& lid = s->walls().back();
   // BENCH_STATE=file caches the prepared packing (positions, velocities, spins, lid) for quick
   // profiling runs; contact histories are not cached, so the first steps differ slightly.
