@@ -55,12 +55,12 @@ using Constants = BondConstants;
 
 template <class T>
 struct Kinematics {
-  V3<T> n;            // unit normal i -> j
-  T distance;         // d
-  T arm_i, arm_j;     // R_i', R_j'
-  V3<T> v_rel;        // v_cj - v_ci
-  V3<T> w_i, w_j;     // spins
-  T m_eff;            // m*, read only with damping
+  V3<T> n;         // unit normal i -> j
+  T distance;      // d
+  T arm_i, arm_j;  // R_i', R_j'
+  V3<T> v_rel;     // v_cj - v_ci
+  V3<T> w_i, w_j;  // spins
+  T m_eff;         // m*, read only with damping
 };
 
 template <class T>
@@ -74,7 +74,7 @@ struct Out {
   V3<T> force_i, torque_i, torque_j;  // loads (valid unless the bond breaks)
   T v_n, w_n;                         // for the released energy of a bond that breaks
   V3<T> v_t, w_rel;
-  T room, m2, t2w2;                   // breakage pre-check inputs (see SolidBond::breaks)
+  T room, m2, t2w2;  // breakage pre-check inputs (see SolidBond::breaks)
 };
 
 // Kinematics of a pair from particle data; d2 = |x_j - x_i|^2.

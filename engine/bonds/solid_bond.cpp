@@ -1,8 +1,8 @@
 #include "engine/bonds/solid_bond.hpp"
 
-#include "engine/bonds/bond_math.hpp"
-
 #include <numbers>
+
+#include "engine/bonds/bond_math.hpp"
 
 namespace aggfit {
 
@@ -28,8 +28,11 @@ SolidBond::SolidBond(const Params& p)
       tau_max_(p.strength_factor * p.shear_strength),
       bend_stress_(p.radius / inertia_),
       twist_stress_(p.radius / (2.0 * inertia_)),
-      constants_{kn_l0_,     p.shear_stiffness_ratio, area_,        inv_area_,     inertia_,
-                 sigma_max_, tau_max_,                bend_stress_, twist_stress_, p.damping_ratio} {}
+      constants_{kn_l0_,        p.shear_stiffness_ratio,
+                 area_,         inv_area_,
+                 inertia_,      sigma_max_,
+                 tau_max_,      bend_stress_,
+                 twist_stress_, p.damping_ratio} {}
 
 BondStress SolidBond::stresses(const BondState& s) const {
   const double rb = p_.radius;
@@ -61,10 +64,11 @@ inline Vec3 vec(const bond_math::V3<double>& v) { return {v.x, v.y, v.z}; }
 
 BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
   // The update itself is bond_math::step (shared with the batched engine loop).
-    bond_math::Kinematics<double> bk{v3(k.n), k.distance, k.arm_i, k.arm_j, v3(k.v_rel),
-                                   v3(k.omega_i), v3(k.omega_j), k.m_eff};
-  bond_math::State<double> bs{s.length0, s.inv_length0, s.normal_force, s.twist_moment,
-                              v3(s.shear_force), v3(s.bend_moment), v3(s.normal_prev)};
+  bond_math::Kinematics<double> bk{v3(k.n),     k.distance,    k.arm_i,       k.arm_j,
+                                   v3(k.v_rel), v3(k.omega_i), v3(k.omega_j), k.m_eff};
+  bond_math::State<double> bs{s.length0,        s.inv_length0,     s.normal_force,
+                              s.twist_moment,   v3(s.shear_force), v3(s.bend_moment),
+                              v3(s.normal_prev)};
   bond_math::Out<double> o;
   bond_math::step(constants_, k.dt, bk, bs, o);
   s.normal_force = bs.normal_force;
@@ -72,8 +76,8 @@ BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
   s.shear_force = vec(bs.shear);
   s.bend_moment = vec(bs.bend);
   s.normal_prev = vec(bs.normal_prev);
-  return finish(s, o.room, o.m2, o.t2w2, o.v_n, vec(o.v_t), o.w_n, vec(o.w_rel),
-                k.dt, {vec(o.force_i), vec(o.torque_i), vec(o.torque_j)});
+  return finish(s, o.room, o.m2, o.t2w2, o.v_n, vec(o.v_t), o.w_n, vec(o.w_rel), k.dt,
+                {vec(o.force_i), vec(o.torque_i), vec(o.torque_j)});
 }
 
 BondResult SolidBond::finish(const BondState& s, double room, double m2, double t2w2, double v_n,
@@ -99,8 +103,7 @@ BondBreakMode SolidBond::breaks(const BondState& s) const {
   const double m2 = norm2(s.bend_moment) * bend_stress_ * bend_stress_;
   const double t2w2 = 2.0 * (norm2(s.shear_force) * inv_area_ * inv_area_ +
                              s.twist_moment * s.twist_moment * twist_stress_ * twist_stress_);
-  if (room > 0.0 && m2 <= room * room && t2w2 <= tau_max_ * tau_max_)
-    return BondBreakMode::kIntact;
+  if (room > 0.0 && m2 <= room * room && t2w2 <= tau_max_ * tau_max_) return BondBreakMode::kIntact;
   return classify(s);
 }
 

@@ -278,7 +278,6 @@ void System::sort_spatially() {
   return true;
 }
 
-
 void System::break_bond(std::size_t b, const BondResult& r) {
   const Particles& p = particles_;
   const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];

@@ -143,8 +143,8 @@ class System {
   BondTable bonds_;
   SolidBond bond_law_;
   std::vector<PairLoad> bond_load_;
-  std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (see bond_broken_)
-  std::vector<BondResult> bond_broken_;  // results of bonds breaking this step
+  std::vector<std::uint8_t> bond_flag_;     // 0 none, 1 loaded, 2 breaks (see bond_broken_)
+  std::vector<BondResult> bond_broken_;     // results of bonds breaking this step
   std::vector<std::uint32_t> intact_list_;  // scratch: intact bonds in table order
   double broken_bond_energy_ = 0.0;
   // Per particle (storage index) and wall, flat [a * walls + w]: tangential history, contact

@@ -1,9 +1,7 @@
 // The solid bond law under prescribed kinematics, against the closed forms of MODEL.md §3:
 // axial, shear, bending and twisting stiffness (beam theory with k_n = E_b / L0), breakage at
 // the strength limit, and objectivity under rigid rotation (MUSEN's pitfalls).
-#include "engine/bonds/bond_batch.hpp"
 #include "engine/bonds/solid_bond.hpp"
-#include "engine/core/random.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +9,9 @@
 #include <cstring>
 #include <numbers>
 
+#include "engine/bonds/bond_batch.hpp"
 #include "engine/contact/kinematics.hpp"
+#include "engine/core/random.hpp"
 #include "tests/support/close.hpp"
 
 namespace aggfit::testing {

@@ -1,7 +1,8 @@
 // van der Waals law values against Eq. 16 (MODEL.md §4).
+#include "engine/contact/van_der_waals.hpp"
+
 #include <gtest/gtest.h>
 
-#include "engine/contact/van_der_waals.hpp"
 #include "tests/support/close.hpp"
 
 namespace aggfit::testing {
