@@ -121,6 +121,7 @@ std::size_t System::create_bonds(double create_gap) {
 }
 
 void System::initialize() {
+  bonds_.remap(particles_);  // bond_time() reads storage indices
   if (options_.time_step > 0.0) {
     dt_ = options_.time_step;
     dt_source_ = "user";
@@ -133,7 +134,6 @@ void System::initialize() {
       dt_source_ = "bond";
     }
   }
-  bonds_.remap(particles_);
   id_order_ = particles_.id_order();
   const std::size_t n = particles_.size();
   wall_history_.assign(n * walls_.size(), Vec3{});
