@@ -3,7 +3,8 @@
 // exactly the operations the scalar code does, in the same order, so the batched engine and the
 // scalar law give bitwise-identical results (a test checks it). See solid_bond.hpp for the
 // physics and docs/solid-bond.md for the equations. Include it only where bonds are updated:
-// its 4-lane type needs -Wno-psabi (the lanes never cross a non-inline call).
+// its 4-lane type needs -Wno-psabi, and every function here is always_inline so that lanes never
+// cross a call between the AVX2 kernel clone and default-target code (their ABIs differ).
 #pragma once
 
 #include <cmath>
@@ -94,6 +95,16 @@ template <class T>
   k.w_j = w_j;
 }
 
+// Turns a tangent vector with the pair: minimal rotation n_prev -> n (sum = n_prev + n,
+// inv_1c = 1 / (1 + n_prev . n)), round-off projection, Cayley spin about n.
+template <class T>
+[[gnu::always_inline]] inline V3<T> turn(V3<T> v, const V3<T>& n, const V3<T>& sum, const T& inv_1c,
+                                         const T& cos_s, const T& sin_s) {
+  v = v - (dot(v, n) * inv_1c) * sum;  // tumble
+  v = v - dot(v, n) * n;               // round-off
+  return cos_s * v + sin_s * cross(n, v);
+}
+
 // One step of the bond: turn the stored loads with the pair, add the increments, fill the
 // loads and the breakage pre-check inputs.
 template <class T>
@@ -108,13 +119,8 @@ template <class T>
   const T h = 0.25 * spin * spin;
   const T inv_1h = 1.0 / (1.0 + h);
   const T cos_s = (1.0 - h) * inv_1h, sin_s = spin * inv_1h;
-  auto turn = [&](V3<T> v) {
-    v = v - (dot(v, n) * inv_1c) * sum;  // tumble
-    v = v - dot(v, n) * n;               // round-off
-    return cos_s * v + sin_s * cross(n, v);
-  };
-  s.shear = turn(s.shear);
-  s.bend = turn(s.bend);
+  s.shear = turn(s.shear, n, sum, inv_1c, cos_s, sin_s);
+  s.bend = turn(s.bend, n, sum, inv_1c, cos_s, sin_s);
   s.normal_prev = n;
 
   // 2. Increments (Eq. 8–11).
