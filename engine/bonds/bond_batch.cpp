@@ -10,22 +10,21 @@ namespace {
 using bond_math::Lanes;
 using bond_math::V3;
 
-// Gathers four values (or Vec3s) into lanes. Everything that takes or returns lanes by value
-// must be inlined into the kernel: its AVX2 clone and a default-target helper would disagree on
-// how a 32-byte vector is returned (GCC's -Wpsabi note), which breaks unoptimized builds.
-struct Gather {
-  double v[4];
-  [[gnu::always_inline]] Lanes lanes() const { return Lanes{v[0], v[1], v[2], v[3]}; }
-};
-struct Gather3 {
-  Gather x, y, z;
-  [[gnu::always_inline]] void set(int l, const Vec3& a) {
-    x.v[l] = a.x;
-    y.v[l] = a.y;
-    z.v[l] = a.z;
-  }
-  [[gnu::always_inline]] V3<Lanes> lanes() const { return {x.lanes(), y.lanes(), z.lanes()}; }
-};
+// Builds lanes from four scalars at once (the compiler then assembles them in registers).
+// Everything that takes or returns lanes by value, lambdas included, is always_inline: the
+// kernel's AVX2 clone and default-target helpers would disagree on how a 32-byte vector is
+// returned (GCC's -Wpsabi note), which breaks unoptimized builds (the asan preset).
+#define AGGFIT_INLINE __attribute__((always_inline))
+template <typename F>
+[[gnu::always_inline]] inline Lanes lanes(F&& f) {
+  return Lanes{f(0), f(1), f(2), f(3)};
+}
+template <typename F>
+[[gnu::always_inline]] inline V3<Lanes> lanes3(F&& f) {
+  return {lanes([&](int l) AGGFIT_INLINE { return f(l).x; }),
+          lanes([&](int l) AGGFIT_INLINE { return f(l).y; }),
+          lanes([&](int l) AGGFIT_INLINE { return f(l).z; })};
+}
 [[gnu::always_inline]] inline Vec3 get(const V3<Lanes>& v, int l) {
   return {v.x[l], v.y[l], v.z[l]};
 }
@@ -42,33 +41,32 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_bond_batch(
     i[l] = table.index_i[bond[l]];
     j[l] = table.index_j[bond[l]];
   }
-  Gather3 dx, dv, w_i, w_j, shear, bend, normal_prev;
-  Gather r_i, r_j, length0, inv_length0, normal_force, twist, m_eff{};
-  const bool damped = law.params().damping_ratio > 0.0;
-  for (int l = 0; l < 4; ++l) {
-    dx.set(l, p.position[j[l]] - p.position[i[l]]);
-    dv.set(l, p.velocity[j[l]] - p.velocity[i[l]]);
-    w_i.set(l, p.omega[i[l]]);
-    w_j.set(l, p.omega[j[l]]);
-    r_i.v[l] = p.radius[i[l]];
-    r_j.v[l] = p.radius[j[l]];
-    m_eff.v[l] = damped ? p.mass[i[l]] * p.mass[j[l]] / (p.mass[i[l]] + p.mass[j[l]]) : 0.0;
-    const BondState& in = table.state[bond[l]];
-    length0.v[l] = in.length0;
-    inv_length0.v[l] = in.inv_length0;
-    normal_force.v[l] = in.normal_force;
-    twist.v[l] = in.twist_moment;
-    shear.set(l, in.shear_force);
-    bend.set(l, in.bend_moment);
-    normal_prev.set(l, in.normal_prev);
-  }
-  bond_math::State<Lanes> s{length0.lanes(),    inv_length0.lanes(), normal_force.lanes(),
-                            twist.lanes(),      shear.lanes(),       bend.lanes(),
-                            normal_prev.lanes()};
+  const V3<Lanes> dx =
+      lanes3([&](int l) AGGFIT_INLINE { return p.position[j[l]] - p.position[i[l]]; });
+  const V3<Lanes> dv =
+      lanes3([&](int l) AGGFIT_INLINE { return p.velocity[j[l]] - p.velocity[i[l]]; });
+  const V3<Lanes> w_i = lanes3([&](int l) AGGFIT_INLINE { return p.omega[i[l]]; });
+  const V3<Lanes> w_j = lanes3([&](int l) AGGFIT_INLINE { return p.omega[j[l]]; });
+  const Lanes r_i = lanes([&](int l) AGGFIT_INLINE { return p.radius[i[l]]; });
+  const Lanes r_j = lanes([&](int l) AGGFIT_INLINE { return p.radius[j[l]]; });
+  bond_math::State<Lanes> s;
+  const BondState* in[4];
+  for (int l = 0; l < 4; ++l) in[l] = &table.state[bond[l]];
+  s.length0 = lanes([&](int l) AGGFIT_INLINE { return in[l]->length0; });
+  s.inv_length0 = lanes([&](int l) AGGFIT_INLINE { return in[l]->inv_length0; });
+  s.normal_force = lanes([&](int l) AGGFIT_INLINE { return in[l]->normal_force; });
+  s.twist = lanes([&](int l) AGGFIT_INLINE { return in[l]->twist_moment; });
+  s.shear = lanes3([&](int l) AGGFIT_INLINE { return in[l]->shear_force; });
+  s.bend = lanes3([&](int l) AGGFIT_INLINE { return in[l]->bend_moment; });
+  s.normal_prev = lanes3([&](int l) AGGFIT_INLINE { return in[l]->normal_prev; });
   bond_math::Kinematics<Lanes> k;
-  bond_math::kinematics(dx.lanes(), dv.lanes(), w_i.lanes(), w_j.lanes(), r_i.lanes(), r_j.lanes(),
-                        k);
-  k.m_eff = m_eff.lanes();
+  bond_math::kinematics(dx, dv, w_i, w_j, r_i, r_j, k);
+  k.m_eff = Lanes{0, 0, 0, 0};
+  if (law.params().damping_ratio > 0.0) {
+    k.m_eff = lanes([&](int l) AGGFIT_INLINE {
+      return p.mass[i[l]] * p.mass[j[l]] / (p.mass[i[l]] + p.mass[j[l]]);
+    });
+  }
   bond_math::Out<Lanes> o;
   bond_math::step(law.constants(), dt, k, s, o);
   for (int l = 0; l < count; ++l) {  // scatter and decide breakage per bond
