@@ -103,8 +103,8 @@ class SolidBond {
   }
 
   // Advances `s` by one step of the pair described by `k` and returns the loads on the pair.
-  // When the bond breaks, `broken` tells how and the returned loads are zero. Inline: it runs
-  // in the bond loop.
+  // When the bond breaks, `broken` tells how and the returned loads are zero. The engine's bond
+  // loop gets bitwise the same results four bonds at a time (bond_batch.hpp).
   BondResult evaluate(const PairKinematics& k, BondState& s) const;
 
   // Stresses of a bond state (Eq. 12–13).
