@@ -5,7 +5,8 @@
 // Sign convention of MODEL.md §2: n from i to j, v_rel = v_cj - v_ci, omega_rel = w_j - w_i;
 // returned loads act on i. The normal force uses the drift-free total form
 // F_n = Nsf k_n A_b (d - L0) (tension > 0); shear force and moments are incremental, turned
-// with the pair each step (unit-vector tumble plus mean spin) and re-projected at their length.
+// with the pair each step (unit-vector tumble plus mean spin, as exact rotations that keep
+// their lengths) and re-projected onto the tangent plane.
 #pragma once
 
 #include <cmath>
