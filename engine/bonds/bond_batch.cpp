@@ -77,8 +77,8 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_bond_batch(
     st.bend_moment = get(s.bend, l);
     st.normal_prev = get(s.normal_prev, l);
     const PairLoad load{get(o.force_i, l), get(o.torque_i, l), get(o.torque_j, l)};
-    const double room = o.room[l], tau_max = law.constants().tau_max;
-    if (room > 0.0 && o.m2[l] <= room * room && o.t2w2[l] <= tau_max * tau_max) {
+    const double room = o.room[l];
+    if (law.clearly_intact(room, o.m2[l], o.t2w2[l])) {
       out[l].broken = BondBreakMode::kIntact;  // far from breaking: the common case
       out[l].load = load;
       continue;

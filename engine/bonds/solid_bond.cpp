@@ -84,8 +84,7 @@ BondResult SolidBond::finish(const BondState& s, double room, double m2, double 
                              const Vec3& v_t, double w_n, const Vec3& w_rel, double dt,
                              const PairLoad& load) const {
   BondResult r;
-  const bool safe = room > 0.0 && m2 <= room * room && t2w2 <= tau_max_ * tau_max_;
-  r.broken = safe ? BondBreakMode::kIntact : classify(s);
+  r.broken = clearly_intact(room, m2, t2w2) ? BondBreakMode::kIntact : classify(s);
   if (r.broken == BondBreakMode::kIntact) {
     r.load = load;
     return r;
@@ -103,7 +102,7 @@ BondBreakMode SolidBond::breaks(const BondState& s) const {
   const double m2 = norm2(s.bend_moment) * bend_stress_ * bend_stress_;
   const double t2w2 = 2.0 * (norm2(s.shear_force) * inv_area_ * inv_area_ +
                              s.twist_moment * s.twist_moment * twist_stress_ * twist_stress_);
-  if (room > 0.0 && m2 <= room * room && t2w2 <= tau_max_ * tau_max_) return BondBreakMode::kIntact;
+  if (clearly_intact(room, m2, t2w2)) return BondBreakMode::kIntact;
   return classify(s);
 }
 

@@ -119,6 +119,12 @@ class SolidBond {
 
   // The derived constants bond_math::step works with.
   const BondConstants& constants() const { return constants_; }
+  // Pre-check of Eq. 14–15 without square roots (a + b <= sqrt(2 (a^2 + b^2))): true when the
+  // bond certainly holds, given the room sigma_max - F_n/A left for bending, the squared bending
+  // stress m2 and 2 x the sum of the squared shear and twist stresses t2w2.
+  bool clearly_intact(double room, double m2, double t2w2) const {
+    return room > 0.0 && m2 <= room * room && t2w2 <= tau_max_ * tau_max_;
+  }
   // Completes a step computed by bond_math::step: the breakage decision (pre-check, then the
   // exact criterion), the released energy when the bond breaks, otherwise the loads.
   BondResult finish(const BondState& s, double room, double m2, double t2w2, double v_n,

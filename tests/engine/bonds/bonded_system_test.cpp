@@ -178,18 +178,12 @@ TEST(VanDerWaalsPullOff, SphereLeavesAWallOnlyAbovePullOffForce) {
     SystemOptions o = options_with(0.3, 0.4, 0.0);
     o.vdw.hamaker = 0.0;
     o.wall_hamaker = 6.5e-20;
-    auto s = make_system(o);
+    const double f_pull = o.wall_hamaker * kR / (6 * o.vdw.min_separation * o.vdw.min_separation);
+    const double mass = silica().density * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR;
+    o.gravity = {0, 0, factor * f_pull / mass};  // pulls away from the wall
+    auto t = make_system(o);
     PlaneWall w;
     w.material = 1;
-    s->add_wall(w);
-    s->particles().add(0, {0, 0, kR}, kR, silica().density);
-    const double f_pull = o.wall_hamaker * kR / (6 * o.vdw.min_separation * o.vdw.min_separation);
-    s->options();
-    auto& p = s->particles();
-    const double g = factor * f_pull / p.mass[0];
-    SystemOptions with_g = o;
-    with_g.gravity = {0, 0, g};  // pulls away from the wall
-    auto t = make_system(with_g);
     t->add_wall(w);
     t->particles().add(0, {0, 0, kR}, kR, silica().density);
     t->initialize();
@@ -208,14 +202,12 @@ TEST(VanDerWaalsPullOff, SphereLeavesAFixedSphereOnlyAbovePullOffForce) {
     SystemOptions o = options_with(0.3, 0.4, 0.0);
     o.vdw.hamaker = 6.5e-20;
     const double f_pull = o.vdw.hamaker * 0.5 * kR / (6 * std::pow(o.vdw.min_separation, 2));
-    auto s = make_system(o);
-    s->particles().add(0, {0, 0, 0}, kR, silica().density);
-    s->particles().add(1, {0, 0, 2 * kR}, kR, silica().density);
-    s->particles().fixed[0] = 1;
-    SystemOptions with_g = o;
-    with_g.gravity = {0, 0, factor * f_pull / s->particles().mass[1]};
-    auto t = make_system(with_g);
-    t->particles() = s->particles();
+    const double mass = silica().density * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR;
+    o.gravity = {0, 0, factor * f_pull / mass};
+    auto t = make_system(o);
+    t->particles().add(0, {0, 0, 0}, kR, silica().density);
+    t->particles().add(1, {0, 0, 2 * kR}, kR, silica().density);
+    t->particles().fixed[0] = 1;
     t->initialize();
     t->run(200000);
     const Particles& p = t->particles();
