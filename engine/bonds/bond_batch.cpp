@@ -76,7 +76,8 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_bond_batch(
     st.shear_force = get(s.shear, l);
     st.bend_moment = get(s.bend, l);
     st.normal_prev = get(s.normal_prev, l);
-    const PairLoad load{get(o.force_i, l), get(o.torque_i, l), get(o.torque_j, l)};
+    PairLoad load{get(o.force_i, l), get(o.torque_i, l), get(o.torque_j, l)};
+    load.damping_loss = o.damping_loss[l];
     const double room = o.room[l];
     if (law.clearly_intact(room, o.m2[l], o.t2w2[l])) {
       out[l].broken = BondBreakMode::kIntact;  // far from breaking: the common case

@@ -76,6 +76,7 @@ struct Out {
   T v_n, w_n;                         // for the released energy of a bond that breaks
   V3<T> v_t, w_rel;
   T room, m2, t2w2;  // breakage pre-check inputs (see SolidBond::breaks)
+  T damping_loss;    // energy the bond's dampers dissipate this step (0 without damping)
 };
 
 // Kinematics of a pair from particle data; d2 = |x_j - x_i|^2.
@@ -145,9 +146,13 @@ template <class T>
   // 4. Loads on i.
   T f_n = s.normal_force;
   V3<T> f_t = s.shear;
+  o.damping_loss = T{};
   if (c.damping > 0.0) {
-    f_n = f_n + 2.0 * c.damping * root(k.m_eff * kn * c.area) * o.v_n;
-    f_t = f_t + (2.0 * c.damping * root(k.m_eff * kt * c.area)) * o.v_t;
+    const T c_n = 2.0 * c.damping * root(k.m_eff * kn * c.area);
+    const T c_t = 2.0 * c.damping * root(k.m_eff * kt * c.area);
+    f_n = f_n + c_n * o.v_n;
+    f_t = f_t + c_t * o.v_t;
+    o.damping_loss = (c_n * o.v_n * o.v_n + c_t * dot(o.v_t, o.v_t)) * dt;
   }
   const V3<T> moment = s.twist * n + s.bend;
   const V3<T> n_x_ft = cross(n, f_t);

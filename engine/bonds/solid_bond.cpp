@@ -76,8 +76,9 @@ BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
   s.shear_force = vec(bs.shear);
   s.bend_moment = vec(bs.bend);
   s.normal_prev = vec(bs.normal_prev);
-  return finish(s, o.room, o.m2, o.t2w2, o.v_n, vec(o.v_t), o.w_n, vec(o.w_rel), k.dt,
-                {vec(o.force_i), vec(o.torque_i), vec(o.torque_j)});
+  PairLoad load{vec(o.force_i), vec(o.torque_i), vec(o.torque_j)};
+  load.damping_loss = o.damping_loss;
+  return finish(s, o.room, o.m2, o.t2w2, o.v_n, vec(o.v_t), o.w_n, vec(o.w_rel), k.dt, load);
 }
 
 BondResult SolidBond::finish(const BondState& s, double room, double m2, double t2w2, double v_n,

@@ -37,6 +37,18 @@ struct HertzNormal {
   }
 };
 
+// What a contact remembers of its last step for the energy budget (MODEL.md §6): velocity
+// Verlet applies each force half in the step before and half in the step after, so the energy a
+// force takes from the motion in a step is the mean of its last and current values times the
+// displacement. Booking c v^2 dt instead is biased by ~ c dt / m (5 % at e = 0.5).
+struct ContactMemory {
+  Vec3 tangential_force;        // tangential force on i, N
+  double normal_damping = 0.0;  // c_n v_n, N
+  // S_t |h|^2 / 2, J. While sliding the history holds (F_t - c_t v_t) / S_t, and this energy does
+  // not vanish as the contact opens: the engine books what is left when it ends as friction.
+  double spring_energy = 0.0;
+};
+
 // Viscous damping c = 2 sqrt(5/6) |beta| sqrt(S m*), applied to both normal and tangential.
 struct RestitutionDamping {
   double factor;  // 2 sqrt(5/6) |beta|, dimensionless
@@ -61,8 +73,15 @@ struct MindlinTangential {
 
   // Advances `history` (j's tangential displacement relative to i) and returns the tangential
   // force on i. `normal_force_magnitude` is |F_n| of the Hertz law (spring + damping).
+  // Budget (MODEL.md §6): the energy the tangential force takes from the relative motion in this
+  // step, (F_prev + F)/2 . v_t dt (the trapezoid velocity Verlet applies), minus the change of
+  // the spring energy S_t |h|^2 / 2 since the last step is dissipated: by the damper while
+  // sticking (`damping_loss`; it also takes the small energy change of the incremental Mindlin
+  // spring as S_t varies with the overlap), by friction while sliding (`slip_loss`; the damper is
+  // then part of the capped force). `memory` holds the last step's force and spring energy.
   Vec3 force(const PairKinematics& k, const Vec3& v_t, double s_t, double c_t,
-             double normal_force_magnitude, Vec3& history) const {
+             double normal_force_magnitude, Vec3& history, const ContactMemory& memory,
+             double& damping_loss, double& slip_loss) const {
     // Keep the stored displacement in the current tangent plane at its old length.
     const double old_len2 = norm2(history);
     if (old_len2 > 0.0) {
@@ -74,10 +93,14 @@ struct MindlinTangential {
     Vec3 f = s_t * history + c_t * v_t;
     const double cap = friction * normal_force_magnitude;
     const double f2 = norm2(f);
-    if (f2 > cap * cap) {
+    const bool sliding = f2 > cap * cap;
+    if (sliding) {
       f = f2 > 0.0 ? f * (cap / std::sqrt(f2)) : Vec3{};
       history = (f - c_t * v_t) * (1.0 / s_t);  // sliding stores no energy
     }
+    const double loss = 0.5 * dot(memory.tangential_force + f, v_t) * k.dt -
+                        (0.5 * s_t * norm2(history) - memory.spring_energy);
+    (sliding ? slip_loss : damping_loss) = loss;
     return f;
   }
 };
@@ -119,9 +142,15 @@ class HertzMindlin {
   const HertzNormal& normal() const { return normal_; }
   const MindlinTangential& tangential() const { return tangential_; }
 
-  // Evaluates an overlapping pair (k.overlap > 0); `history` is its tangential displacement.
-  // Always inlined: the pair loop then keeps the kinematics in registers.
-  [[gnu::always_inline]] inline PairLoad evaluate(const PairKinematics& k, Vec3& history) const {
+  // Evaluates an overlapping pair (k.overlap > 0); `history` is its tangential displacement and
+  // `memory` what the budget keeps of its last step (updated here). Always inlined: the pair
+  // loop then keeps the kinematics in registers.
+  PairLoad evaluate(const PairKinematics& k, Vec3& history) const {
+    ContactMemory memory;
+    return evaluate(k, history, memory);
+  }
+  [[gnu::always_inline]] inline PairLoad evaluate(const PairKinematics& k, Vec3& history,
+                                                  ContactMemory& memory) const {
     PairLoad out;
     const double delta = k.overlap;
     const double root = std::sqrt(k.r_eff * delta);
@@ -134,12 +163,25 @@ class HertzMindlin {
     const double s_t = tangential_.stiffness_from_root(root);
     // c_t = factor sqrt(S_t m*) = c_n sqrt(S_t / S_n) = c_n sqrt(4 G* / E*): no second sqrt.
     const double c_t = c_n * tangential_damping_ratio_;
-    const Vec3 f_t = tangential_.force(k, v_t, s_t, c_t, std::fabs(c_n * v_n - fe), history);
+    double tangential_damping = 0.0;
+    const Vec3 f_t = tangential_.force(k, v_t, s_t, c_t, std::fabs(c_n * v_n - fe), history, memory,
+                                       tangential_damping, out.friction_loss);
+    memory.tangential_force = f_t;
+    memory.spring_energy = 0.5 * s_t * norm2(history);
     out.force_i = f_n + f_t;
     const Vec3 n_x_ft = cross(k.n, f_t);
-    out.torque_i = k.arm_i * n_x_ft + rolling_.torque(k.omega_i, k.inertia_i, k.arm_i, fe, k.dt);
-    out.torque_j = k.arm_j * n_x_ft + rolling_.torque(k.omega_j, k.inertia_j, k.arm_j, fe, k.dt);
+    const Vec3 roll_i = rolling_.torque(k.omega_i, k.inertia_i, k.arm_i, fe, k.dt);
+    const Vec3 roll_j = rolling_.torque(k.omega_j, k.inertia_j, k.arm_j, fe, k.dt);
+    out.torque_i = k.arm_i * n_x_ft + roll_i;
+    out.torque_j = k.arm_j * n_x_ft + roll_j;
     out.normal_elastic = fe;
+    // Budget (MODEL.md §6): the normal damper's mean force times the step's approach, the
+    // tangential share from above and the rolling torques' -tau . omega.
+    const double normal_damping = c_n * v_n;
+    out.damping_loss =
+        0.5 * (memory.normal_damping + normal_damping) * v_n * k.dt + tangential_damping;
+    memory.normal_damping = normal_damping;
+    out.rolling_loss = -(dot(roll_i, k.omega_i) + dot(roll_j, k.omega_j)) * k.dt;
     return out;
   }
 

@@ -27,6 +27,11 @@ struct PairLoad {
   Vec3 torque_i;              // N m, about i's centre
   Vec3 torque_j;              // N m, about j's centre
   double normal_elastic = 0;  // |F_n^c|, the Hertz spring force magnitude, N
+  // Energy the pair dissipated in this step (MODEL.md §6 budget), J, each >= 0: viscous damping
+  // (contact or bond), sliding friction and rolling friction.
+  double damping_loss = 0;
+  double friction_loss = 0;
+  double rolling_loss = 0;
 };
 
 }  // namespace aggfit

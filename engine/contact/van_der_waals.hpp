@@ -21,14 +21,16 @@ struct VanDerWaals {
     const double a = std::max(gap, min_separation);
     return hamaker * r_eff / (6.0 * a * a);
   }
-  // Potential energy relative to infinite separation, continuous for gap >= z:
-  // U = -A_H R* / (6 a) (beyond the cut-off 0: the cut-off step is a modelling choice). For
-  // overlapping pairs the constant force continues: U = -A_H R*/(6 z) + F_z (z - gap).
+  // Potential energy of the truncated force, zero at and beyond the cut-off so that it is
+  // continuous everywhere (pairs crossing a_cut keep the energy budget closed):
+  // U = -A_H R* / 6 (1/a - 1/a_cut) for z <= a < a_cut; for overlapping pairs the constant force
+  // continues: U(z) - F_z (z - gap).
   double energy(double r_eff, double gap) const {
     if (!(gap < cutoff)) return 0.0;
-    if (gap >= min_separation) return -hamaker * r_eff / (6.0 * gap);
+    const double shift = 1.0 / cutoff;
+    if (gap >= min_separation) return -hamaker * r_eff / 6.0 * (1.0 / gap - shift);
     const double fz = hamaker * r_eff / (6.0 * min_separation * min_separation);
-    return -hamaker * r_eff / (6.0 * min_separation) - fz * (min_separation - gap);
+    return -hamaker * r_eff / 6.0 * (1.0 / min_separation - shift) - fz * (min_separation - gap);
   }
 };
 

@@ -136,24 +136,30 @@ void System::initialize() {
   }
   id_order_ = particles_.id_order();
   const std::size_t n = particles_.size();
+  losses_.resize(n);  // tallies survive re-initialization (walls or bonds added later)
   wall_history_.assign(n * walls_.size(), Vec3{});
+  wall_memory_.assign(n * walls_.size(), ContactMemory{});
   wall_active_.assign(n * walls_.size(), 0);
   wall_force_.assign(n * walls_.size(), Vec3{});
   pair_history_.clear();
+  pair_memory_.clear();
   pair_active_.clear();
   rebuild_neighbors();
+  // The initial forces belong to no step: nothing is dissipated by evaluating them.
+  const std::vector<Losses> before = losses_;
   compute_forces();
+  losses_ = before;
   initialized_ = true;
 }
 
 void System::rebuild_neighbors() {
   // Carry contact history across the rebuild, keyed by particle IDs.
-  std::unordered_map<std::uint64_t, Vec3> carried;
+  std::unordered_map<std::uint64_t, std::pair<Vec3, ContactMemory>> carried;
   for (std::size_t q = 0; q < pair_active_.size(); ++q) {
     if (!pair_active_[q]) continue;
     carried.emplace(
         pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]),
-        pair_history_[q]);
+        std::pair{pair_history_[q], pair_memory_[q]});
   }
   if (options_.sort_particles) sort_spatially();
   // Wall candidates: within R + skin now, so a contact cannot begin before the next rebuild
@@ -179,6 +185,7 @@ void System::rebuild_neighbors() {
   const std::size_t pairs = neighbors_.pair_count();
   pair_load_.assign(pairs, PairLoad{});
   pair_history_.assign(pairs, Vec3{});
+  pair_memory_.assign(pairs, ContactMemory{});
   pair_active_.assign(pairs, 0);
   pair_loaded_.assign(pairs, 0);
   pair_bond_.assign(pairs, -1);
@@ -199,7 +206,8 @@ void System::rebuild_neighbors() {
     auto it = carried.find(
         pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]));
     if (it == carried.end()) continue;
-    pair_history_[q] = it->second;
+    pair_history_[q] = it->second.first;
+    pair_memory_[q] = it->second.second;
     pair_active_[q] = 1;
   }
 }
@@ -229,6 +237,11 @@ void System::sort_spatially() {
     return key[u] != key[v] ? key[u] < key[v] : p.id[u] < p.id[v];
   });
   p.permute(order);
+  {
+    std::vector<Losses> out(n);
+    for (std::size_t k = 0; k < n; ++k) out[k] = losses_[order[k]];
+    losses_.swap(out);
+  }
   const std::size_t nw = walls_.size();
   if (nw > 0) {
     auto permute_slots = [&](auto& slots) {
@@ -238,6 +251,7 @@ void System::sort_spatially() {
       slots.swap(out);
     };
     permute_slots(wall_history_);
+    permute_slots(wall_memory_);
     permute_slots(wall_active_);
     permute_slots(wall_force_);
   }
@@ -257,20 +271,27 @@ void System::sort_spatially() {
     return bond < 0 || !bonds_.intact[bond];
   };
   if (!(d2 < reach * reach)) {
+    double released = 0.0;
     if (pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
+      released = pair_memory_[q].spring_energy;
       pair_active_[q] = 0;
       pair_history_[q] = Vec3{};
+      pair_memory_[q] = ContactMemory{};
     }
     const double vdw_reach = reach + options_.vdw.cutoff;
-    if (!options_.vdw.active() || !(d2 < vdw_reach * vdw_reach) || !unbonded()) return false;
-    const double d = std::sqrt(d2);
+    const bool vdw = options_.vdw.active() && d2 < vdw_reach * vdw_reach && unbonded();
+    if (!vdw && released == 0.0) return false;
     load = PairLoad{};
-    load.force_i = (options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
+    load.friction_loss = released;  // the tangential spring's energy is lost with the history
+    if (vdw) {
+      const double d = std::sqrt(d2);
+      load.force_i = (options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
+    }
     return true;
   }
   const double d = std::sqrt(d2);
   const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
-  load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q]);
+  load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q], pair_memory_[q]);
   pair_active_[q] = 1;
   max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
   if (options_.vdw.active() && unbonded())  // attraction through overlap, a' = z
@@ -285,6 +306,10 @@ void System::break_bond(std::size_t b, const BondResult& r) {
   const double d = norm(dx);
   const double arm_i = p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j]);
   broken_bond_energy_ += r.released_energy;
+  if (options_.vdw.active()) {
+    const double reach = p.radius[i] + p.radius[j];
+    vdw_switch_on_ -= options_.vdw.energy(p.radius[i] * p.radius[j] / reach, d - reach);
+  }
   bonds_.mark_broken(b, r.broken, steps_, p.position[i] + (arm_i / d) * dx);
 }
 
@@ -301,20 +326,26 @@ void System::break_bond(std::size_t b, const BondResult& r) {
     const bool vdw = options_.wall_hamaker > 0.0 && gap < options_.vdw.cutoff;
     if (!(gap < 0.0) && !vdw) {
       if (wall_active_[slot]) {
+        losses_[a].friction += wall_memory_[slot].spring_energy;
         wall_active_[slot] = 0;
         wall_history_[slot] = Vec3{};
+        wall_memory_[slot] = ContactMemory{};
       }
       continue;
     }
     Vec3 force, torque;
     if (gap < 0.0) {
       const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt_);
-      const PairLoad l = law(p.material[a], wall.material).evaluate(k, wall_history_[slot]);
+      const PairLoad l =
+          law(p.material[a], wall.material).evaluate(k, wall_history_[slot], wall_memory_[slot]);
       force = l.force_i;
       torque = l.torque_i;
+      losses_[a].add_contact(l);
       max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
     } else {
-      wall_history_[slot] = Vec3{};  // vdW only: no contact history
+      losses_[a].friction += wall_memory_[slot].spring_energy;  // contact ended
+      wall_history_[slot] = Vec3{};                             // vdW only: no contact history
+      wall_memory_[slot] = ContactMemory{};
     }
     if (vdw) {
       VanDerWaals wall_vdw = options_.vdw;
@@ -326,7 +357,10 @@ void System::break_bond(std::size_t b, const BondResult& r) {
     f += force;
     t += torque;
   }
-  if (options_.global_damping > 0.0) f -= (options_.global_damping * p.mass[a]) * p.velocity[a];
+  if (options_.global_damping > 0.0) {
+    const double c = options_.global_damping * p.mass[a];
+    f -= c * p.velocity[a];  // booked in the second half kick (System::step)
+  }
 }
 
 void System::compute_forces() {
@@ -351,6 +385,7 @@ void System::compute_forces() {
       for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) {
         if (!evaluate_pair(q, l, max_ratio)) continue;
         const std::uint32_t j = neighbors_.second(q);
+        losses_[a].add_contact(l);
         p.force[a] += l.force_i;
         p.torque[a] += l.torque_i;
         p.force[j] -= l.force_i;
@@ -371,6 +406,7 @@ void System::compute_forces() {
           continue;
         }
         const std::uint32_t i = bonds_.index_i[batch[lane]], j = bonds_.index_j[batch[lane]];
+        losses_[i].bond_damping += r.load.damping_loss;
         p.force[i] += r.load.force_i;
         p.torque[i] += r.load.torque_i;
         p.force[j] -= r.load.force_i;
@@ -430,6 +466,7 @@ void System::compute_forces() {
           f -= l.force_i;
           t += l.torque_j;
         } else {
+          losses_[a].add_contact(l);  // booked on the first particle, as in the one-thread pass
           f += l.force_i;
           t += l.torque_i;
         }
@@ -441,6 +478,7 @@ void System::compute_forces() {
           f -= l.force_i;
           t += l.torque_j;
         } else {
+          losses_[a].bond_damping += l.damping_loss;
           f += l.force_i;
           t += l.torque_i;
         }
@@ -514,14 +552,26 @@ void System::step() {
     check_finite();  // a rebuild on non-finite positions would be meaningless
     rebuild_neighbors();
   }
+  wall_force_before_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) wall_force_before_[w] = walls_[w].force;
   compute_forces();
+  // Work done by each wall on the particles over the step: minus the mean force it received
+  // (trapezoid, like the two half kicks) times its displacement.
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    PlaneWall& wall = walls_[w];
+    wall.work -= 0.5 * dot(wall_force_before_[w] + wall.force, wall.velocity) * dt;
+  }
 
-  // Integrator, second half kick.
+  // Integrator, second half kick. The drag -c m v(t + dt/2) acts half before and half after
+  // t + dt, so its share of the budget is c m v(t + dt/2) . v(t + dt) dt.
+  const double drag = options_.global_damping;
 #pragma omp parallel for schedule(static) num_threads(options_.threads)
   for (std::size_t a = 0; a < p.size(); ++a) {
     if (p.fixed[a]) continue;
+    const Vec3 v_half = p.velocity[a];
     p.velocity[a] += (half / p.mass[a]) * p.force[a];
     p.omega[a] += (half / p.inertia[a]) * p.torque[a];
+    if (drag > 0.0) losses_[a].global_damping += drag * p.mass[a] * dot(v_half, p.velocity[a]) * dt;
   }
   time_ += dt;
   ++steps_;
@@ -605,6 +655,22 @@ double System::vdw_energy() const {
                                norm(p.position[j] - p.position[i]) - reach);
     }
   }
+  return e;
+}
+
+EnergyLedger System::energy_ledger() const {
+  EnergyLedger e;
+  for (const PlaneWall& w : walls_) e.wall_work += w.work;
+  for (std::size_t a : id_order_) {
+    const Losses& l = losses_[a];
+    e.contact_damping += l.contact_damping;
+    e.friction += l.friction;
+    e.rolling_friction += l.rolling;
+    e.bond_damping += l.bond_damping;
+    e.global_damping += l.global_damping;
+  }
+  e.bond_breakage = broken_bond_energy_;
+  e.vdw_switch_on = vdw_switch_on_;
   return e;
 }
 

@@ -49,6 +49,24 @@ struct SystemOptions {
   std::string validate() const;
 };
 
+// Where the energy went since the start (MODEL.md §6), J. Dissipation channels are >= 0.
+struct EnergyLedger {
+  double wall_work = 0;         // work done by all walls on the particles
+  double contact_damping = 0;   // viscous damping of Hertz–Mindlin contacts (normal + tangential)
+  double friction = 0;          // sliding friction (Coulomb slip)
+  double rolling_friction = 0;  // rolling torque
+  double bond_damping = 0;      // viscous bond damping (bond.damping_ratio)
+  double global_damping = 0;    // opt-in global drag
+  double bond_breakage = 0;     // strain energy lost in broken bonds
+  // The vdW potential a pair enters when its bond breaks (minus its value then, >= 0): bonded
+  // pairs have no vdW (MODEL.md §5), so breakage switches the well on.
+  double vdw_switch_on = 0;
+  double dissipated() const {
+    return contact_damping + friction + rolling_friction + bond_damping + global_damping +
+           bond_breakage + vdw_switch_on;
+  }
+};
+
 class System {
  public:
   // materials[0] is the particles' default material; walls and particles refer to indices.
@@ -101,7 +119,12 @@ class System {
   double gravity_energy() const;  // -m g . x summed, J
   double bond_energy() const;     // strain energy of intact bonds, J
   double broken_bond_energy() const { return broken_bond_energy_; }  // released so far, J
-  double vdw_energy() const;          // van der Waals potential of unbonded pairs, J
+  double vdw_energy() const;  // van der Waals potential of unbonded pairs, J
+  // Strain energy of contacts, bonds and vdW together, J.
+  double potential_energy() const { return contact_energy() + bond_energy() + vdw_energy(); }
+  // Work by walls and dissipation by channel since the system was built; summed in particle-ID
+  // order from per-particle tallies, so bitwise independent of threads and storage order.
+  EnergyLedger energy_ledger() const;
   std::size_t contact_count() const;  // overlapping particle pairs
   std::size_t wall_contact_count() const;
   double max_overlap_ratio() const { return max_overlap_ratio_; }  // max delta / R* last step
@@ -136,9 +159,10 @@ class System {
   // Per-pair slots (indexed like the neighbor list): loads and tangential history.
   std::vector<PairLoad> pair_load_;
   std::vector<Vec3> pair_history_;
-  std::vector<std::uint8_t> pair_active_;  // Hertz contact alive (history valid)
-  std::vector<std::uint8_t> pair_loaded_;  // load slot valid this step (several threads)
-  std::vector<std::int32_t> pair_bond_;    // bond index of the pair, or -1
+  std::vector<ContactMemory> pair_memory_;  // last step's damping and tangential forces
+  std::vector<std::uint8_t> pair_active_;   // Hertz contact alive (history valid)
+  std::vector<std::uint8_t> pair_loaded_;   // load slot valid this step (several threads)
+  std::vector<std::int32_t> pair_bond_;     // bond index of the pair, or -1
   // Bonds: the table, the law, per-bond load slots and flags (several threads).
   BondTable bonds_;
   SolidBond bond_law_;
@@ -147,9 +171,23 @@ class System {
   std::vector<BondResult> bond_broken_;     // results of bonds breaking this step
   std::vector<std::uint32_t> intact_list_;  // scratch: intact bonds in table order
   double broken_bond_energy_ = 0.0;
+  double vdw_switch_on_ = 0.0;
+  // Per particle (storage index, permuted with the particles): energy dissipated so far in the
+  // pairs it is the first of, its bonds as i, its walls and its global drag.
+  struct Losses {
+    double contact_damping = 0, friction = 0, rolling = 0, bond_damping = 0, global_damping = 0;
+    void add_contact(const PairLoad& l) {
+      contact_damping += l.damping_loss;
+      friction += l.friction_loss;
+      rolling += l.rolling_loss;
+    }
+  };
+  std::vector<Losses> losses_;
+  std::vector<Vec3> wall_force_before_;  // scratch: wall forces at the start of the step
   // Per particle (storage index) and wall, flat [a * walls + w]: tangential history, contact
   // flag and the force the wall receives.
   std::vector<Vec3> wall_history_;
+  std::vector<ContactMemory> wall_memory_;
   std::vector<std::uint8_t> wall_active_;
   std::vector<Vec3> wall_force_;
   std::vector<std::pair<ParticleId, std::uint32_t>> touching_;  // scratch: (ID, wall slot)

@@ -17,6 +17,7 @@ struct PlaneWall {
   Vec3 velocity;               // m/s; set by updaters, applied by the integrator
   std::uint16_t material = 0;  // index into the system's material table
   Vec3 force;                  // N, received from the particles in the last force compute
+  double work = 0;             // J, done on the particles so far (trapezoidal in time)
 
   // Signed distance of x from the plane (positive on the particles' side).
   double distance(const Vec3& x) const { return dot(x - point, normal); }

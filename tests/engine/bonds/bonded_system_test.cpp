@@ -286,11 +286,53 @@ TEST(BondedEnergy, ReleasedStrainEnergyIsAccountedForWhenBondsBreak) {
   EXPECT_LT(worst, 1e-4);
 }
 
+TEST(EnergyBudget, ClosesWithinOnePercentWhileALidCrushesABondedBall) {
+  // MODEL.md §6: wall work = kinetic + strain (contacts, bonds, vdW) + every dissipation
+  // channel + energy lost in broken bonds. All channels are on: contact damping (e = 0.85),
+  // sliding and rolling friction, bond damping, global drag, vdW, breakage. The bound is the
+  // issue's 1 % of the work; the remainder is the O(dt) timing of the dissipation sums.
+  SystemOptions o = options_with(0.85, 0.4, 0.01);
+  o.vdw.hamaker = 6.5e-20;
+  o.bond.strength_factor = 0.05;
+  o.bond.damping_ratio = 0.05;
+  o.global_damping = 1e6;
+  auto s = bonded_ball(o, 0.0, 9);
+  PlaneWall floor, lid;
+  floor.point = {0, 0, -1.2e-6};
+  floor.material = 1;
+  lid.point = {0, 0, 1.2e-6};
+  lid.normal = {0, 0, -1};
+  lid.material = 1;
+  s->add_wall(floor);
+  const std::size_t top = s->add_wall(lid);
+  s->add_motion(WallMotion(top, {0, 0, -2.0}, 0.25e-6, true));
+  s->initialize();
+  const double e0 = s->kinetic_energy() + s->potential_energy();
+  double worst = 0.0, work = 0.0;
+  EnergyLedger e;
+  for (int k = 0; k < 40; ++k) {
+    s->run(500);
+    e = s->energy_ledger();
+    const double balance =
+        e.wall_work - (s->kinetic_energy() + s->potential_energy() - e0) - e.dissipated();
+    work = std::max(work, std::fabs(e.wall_work));
+    worst = std::max(worst, std::fabs(balance));
+  }
+  EXPECT_LT(s->bonds().intact_count(), s->bonds().size()) << "bonds must break";
+  EXPECT_GT(e.wall_work, 0.0);
+  for (double channel : {e.contact_damping, e.friction, e.rolling_friction, e.bond_damping,
+                         e.global_damping, e.bond_breakage})
+    EXPECT_GT(channel, 1e-6 * e.wall_work) << "every channel takes part";
+  EXPECT_LT(worst, 0.01 * work);
+  std::printf("energy budget: worst imbalance %.3g of the work %.3g J\n", worst / work, work);
+}
+
 struct BondSnapshot {
   std::vector<Vec3> x;
   std::vector<std::uint8_t> intact;
   std::vector<std::uint64_t> broken_step;
   double broken_energy;
+  EnergyLedger ledger;
 };
 
 BondSnapshot crush(int threads, bool sort) {
@@ -318,6 +360,7 @@ BondSnapshot crush(int threads, bool sort) {
   snap.intact = s->bonds().intact;
   snap.broken_step = s->bonds().broken_step;
   snap.broken_energy = s->broken_bond_energy();
+  snap.ledger = s->energy_ledger();
   EXPECT_LT(s->bonds().intact_count(), s->bonds().size()) << "bonds must break in this test";
   return snap;
 }
@@ -329,6 +372,7 @@ TEST(BondedDeterminism, SameResultAtOneAndTwoThreadsWhileBondsBreak) {
     EXPECT_EQ(a.intact, other->intact);
     EXPECT_EQ(a.broken_step, other->broken_step);
     EXPECT_EQ(0, std::memcmp(&a.broken_energy, &other->broken_energy, sizeof(double)));
+    EXPECT_EQ(0, std::memcmp(&a.ledger, &other->ledger, sizeof(EnergyLedger)));
   }
 }
 
