@@ -18,5 +18,8 @@ struct CommonOptions {
 };
 
 int run_simulate(const CommonOptions& options);
+int run_generate(const CommonOptions& options);
+// `aggregate_file` (--aggregate): an aggregate.h5 or particle table; empty = generate one.
+int run_indent(const CommonOptions& options, const std::string& aggregate_file);
 
 }  // namespace aggfit::cli

@@ -34,6 +34,18 @@ int main(int argc, char** argv) {
   CLI::App* sim = app.add_subcommand(
       "simulate", "run a scenario: particles (packing or table) between plane walls that move");
   add_common(sim, simulate);
+  aggfit::cli::CommonOptions generate;
+  CLI::App* gen = app.add_subcommand(
+      "generate", "build an aggregate (random aggregation or FCC/HCP ball): aggregate.h5");
+  add_common(gen, generate);
+  aggfit::cli::CommonOptions indent;
+  std::string aggregate_file;
+  CLI::App* ind = app.add_subcommand(
+      "indent", "flat-punch indentation of an aggregate with its analysis: run.h5, run.xdmf");
+  add_common(ind, indent);
+  ind->add_option("--aggregate", aggregate_file,
+                  "aggregate.h5 or particle table (default: generate from the config)")
+      ->check(CLI::ExistingFile);
 
   try {
     app.parse(argc, argv);
@@ -44,6 +56,8 @@ int main(int argc, char** argv) {
 
   try {
     if (sim->parsed()) return aggfit::cli::run_simulate(simulate);
+    if (gen->parsed()) return aggfit::cli::run_generate(generate);
+    if (ind->parsed()) return aggfit::cli::run_indent(indent, aggregate_file);
   } catch (const aggfit::ConfigError& e) {
     std::fprintf(stderr, "aggfit: config error: %s\n", e.what());
     return 2;

@@ -22,6 +22,11 @@ add_library(aggfit_engine STATIC
   io/hdf5_file.cpp
   io/particle_table.cpp
   protocol/simulate_scenario.cpp
+  protocol/aggregate_builder.cpp
+  analysis/structure.cpp
+  analysis/curve.cpp
+  protocol/indentation.cpp
+  analysis/force_analysis.cpp
   analysis/series_recorder.cpp
 )
 add_library(aggfit::engine ALIAS aggfit_engine)

@@ -120,6 +120,56 @@ SchemaNode simulate_section() {
       });
 }
 
+SchemaNode aggregate_section() {
+  return section(
+      "aggregate", "the aggregate, MODEL.md §8 (aggfit generate; indent builds one if not given)",
+      {
+          choice("structure", "random", {"random", "fcc", "hcp"},
+                 "random: centripetal aggregation; fcc/hcp: a ball cut from the lattice"),
+          integer("particle_count", 3300, Rule::closed(1, 1e7), "number of primary particles"),
+          number("particle_diameter", dim::kLength, 400e-9, Rule::positive(),
+                 "primary particle diameter x (mean of the size distribution)"),
+          number("diameter_spread", dim::kNone, 0.0, Rule::closed_open(0.0, 1.0),
+                 "size distribution: diameters uniform in x (1 +- spread); 0 = monodisperse"),
+          integer("seed", 1, Rule::closed(0, 9.007199254740992e15), "random seed"),
+          number("friction", dim::kNone, 0.0, Rule::nonnegative(),
+                 "friction during aggregation (higher: more porous, fewer bonds)"),
+          number("hamaker", dim::kEnergy, 6.5e-20, Rule::nonnegative(),
+                 "attraction (vdW Hamaker constant) during aggregation"),
+          number("drift_speed", dim::kVelocity, 2.0, Rule::positive(),
+                 "terminal speed of the centripetal drift (pull = drift_speed x damping)"),
+          number("damping", dim::kRate, 1e7, Rule::positive(),
+                 "viscous drag during aggregation only (never in the indentation)"),
+          number("cloud_fraction", dim::kNone, 0.1, Rule::open_closed(0.0, 0.3),
+                 "solid fraction of the initial random cloud"),
+          integer("max_steps", 1000000, Rule::closed(1000, 1e9),
+                  "aggregation gives up (with an error) after this many steps"),
+          number("vacancy_fraction", dim::kNone, 0.0, Rule::closed_open(0.0, 1.0),
+                 "fraction of lattice sites left empty (fcc/hcp), chosen by the seed"),
+          number("lattice_gap", dim::kLength, 0.0, Rule::nonnegative(),
+                 "surface gap between lattice neighbors (fcc/hcp)"),
+      });
+}
+
+SchemaNode indentation_section() {
+  return section("indentation", "flat-punch indentation, MODEL.md §9 (paper §2.2)",
+                 {
+                     number("speed", dim::kVelocity, 0.5, Rule::positive(),
+                            "punch speed, loading and unloading (docs/quasi-static.md chose it)"),
+                     number("max_displacement", dim::kLength, 600e-9, Rule::positive(),
+                            "h_max, displacement after first contact"),
+                     number("record_interval", dim::kLength, 2e-9, Rule::positive(),
+                            "punch travel between recorded samples"),
+                     number("start_gap", dim::kLength, 1e-9, Rule::nonnegative(),
+                            "gap between punch and aggregate top at the start"),
+                     list("snapshots", "extra snapshots on the loading branch (max and end always)",
+                          {number("at", dim::kNone, 0.5, Rule::closed(0.0, 1.0), "h / h_max")}),
+                     number("layer_spacing", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
+                            "layer force distribution: slice spacing in aggregate radii (Fig. 8)"),
+                     integer("layers", 5, Rule::closed(1, 100), "number of slices below the punch"),
+                 });
+}
+
 SchemaNode build_schema() {
   return section(
       "", "aggfit config",
@@ -159,6 +209,15 @@ SchemaNode build_schema() {
                   {integer("threads", 1, Rule::closed(1, 1024),
                            "OpenMP threads per simulation; results do not depend on it")}),
           simulate_section(),
+          aggregate_section(),
+          indentation_section(),
+          section("breakage", "breakage detection on the loading curve, MODEL.md §10",
+                  {number("drop_fraction", dim::kNone, 0.05, Rule::open_closed(0.0, 1.0),
+                          "a drop of this fraction below the running maximum is breakage")}),
+          section("similarity", "similarity transform of MODEL.md §7 (paper §2.4)",
+                  {number("scale", dim::kNone, 1.0, Rule::positive(),
+                          "s: lengths x s, moduli and strengths x s, A_H x s^4, times x "
+                          "sqrt(s); outputs are reported back in physical units")}),
       });
 }
 

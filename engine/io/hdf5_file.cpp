@@ -62,8 +62,10 @@ void Hdf5File::write(const std::string& path, const std::vector<double>& data, s
   if (!unit.empty()) write_attribute(path, "unit", unit);
 }
 
-void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& data) {
-  write_raw(path_, static_cast<hid_t>(file_), path, H5T_NATIVE_INT64, data.data(), data.size(), 1);
+void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& data,
+                     std::size_t cols) {
+  write_raw(path_, static_cast<hid_t>(file_), path, H5T_NATIVE_INT64, data.data(),
+            data.size() / cols, cols);
 }
 
 void Hdf5File::write(const std::string& path, const std::vector<Vec3>& data,

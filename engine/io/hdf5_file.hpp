@@ -25,7 +25,7 @@ class Hdf5File {
   // rows x cols, row-major. cols == 1 writes a 1-D dataset.
   void write(const std::string& path, const std::vector<double>& data, std::size_t cols = 1,
              const std::string& unit = "");
-  void write(const std::string& path, const std::vector<std::int64_t>& data);
+  void write(const std::string& path, const std::vector<std::int64_t>& data, std::size_t cols = 1);
   void write(const std::string& path, const std::vector<Vec3>& data, const std::string& unit = "");
   void write_attribute(const std::string& object, const std::string& name, double value);
   void write_attribute(const std::string& object, const std::string& name,

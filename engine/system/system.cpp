@@ -35,6 +35,7 @@ std::string SystemOptions::validate() const {
   check("bond_fraction", bond_fraction, bond_fraction > 0 && bond_fraction <= 1,
         "must be in (0, 1]");
   check("global_damping", global_damping, global_damping >= 0, "must be >= 0");
+  check("pull_acceleration", pull_acceleration, pull_acceleration >= 0, "must be >= 0");
   check("skin", skin, skin > 0, "must be > 0");
   check("threads", threads, threads >= 1, "must be >= 1");
   check("interaction.restitution", interaction.restitution,
@@ -360,7 +361,19 @@ void System::break_bond(std::size_t b, const BondResult& r) {
   if (options_.global_damping > 0.0) {
     const double c = options_.global_damping * p.mass[a];
     f -= c * p.velocity[a];  // booked in the second half kick (System::step)
+    t -= (options_.global_damping * p.inertia[a]) * p.omega[a];
   }
+}
+
+Vec3 System::body_force(std::size_t a) const {
+  const Particles& p = particles_;
+  Vec3 f = p.mass[a] * options_.gravity;
+  if (options_.pull_acceleration > 0.0) {
+    const Vec3 r = options_.pull_centre - p.position[a];
+    const double len = norm(r);
+    if (len > 0.0) f += (p.mass[a] * options_.pull_acceleration / len) * r;
+  }
+  return f;
 }
 
 void System::compute_forces() {
@@ -369,7 +382,6 @@ void System::compute_forces() {
   // their results are bitwise identical (the determinism tests compare them).
   Particles& p = particles_;
   const std::size_t n = p.size();
-  const Vec3 g = options_.gravity;
   double max_ratio = 0.0;
 
   if (options_.threads <= 1) {
@@ -377,7 +389,7 @@ void System::compute_forces() {
     // Rows visited in ID order, each sorted by partner ID, deliver every particle's pairs in
     // partner-ID order: first those with smaller IDs (as second), then its own row.
     for (std::size_t a = 0; a < n; ++a) {
-      p.force[a] = p.mass[a] * g;
+      p.force[a] = body_force(a);
       p.torque[a] = Vec3{};
     }
     PairLoad l;
@@ -455,7 +467,7 @@ void System::compute_forces() {
 
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
     for (std::size_t a = 0; a < n; ++a) {
-      Vec3 f = p.mass[a] * g;
+      Vec3 f = body_force(a);
       Vec3 t;
       for (const std::uint32_t* e = neighbors_.incidence_begin(a); e != neighbors_.incidence_end(a);
            ++e) {
@@ -568,10 +580,14 @@ void System::step() {
 #pragma omp parallel for schedule(static) num_threads(options_.threads)
   for (std::size_t a = 0; a < p.size(); ++a) {
     if (p.fixed[a]) continue;
-    const Vec3 v_half = p.velocity[a];
+    const Vec3 v_half = p.velocity[a], w_half = p.omega[a];
     p.velocity[a] += (half / p.mass[a]) * p.force[a];
     p.omega[a] += (half / p.inertia[a]) * p.torque[a];
-    if (drag > 0.0) losses_[a].global_damping += drag * p.mass[a] * dot(v_half, p.velocity[a]) * dt;
+    if (drag > 0.0) {
+      losses_[a].global_damping +=
+          drag * (p.mass[a] * dot(v_half, p.velocity[a]) + p.inertia[a] * dot(w_half, p.omega[a])) *
+          dt;
+    }
   }
   time_ += dt;
   ++steps_;
@@ -656,6 +672,73 @@ double System::vdw_energy() const {
     }
   }
   return e;
+}
+
+std::vector<InteractionForce> System::interaction_forces() const {
+  const Particles& p = particles_;
+  const std::size_t nmat = materials_.size();
+  std::vector<InteractionForce> out;
+  for (std::size_t a : id_order_) {
+    for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) {
+      const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+      const Vec3 dx = p.position[j] - p.position[i];
+      const double d = norm(dx);
+      const double reach = p.radius[i] + p.radius[j];
+      const std::int32_t bond = pair_bond_[q];
+      const bool bonded = bond >= 0 && bonds_.intact[bond];
+      InteractionForce f;
+      f.id_i = p.id[i];
+      f.id_j = p.id[j];
+      const Vec3 n = dx * (1.0 / d);
+      const double arm_i = p.radius[i] + 0.5 * (d - reach);
+      f.contact_point = p.position[i] + arm_i * n;
+      bool acts = false;
+      if (d < reach) {
+        const PairKinematics k = particle_pair_kinematics(p, i, j, n, d, dt_);
+        const HertzMindlin& hm = laws_[p.material[i] * nmat + p.material[j]];
+        f.force_i = -hm.normal().force(k.r_eff, k.overlap) * n +
+                    hm.tangential().stiffness(k.r_eff, k.overlap) * pair_history_[q];
+        acts = true;
+      }
+      if (!bonded && options_.vdw.active() && d - reach < options_.vdw.cutoff) {
+        f.force_i += options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) * n;
+        acts = true;
+      }
+      if (acts) out.push_back(f);
+    }
+    for (const std::uint32_t* e = bonds_.incidence_begin(a); e != bonds_.incidence_end(a); ++e) {
+      const std::size_t b = *e;
+      if (!bonds_.intact[b] || bonds_.index_i[b] != a) continue;
+      const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
+      const Vec3 dx = p.position[j] - p.position[i];
+      const double d = norm(dx);
+      InteractionForce f;
+      f.id_i = p.id[i];
+      f.id_j = p.id[j];
+      f.bond = true;
+      const BondState& st = bonds_.state[b];
+      f.force_i = st.normal_force * (dx * (1.0 / d)) + st.shear_force;
+      f.contact_point =
+          p.position[i] + ((p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j])) / d) * dx;
+      out.push_back(f);
+    }
+    const std::size_t nw = walls_.size();
+    for (std::size_t w = 0; w < nw; ++w) {
+      if (!wall_active_[a * nw + w]) continue;
+      const double d = walls_[w].distance(p.position[a]);
+      if (!(d < p.radius[a])) continue;
+      const PairKinematics k = wall_pair_kinematics(p, a, walls_[w], d, dt_);
+      const HertzMindlin& hm = laws_[p.material[a] * nmat + walls_[w].material];
+      InteractionForce f;
+      f.id_i = p.id[a];
+      f.wall = static_cast<int>(w);
+      f.force_i = -hm.normal().force(k.r_eff, k.overlap) * k.n +
+                  hm.tangential().stiffness(k.r_eff, k.overlap) * wall_history_[a * nw + w];
+      f.contact_point = p.position[a] - d * walls_[w].normal;
+      out.push_back(f);
+    }
+  }
+  return out;
 }
 
 EnergyLedger System::energy_ledger() const {

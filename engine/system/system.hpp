@@ -33,7 +33,10 @@ struct SystemOptions {
   double time_step = 0.0;          // s; 0 selects rayleigh_fraction x Rayleigh time
   double rayleigh_fraction = 0.2;  // (0, 1]
   Vec3 gravity;                    // m/s^2
-  double global_damping = 0.0;     // 1/s, >= 0; opt-in viscous drag -c m v, reported
+  // Centripetal body force m a towards `pull_centre` (aggregation, MODEL.md §8); 0 = off.
+  double pull_acceleration = 0.0;  // m/s^2, >= 0
+  Vec3 pull_centre;                // m
+  double global_damping = 0.0;     // 1/s, >= 0; opt-in drag -c m v and -c I w, reported
   double skin = 40e-9;             // m, > 0, neighbor-list skin
   int threads = 1;                 // >= 1; results do not depend on it
   bool sort_particles = true;      // re-sort storage spatially at each neighbor rebuild
@@ -47,6 +50,16 @@ struct SystemOptions {
   // The first field out of its range as "field = value: rule" (e.g.
   // "bond.radius = -1e-09: must be > 0"), or "" when all are valid.
   std::string validate() const;
+};
+
+// One interaction's force on particle i (a compute for analysis: elastic contact force with
+// vdW, or the bond's loads), with the contact point. Walls have wall >= 0 and j unused.
+struct InteractionForce {
+  ParticleId id_i = 0, id_j = 0;
+  int wall = -1;       // wall index for particle–wall contacts
+  bool bond = false;   // an intact solid bond
+  Vec3 force_i;        // N, on i (j receives -force_i)
+  Vec3 contact_point;  // m
 };
 
 // Where the energy went since the start (MODEL.md §6), J. Dissipation channels are >= 0.
@@ -125,6 +138,9 @@ class System {
   // Work by walls and dissipation by channel since the system was built; summed in particle-ID
   // order from per-particle tallies, so bitwise independent of threads and storage order.
   EnergyLedger energy_ledger() const;
+  // Every acting interaction (contacts without damping, vdW, intact bonds, wall contacts), in
+  // particle-ID order.
+  std::vector<InteractionForce> interaction_forces() const;
   std::size_t contact_count() const;  // overlapping particle pairs
   std::size_t wall_contact_count() const;
   double max_overlap_ratio() const { return max_overlap_ratio_; }  // max delta / R* last step
@@ -146,6 +162,8 @@ class System {
   void rebuild_neighbors();
   void sort_spatially();
   void check_finite() const;
+  // Gravity plus the centripetal pull on particle a: the first term of its force sum.
+  Vec3 body_force(std::size_t a) const;
 
   SystemOptions options_;
   std::vector<Material> materials_;

@@ -1,0 +1,152 @@
+// aggfit indent CONFIG [--aggregate FILE] -o DIR: the flat-punch indentation of MODEL.md §9
+// with the analysis of §10; writes run.h5, run.xdmf, config.resolved.yaml and summary.json.
+// While it runs, DIR/run.partial.h5 holds what was recorded so far (replaced atomically every
+// few seconds, removed when the run completes).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/config_loading.hpp"
+#include "app/progress.hpp"
+#include "app/run_file.hpp"
+#include "engine/io/output_dir.hpp"
+#include "engine/protocol/indentation.hpp"
+
+namespace aggfit::cli {
+namespace {
+
+nlohmann::ordered_json number_or_null(bool valid, double v) {
+  return valid && std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Config& c,
+                                           double wall_seconds) {
+  nlohmann::ordered_json j;
+  j["command"] = "indent";
+  j["particle_count"] = r.structure.particle_count;
+  j["aggregate_diameter"] = r.structure.diameter;
+  j["porosity"] = r.structure.porosity;
+  j["coordination_number"] = r.structure.coordination_number;
+  j["F_max"] = r.max_force;
+  j["h_max"] = r.max_displacement;
+  j["E_tot"] = r.energies.total;
+  j["E_el"] = r.energies.elastic;
+  j["E_pl"] = r.energies.plastic;
+  j["Ep_over_Eel"] = number_or_null(true, r.energies.plastic_over_elastic());
+  j["breakage_force"] = number_or_null(r.breakage.found, r.breakage.force);
+  j["breakage_relative_displacement"] =
+      number_or_null(r.breakage.found, r.breakage.displacement / r.max_displacement);
+  j["bond_count_initial"] = r.bonds_initial;
+  j["intact_bond_fraction"] =
+      r.bonds_initial > 0 ? static_cast<double>(r.intact_final) / r.bonds_initial : 1.0;
+  j["broken_bonds_tension"] = r.broken_tension;
+  j["broken_bonds_shear"] = r.broken_shear;
+  j["steps"] = r.steps;
+  j["time_step"] = r.time_step;
+  j["time_step_source"] = r.time_step_source;
+  j["wall_seconds"] = wall_seconds;
+  j["particle_steps_per_second"] =
+      wall_seconds > 0 ? static_cast<double>(r.steps) * r.structure.particle_count / wall_seconds
+                       : 0.0;
+  j["kinetic_to_work_ratio_max"] = r.kinetic_to_work_ratio_max;
+  const EnergyLedger& e = r.ledger;
+  j["punch_work"] = e.wall_work;
+  j["dissipation"] = {{"friction", e.friction},
+                      {"contact_damping", e.contact_damping},
+                      {"rolling_friction", e.rolling_friction},
+                      {"bond_breakage", e.bond_breakage},
+                      {"vdw_on_breakage", e.vdw_switch_on},
+                      {"bond_damping", e.bond_damping},
+                      {"global_damping", e.global_damping}};
+  j["stored_energy_change"] = (r.strain_end - r.strain_start);
+  j["kinetic_energy_change"] = (r.kinetic_end - r.kinetic_start);
+  j["energy_balance_error"] = r.energy_balance_error;
+  // Rumpf (Eq. 19–20): sigma = (1 - eps) k F_primary / (pi x^2), F_primary = pi R_b^2 N sigma_n.
+  const double x = 2.0 * c.number("aggregate.particle_diameter") / 2.0;
+  const double rb = c.number("bond.radius");
+  const double f_primary =
+      M_PI * rb * rb * c.number("bond.strength_factor") * c.number("bond.normal_strength");
+  const double sigma =
+      (1.0 - r.structure.porosity) * r.structure.coordination_number * f_primary / (M_PI * x * x);
+  const double area = M_PI * 0.25 * r.structure.diameter * r.structure.diameter;
+  j["rumpf"] = {{"primary_force", f_primary},
+                {"stress", sigma},
+                {"force", sigma * area},
+                {"breakage_force_over_rumpf_force",
+                 number_or_null(r.breakage.found, r.breakage.force / (sigma * area))}};
+  j["similarity_scale"] = r.similarity_scale;
+  j["indentation_speed"] = c.number("indentation.speed");
+  j["threads"] = c.integer("parallel.threads");
+  return j;
+}
+
+int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
+  const Config config = load_config(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  Aggregate aggregate;
+  OutputDir out(o.output);
+  Progress progress("indent", 1.0, "", o.progress);
+  if (!aggregate_file.empty()) {
+    aggregate = load_aggregate(aggregate_file);
+  } else {
+    aggregate = build_aggregate(config, [&](const std::string& what, double f) {
+      progress.update(0.0, what + " " + std::to_string(static_cast<int>(100 * f)) + "%");
+    });
+  }
+  namespace fs = std::filesystem;
+  const fs::path partial = fs::path(out.path()) / "run.partial.h5";
+  const fs::path partial_tmp = fs::path(out.path()) / ".run.partial.h5.tmp";
+  auto last_partial = std::chrono::steady_clock::now();
+  const IndentationResult r =
+      run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {
+        progress.update(f, std::to_string(so_far.series.size()) + " samples");
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_partial > std::chrono::seconds(3)) {
+          write_run_h5(partial_tmp.string(), config, aggregate, so_far, false);
+          fs::rename(partial_tmp, partial);  // atomic: a reader sees the old or the new file
+          last_partial = now;
+        }
+      });
+  progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_run_h5(out.stage("run.h5"), config, aggregate, r, true);
+  out.write_text("run.xdmf", run_xdmf("run.h5", r));
+  out.write_text("config.resolved.yaml", config.to_yaml());
+  nlohmann::ordered_json j = indentation_summary(r, config, wall);
+  j["outputs"] = {"run.h5", "run.xdmf", "config.resolved.yaml", "summary.json"};
+  const std::string summary = j.dump(2) + "\n";
+  out.write_text("summary.json", summary);
+  out.commit();
+  std::error_code ignored;
+  fs::remove(partial, ignored);
+  if (o.json) {
+    std::cout << summary;
+  } else {
+    std::printf("aggfit indent: %zu particles, %zu bonds, %llu steps of %.3g s (%s), %.3g s\n",
+                r.structure.particle_count, r.bonds_initial,
+                static_cast<unsigned long long>(r.steps), r.time_step, r.time_step_source.c_str(),
+                wall);
+    std::printf("  F_max %.4g N at h %.4g nm; E_el %.4g J, E_pl %.4g J, Ep/Eel %.4g\n", r.max_force,
+                r.max_displacement * 1e9, r.energies.elastic, r.energies.plastic,
+                r.energies.plastic_over_elastic());
+    if (r.breakage.found)
+      std::printf("  breakage at %.4g N (h/hmax %.3f)\n", r.breakage.force,
+                  r.breakage.displacement / r.max_displacement);
+    else
+      std::printf("  no breakage\n");
+    std::printf("  bonds intact %zu / %zu; energy balance error %.2g\n", r.intact_final,
+                r.bonds_initial, r.energy_balance_error);
+    std::printf("  wrote %s/{run.h5, run.xdmf, config.resolved.yaml, summary.json}\n",
+                out.path().c_str());
+  }
+  return 0;
+}
+
+}  // namespace aggfit::cli

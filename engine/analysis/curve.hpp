@@ -1,0 +1,43 @@
+// Analysis of one force–displacement test (MODEL.md §10, paper Eq. 1): deformation energies by
+// trapezoids and breakage detection on the loading branch. Used for simulated and measured
+// curves alike.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace aggfit {
+
+// One branch: displacement h (m) and force F (N), in the order recorded.
+struct Branch {
+  std::vector<double> h, f;
+  std::size_t size() const { return h.size(); }
+};
+
+// Trapezoidal integral of f over h, whatever the direction of h: sum of |dh| (f_k + f_k+1)/2.
+double integrate(const Branch& b);
+
+struct CurveEnergies {
+  double total = 0;    // E_tot = int_0^hmax F_load dh, J
+  double elastic = 0;  // E_el = int_0^hmax F_unload dh (F_unload >= 0), J
+  double plastic = 0;  // E_pl = E_tot - E_el, J
+  // E_pl / E_el; +inf when E_el = 0.
+  double plastic_over_elastic() const;
+};
+
+// Eq. 1 on a loading branch (h rising from 0 to hmax) and an unloading branch (from hmax
+// down); unloading forces below zero count as zero (the punch has lost contact).
+CurveEnergies curve_energies(const Branch& loading, const Branch& unloading);
+
+struct Breakage {
+  bool found = false;
+  double force = 0;         // the largest loading force before the first drop, N
+  double displacement = 0;  // h at that force, m
+  std::size_t index = 0;    // sample index of that force in the branch
+};
+
+// The first drop of the loading force by at least drop_fraction below its running maximum
+// (MODEL.md §10); the breakage force is the running maximum at that moment.
+Breakage detect_breakage(const Branch& loading, double drop_fraction);
+
+}  // namespace aggfit

@@ -1,0 +1,297 @@
+#include "engine/protocol/indentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/config/system_from_config.hpp"
+#include "engine/core/errors.hpp"
+
+namespace aggfit {
+namespace {
+
+// Keys scaled by the similarity transform, with the power of sqrt(s) they scale by.
+struct Scaled {
+  const char* key;
+  int half_powers;  // value x s^(half_powers / 2)
+};
+constexpr Scaled kScaled[] = {
+    // lengths x s
+    {"particles.diameter", 2},
+    {"aggregate.particle_diameter", 2},
+    {"aggregate.lattice_gap", 2},
+    {"bond.radius", 2},
+    {"bond.create_gap", 2},
+    {"vdw.min_separation", 2},
+    {"vdw.cutoff", 2},
+    {"neighbor.skin", 2},
+    {"indentation.max_displacement", 2},
+    {"indentation.record_interval", 2},
+    {"indentation.start_gap", 2},
+    {"punch.diameter", 2},
+    // moduli and strengths x s
+    {"material.shear_modulus", 2},
+    {"substrate.youngs_modulus", 2},
+    {"punch.youngs_modulus", 2},
+    {"bond.youngs_modulus", 2},
+    {"bond.normal_strength", 2},
+    {"bond.shear_strength", 2},
+    // Hamaker constants x s^4
+    {"vdw.hamaker", 8},
+    {"vdw.wall_hamaker", 8},
+    {"aggregate.hamaker", 8},
+    // times and speeds x sqrt(s), rates / sqrt(s)
+    {"time.step", 1},
+    {"indentation.speed", 1},
+    {"aggregate.drift_speed", 1},
+    {"damping.global", -1},
+    {"aggregate.damping", -1},
+};
+
+struct Scales {  // physical = scaled x factor
+  double length = 1, force = 1, energy = 1, time = 1, velocity = 1, stress = 1;
+  explicit Scales(double s)
+      : length(1 / s),
+        force(1 / (s * s * s)),
+        energy(1 / (s * s * s * s)),
+        time(1 / std::sqrt(s)),
+        velocity(1 / std::sqrt(s)),
+        stress(1 / s) {}
+};
+
+void unscale(IndentationResult& r, double s) {
+  const Scales k(s);
+  for (IndentationSample& x : r.series) {
+    x.time *= k.time;
+    x.h *= k.length;
+    x.punch_force *= k.force;
+    x.substrate_force *= k.force;
+    x.kinetic_energy *= k.energy;
+    x.work *= k.energy;
+  }
+  for (Snapshot& sn : r.snapshots) {
+    sn.h *= k.length;
+    sn.time *= k.time;
+    sn.axis *= k.length;
+    for (Vec3& v : sn.position) v *= k.length;
+    for (Vec3& v : sn.velocity) v *= k.velocity;
+    for (double& v : sn.radius) v *= k.length;
+    for (double& v : sn.force_sum) v *= k.force;
+    for (double& v : sn.stress) v *= k.stress;
+    for (double& v : sn.stress_radial) v *= k.stress;
+    for (double& v : sn.stress_hoop) v *= k.stress;
+    for (double& v : sn.stress_axial) v *= k.stress;
+    for (double& v : sn.bond_normal_force) v *= k.force;
+    for (InteractionForce& f : sn.interactions) {
+      f.force_i *= k.force;
+      f.contact_point *= k.length;
+    }
+  }
+  for (Vec3& v : r.bonds.broken_at) v *= k.length;
+  EnergyLedger& e = r.ledger;
+  for (double* v : {&e.wall_work, &e.contact_damping, &e.friction, &e.rolling_friction,
+                    &e.bond_damping, &e.global_damping, &e.bond_breakage, &e.vdw_switch_on,
+                    &r.kinetic_start, &r.kinetic_end, &r.strain_start, &r.strain_end})
+    *v *= k.energy;
+  r.time_step *= k.time;
+  r.top_z *= k.length;
+  r.aggregate_radius *= k.length;
+  r.structure.diameter *= k.length;
+  r.structure.probe_radius *= k.length;
+  r.structure.centre *= k.length;
+}
+
+// Branches, energies, breakage and bond counts from the recorded series (physical units).
+void analyse(IndentationResult& r, double drop_fraction) {
+  r.loading = {};
+  r.unloading = {};
+  r.loading.h.push_back(0.0);  // the curve starts at first contact with zero force
+  r.loading.f.push_back(0.0);
+  std::size_t peak = 0;
+  for (std::size_t k = 0; k < r.series.size(); ++k) {
+    const IndentationSample& x = r.series[k];
+    if (!x.unloading && x.h > 0.0) {
+      r.loading.h.push_back(x.h);
+      r.loading.f.push_back(x.punch_force);
+      peak = k;
+    }
+  }
+  if (!r.series.empty()) {
+    r.unloading.h.push_back(r.series[peak].h);
+    r.unloading.f.push_back(r.series[peak].punch_force);
+  }
+  for (const IndentationSample& x : r.series) {
+    if (!x.unloading) continue;
+    r.unloading.h.push_back(std::max(x.h, 0.0));
+    r.unloading.f.push_back(x.punch_force);
+  }
+  r.energies = curve_energies(r.loading, r.unloading);
+  r.breakage = detect_breakage(r.loading, drop_fraction);
+  r.max_force = 0.0;
+  for (double f : r.loading.f) r.max_force = std::max(r.max_force, f);
+  r.max_displacement = r.loading.h.back();
+  double work_max = 0.0;
+  for (const IndentationSample& x : r.series) work_max = std::max(work_max, x.work);
+  r.kinetic_to_work_ratio_max = 0.0;
+  for (const IndentationSample& x : r.series)
+    if (x.work > 1e-3 * work_max && x.work > 0.0)
+      r.kinetic_to_work_ratio_max =
+          std::max(r.kinetic_to_work_ratio_max, x.kinetic_energy / x.work);
+  r.intact_final = r.bonds.intact_count();
+  r.broken_tension = r.broken_shear = 0;
+  for (std::size_t b = 0; b < r.bonds.size(); ++b) {
+    r.broken_tension += r.bonds.mode[b] == BondBreakMode::kTension;
+    r.broken_shear += r.bonds.mode[b] == BondBreakMode::kShear;
+  }
+  const double w = r.ledger.wall_work;
+  const double imbalance = w - (r.kinetic_end - r.kinetic_start) - (r.strain_end - r.strain_start) -
+                           r.ledger.dissipated();
+  r.energy_balance_error = w != 0.0 ? std::fabs(imbalance) / std::fabs(w) : 0.0;
+}
+
+IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
+                               const IndentationProgress& progress) {
+  IndentationResult r;
+  System s(system_options(c), materials(c));
+  const double density = c.number("material.density");
+  // Place the aggregate: centred on the load axis (x = y = 0), resting on the substrate z = 0.
+  Vec3 centroid;
+  double bottom = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < aggregate.size(); ++k) {
+    centroid += aggregate.position[k];
+    bottom = std::min(bottom, aggregate.position[k].z - aggregate.radius[k]);
+  }
+  centroid *= 1.0 / static_cast<double>(aggregate.size());
+  const Vec3 shift{-centroid.x, -centroid.y, -bottom};
+  std::vector<Vec3> placed;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < aggregate.size(); ++k) {
+    placed.push_back(aggregate.position[k] + shift);
+    top = std::max(top, placed.back().z + aggregate.radius[k]);
+    s.particles().add(static_cast<ParticleId>(k), placed.back(), aggregate.radius[k], density,
+                      kParticleMaterial);
+  }
+  r.top_z = top;
+  r.structure = measure_structure(placed, aggregate.radius, c.number("bond.create_gap"));
+  r.aggregate_radius = 0.5 * r.structure.diameter;
+
+  PlaneWall substrate, punch;
+  substrate.name = "substrate";
+  substrate.material = kSubstrateMaterial;
+  punch.name = "punch";
+  punch.material = kPunchMaterial;
+  punch.normal = {0, 0, -1};
+  const double gap = c.number("indentation.start_gap");
+  punch.point = {0, 0, top + gap};
+  s.add_wall(substrate);
+  const std::size_t pw = s.add_wall(punch);
+  r.bonds_initial = s.create_bonds(c.number("bond.create_gap"));
+  s.initialize();
+  r.time_step = s.time_step();
+  r.time_step_source = s.time_step_source();
+  r.kinetic_start = s.kinetic_energy();
+  r.strain_start = s.potential_energy();
+
+  const double v = c.number("indentation.speed");
+  const double hmax = c.number("indentation.max_displacement");
+  const double interval = c.number("indentation.record_interval");
+  std::vector<double> marks;  // snapshot displacements on the loading branch
+  for (std::size_t k = 0; k < c.list_size("indentation.snapshots"); ++k)
+    marks.push_back(c.number("indentation.snapshots." + std::to_string(k) + ".at") * hmax);
+  std::sort(marks.begin(), marks.end());
+  std::size_t next_mark = 0;
+
+  auto h_now = [&] { return top - s.walls()[pw].point.z; };
+  auto sample = [&](bool unloading) {
+    IndentationSample x;
+    x.time = s.time();
+    x.h = h_now();
+    x.punch_force = s.walls()[pw].force.z;
+    x.substrate_force = -s.walls()[0].force.z;
+    x.intact_bonds = static_cast<std::int64_t>(s.bonds().intact_count());
+    x.broken_bonds = static_cast<std::int64_t>(s.bonds().size() - s.bonds().intact_count());
+    x.kinetic_energy = s.kinetic_energy();
+    x.work = s.walls()[pw].work;
+    x.unloading = unloading;
+    r.series.push_back(x);
+  };
+  auto snapshot = [&](const std::string& label) {
+    r.snapshots.push_back(take_snapshot(s, label, h_now(), {0, 0, 0}));
+  };
+  sample(false);
+  const double total = gap + 2.0 * hmax;
+  double travelled = 0.0, last_record = 0.0;
+  bool unloading = false;
+  s.walls()[pw].velocity = {0, 0, -v};
+  const auto max_steps = static_cast<std::uint64_t>(4.0 * total / (v * s.time_step())) + 1000;
+  while (true) {
+    s.step();
+    travelled += v * s.time_step();
+    const double h = h_now();
+    if (!unloading) {
+      while (next_mark < marks.size() && h >= marks[next_mark]) {
+        char label[32];
+        std::snprintf(label, sizeof label, "h=%.3f", marks[next_mark] / hmax);
+        snapshot(label);
+        ++next_mark;
+      }
+      if (h >= hmax) {  // turn round
+        sample(false);
+        last_record = travelled;
+        snapshot("max");
+        unloading = true;
+        s.walls()[pw].velocity = {0, 0, v};
+        continue;
+      }
+    } else if (s.walls()[pw].force.z <= 0.0 || h <= 0.0) {
+      sample(true);
+      break;
+    }
+    if (travelled - last_record >= interval) {
+      sample(unloading);
+      last_record = travelled;
+    }
+    if (progress && (s.step_count() & 511u) == 0) progress(std::min(1.0, travelled / total), r);
+    if (s.step_count() > max_steps)
+      throw SimulationDiverged("indentation did not finish within " + std::to_string(max_steps) +
+                               " steps");
+  }
+  snapshot("end");
+  r.steps = s.step_count();
+  r.bonds = s.bonds();
+  r.ledger = s.energy_ledger();
+  r.kinetic_end = s.kinetic_energy();
+  r.strain_end = s.potential_energy();
+  return r;
+}
+
+}  // namespace
+
+Config similarity_scaled(const Config& config, double s) {
+  Config out = config;
+  for (const Scaled& k : kScaled)
+    out.set_number(k.key, config.number(k.key) * std::pow(s, 0.5 * k.half_powers));
+  out.set_number("similarity.scale", 1.0);
+  return out;
+}
+
+IndentationResult run_indentation(const Config& c, const Aggregate& aggregate,
+                                  const IndentationProgress& progress) {
+  if (aggregate.size() == 0) throw ConfigError("indentation: the aggregate holds no particle");
+  const double s = c.number("similarity.scale");
+  IndentationResult r;
+  if (s == 1.0) {
+    r = run_physical(c, aggregate, progress);
+  } else {
+    Aggregate scaled = aggregate;
+    for (Vec3& x : scaled.position) x *= s;
+    for (double& x : scaled.radius) x *= s;
+    r = run_physical(similarity_scaled(c, s), scaled, progress);
+    unscale(r, s);
+    r.similarity_scale = s;
+  }
+  analyse(r, c.number("breakage.drop_fraction"));
+  return r;
+}
+
+}  // namespace aggfit

@@ -1,0 +1,70 @@
+// The flat-punch indentation experiment (MODEL.md §9, paper §2.2): the aggregate rests on a
+// substrate plane z = 0, a flat punch starts just above its top and moves down at
+// indentation.speed; h = 0 at first contact; loading to h_max, unloading at the same speed until
+// the punch force returns to zero (or h = 0). Records the curve and snapshots, tracks the energy
+// budget (MODEL.md §6) and analyses the test (MODEL.md §10). The similarity transform of
+// MODEL.md §7 (similarity.scale) runs the scaled system and reports in physical units.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/curve.hpp"
+#include "engine/analysis/force_analysis.hpp"
+#include "engine/analysis/structure.hpp"
+#include "engine/bonds/bond_table.hpp"
+#include "engine/config/config.hpp"
+#include "engine/protocol/aggregate_builder.hpp"
+#include "engine/system/system.hpp"
+
+namespace aggfit {
+
+struct IndentationSample {
+  double time = 0;             // s
+  double h = 0;                // m, punch displacement since first contact (< 0 before)
+  double punch_force = 0;      // N, the aggregate's push on the punch
+  double substrate_force = 0;  // N, its push on the substrate
+  std::int64_t intact_bonds = 0, broken_bonds = 0;
+  double kinetic_energy = 0;  // J
+  double work = 0;            // J, done by the punch on the particles
+  bool unloading = false;
+};
+
+struct IndentationResult {
+  AggregateStructure structure;  // of the aggregate as placed
+  std::vector<IndentationSample> series;
+  std::vector<Snapshot> snapshots;
+  BondTable bonds;  // the final bond table (broken bonds: step, mode, position)
+  Branch loading, unloading;
+  CurveEnergies energies;
+  Breakage breakage;
+  double max_force = 0;  // N
+  double max_displacement = 0;
+  std::size_t bonds_initial = 0, intact_final = 0, broken_tension = 0, broken_shear = 0;
+  // Energy budget since the start (J): punch work = delta kinetic + delta strain + dissipation.
+  EnergyLedger ledger;
+  double kinetic_start = 0, kinetic_end = 0, strain_start = 0, strain_end = 0;
+  double energy_balance_error = 0;  // |imbalance| / punch work
+  double kinetic_to_work_ratio_max = 0;
+  std::uint64_t steps = 0;
+  double time_step = 0;
+  std::string time_step_source;
+  double top_z = 0;  // the aggregate's top before contact (h = top_z - punch z), m
+  double aggregate_radius = 0;
+  double similarity_scale = 1;
+};
+
+// Called every few hundred steps with the fraction of the protocol done (punch travel) and the
+// result so far (series and snapshots; analysis not yet filled in).
+using IndentationProgress = std::function<void(double fraction, const IndentationResult& partial)>;
+
+IndentationResult run_indentation(const Config& config, const Aggregate& aggregate,
+                                  const IndentationProgress& progress = {});
+
+// The similarity transform of MODEL.md §7 applied to a config: lengths x s, moduli and
+// strengths x s, Hamaker constants x s^4, times x sqrt(s), speeds x sqrt(s), rates / sqrt(s).
+Config similarity_scaled(const Config& config, double s);
+
+}  // namespace aggfit
