@@ -154,7 +154,7 @@ SchemaNode aggregate_section() {
 SchemaNode indentation_section() {
   return section("indentation", "flat-punch indentation, MODEL.md §9 (paper §2.2)",
                  {
-                     number("speed", dim::kVelocity, 0.5, Rule::positive(),
+                     number("speed", dim::kVelocity, 0.25, Rule::positive(),
                             "punch speed, loading and unloading (docs/quasi-static.md chose it)"),
                      number("max_displacement", dim::kLength, 600e-9, Rule::positive(),
                             "h_max, displacement after first contact"),

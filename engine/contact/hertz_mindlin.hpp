@@ -47,6 +47,7 @@ struct ContactMemory {
   // S_t |h|^2 / 2, J. While sliding the history holds (F_t - c_t v_t) / S_t, and this energy does
   // not vanish as the contact opens: the engine books what is left when it ends as friction.
   double spring_energy = 0.0;
+  Vec3 rolling_i, rolling_j;  // rolling torques on i and j, N m
 };
 
 // Viscous damping c = 2 sqrt(5/6) |beta| sqrt(S m*), applied to both normal and tangential.
@@ -176,12 +177,18 @@ class HertzMindlin {
     out.torque_j = k.arm_j * n_x_ft + roll_j;
     out.normal_elastic = fe;
     // Budget (MODEL.md §6): the normal damper's mean force times the step's approach, the
-    // tangential share from above and the rolling torques' -tau . omega.
+    // tangential share from above and the rolling torques' mean -tau . omega dt (a torque
+    // capped at I |omega| / dt would be booked twice over by -tau . omega dt alone).
     const double normal_damping = c_n * v_n;
     out.damping_loss =
         0.5 * (memory.normal_damping + normal_damping) * v_n * k.dt + tangential_damping;
     memory.normal_damping = normal_damping;
-    out.rolling_loss = -(dot(roll_i, k.omega_i) + dot(roll_j, k.omega_j)) * k.dt;
+    out.rolling_loss =
+        -0.5 *
+        (dot(memory.rolling_i + roll_i, k.omega_i) + dot(memory.rolling_j + roll_j, k.omega_j)) *
+        k.dt;
+    memory.rolling_i = roll_i;
+    memory.rolling_j = roll_j;
     return out;
   }
 

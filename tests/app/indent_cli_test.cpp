@@ -1,0 +1,143 @@
+// aggfit generate and aggfit indent end to end: files, summary keys, XDMF, an aggregate loaded
+// back from aggregate.h5 and from a text table, bad input, and a killed run that leaves a
+// readable partial HDF5 file.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "engine/io/hdf5_file.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / ("aggfit_indent_" + std::string(info->name()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+int aggfit(const std::string& args, std::string* err = nullptr) {
+  const fs::path err_file = temp("stderr.txt");
+  const std::string cmd =
+      std::string(AGGFIT_BINARY) + " " + args + " >/dev/null 2>" + err_file.string();
+  const int status = std::system(cmd.c_str());
+  if (err) {
+    std::ifstream in(err_file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *err = ss.str();
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string config_file(const std::string& text) {
+  const fs::path p = temp("config.yaml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kSmall = R"(aggregate: {structure: fcc, particle_count: 150}
+indentation: {max_displacement: 40 nm, snapshots: [{at: 0.5}]}
+bond: {strength_factor: 100}
+)";
+
+nlohmann::json summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {
+  const std::string cfg = config_file(kSmall);
+  const fs::path gen = temp("gen"), run = temp("run");
+  ASSERT_EQ(aggfit("generate " + cfg + " -o " + gen.string()), 0);
+  const nlohmann::json g = summary(gen);
+  for (const char* key : {"particle_count", "diameter", "porosity", "coordination_number",
+                          "bond_count", "seed", "wall_seconds"})
+    EXPECT_TRUE(g.contains(key)) << key;
+  EXPECT_EQ(g["particle_count"], 150);
+  ASSERT_EQ(aggfit("indent " + cfg + " --aggregate " + (gen / "aggregate.h5").string() + " -o " +
+                   run.string()),
+            0);
+  const nlohmann::json j = summary(run);
+  for (const char* key :
+       {"F_max", "E_el", "E_pl", "E_tot", "Ep_over_Eel", "breakage_force",
+        "breakage_relative_displacement", "intact_bond_fraction", "bond_count_initial",
+        "broken_bonds_tension", "broken_bonds_shear", "steps", "time_step", "wall_seconds",
+        "particle_steps_per_second", "kinetic_to_work_ratio_max", "dissipation",
+        "energy_balance_error", "rumpf"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["breakage_force"].is_null()) << "strong bonds: no breakage";
+  EXPECT_LT(j["energy_balance_error"].get<double>(), 0.01);
+  EXPECT_EQ(j["bond_count_initial"], g["bond_count"]);
+  Hdf5File h5((run / "run.h5").string(), Hdf5File::Mode::kRead);
+  EXPECT_GT(h5.read_doubles("/series/punch_force").size(), 10u);
+  EXPECT_TRUE(h5.exists("/snapshots/2/position")) << "h=0.5, max and end";
+  EXPECT_TRUE(h5.exists("/analysis/layers/0/force"));
+  std::ifstream x(run / "run.xdmf");
+  std::stringstream xs;
+  xs << x.rdbuf();
+  EXPECT_NE(xs.str().find("run.h5:/snapshots/1/position"), std::string::npos);
+  EXPECT_NE(xs.str().find("Polyline"), std::string::npos) << "bonds as lines";
+  EXPECT_FALSE(fs::exists(run / "run.partial.h5")) << "removed once complete";
+}
+
+TEST(IndentCli, TextTableAggregateAndBadInput) {
+  const std::string cfg = config_file(kSmall);
+  const fs::path table = temp("spheres.txt");
+  std::ofstream(table) << "x [nm] y [nm] z [nm] radius [nm]\n0 0 200 200\n0 0 600 200\n";
+  EXPECT_EQ(
+      aggfit("indent " + cfg + " --aggregate " + table.string() + " -o " + temp("two").string()),
+      0);
+  std::ofstream(table) << "x [nm] y [nm] z [nm] radius [nm]\n0 0 200\n";
+  std::string err;
+  EXPECT_EQ(
+      aggfit("indent " + cfg + " --aggregate " + table.string() + " -o " + temp("bad").string(),
+             &err),
+      3);
+  EXPECT_NE(err.find("spheres.txt"), std::string::npos) << err;
+  EXPECT_EQ(
+      aggfit("indent " + cfg + " --set indentation.speed=-1 -o " + temp("neg").string(), &err), 2);
+  EXPECT_NE(err.find("indentation.speed"), std::string::npos) << err;
+}
+
+TEST(IndentCli, AKilledRunLeavesAReadablePartialFile) {
+  // A slow run (tiny speed): killed with SIGKILL once run.partial.h5 exists, the partial file
+  // opens and holds the series so far, and no run.h5 appears.
+  const std::string cfg = config_file(std::string(kSmall) + "indentation: {speed: 0.002}\n");
+  const fs::path dir = temp("killed");
+  fs::remove_all(dir);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string out = dir.string();
+    execl(AGGFIT_BINARY, AGGFIT_BINARY, "indent", cfg.c_str(), "-o", out.c_str(), "--no-progress",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path partial = dir / "run.partial.h5";
+  for (int k = 0; k < 300 && !fs::exists(partial); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(fs::exists(partial));
+  Hdf5File h5(partial.string(), Hdf5File::Mode::kRead);
+  EXPECT_GT(h5.read_doubles("/series/h").size(), 1u);
+  EXPECT_FALSE(fs::exists(dir / "run.h5"));
+}
+
+}  // namespace
+}  // namespace aggfit::testing

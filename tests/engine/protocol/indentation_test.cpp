@@ -1,0 +1,136 @@
+// Aggregates and the indentation protocol (MODEL.md §8–§10): lattice balls against exact
+// porosity and coordination, reproducible random aggregates, a small aggregate indented with
+// strong and with weak bonds, the energy budget, and the similarity transform of §7.
+#include "engine/protocol/indentation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "engine/analysis/structure.hpp"
+#include "engine/protocol/aggregate_builder.hpp"
+
+namespace aggfit {
+namespace {
+
+Config small_fcc(int count) {
+  Config c;
+  c.apply_override("aggregate.structure=fcc");
+  c.apply_override("aggregate.particle_count=" + std::to_string(count));
+  return c;
+}
+
+TEST(Aggregates, FccBallHasTheLatticePorosityAndTwelveBondsInside) {
+  // FCC packing fraction pi / sqrt(18) = 0.7405: porosity 0.2595 in the bulk; the probe sphere
+  // (0.75 R) cuts particles at its rim, hence the issue's +-0.01.
+  const Config c = small_fcc(3300);
+  const Aggregate a = build_aggregate(c);
+  const AggregateStructure s = measure_structure(a.position, a.radius, 4e-9);
+  EXPECT_EQ(s.particle_count, 3300u);
+  EXPECT_NEAR(s.porosity, 1.0 - M_PI / std::sqrt(18.0), 0.01);
+  EXPECT_GT(s.diameter, 6.5e-6);
+  EXPECT_LT(s.diameter, 7.5e-6);
+  // Every bulk site has 12 neighbors: 2 x bonds / N approaches 12 minus the surface deficit.
+  EXPECT_GT(s.coordination_number, 10.5);
+  EXPECT_LT(s.coordination_number, 12.0);
+}
+
+TEST(Aggregates, VacanciesRaisePorosityAtTheSameCount) {
+  Config c = small_fcc(1000);
+  c.apply_override("aggregate.vacancy_fraction=0.1");
+  const Aggregate a = build_aggregate(c);
+  const AggregateStructure s = measure_structure(a.position, a.radius, 4e-9);
+  EXPECT_EQ(s.particle_count, 1000u);
+  EXPECT_NEAR(s.porosity, 1.0 - 0.9 * M_PI / std::sqrt(18.0), 0.03);
+}
+
+TEST(Aggregates, RandomAggregateIsReproducibleBitForBit) {
+  Config c;
+  c.apply_override("aggregate.particle_count=60");
+  const Aggregate a = build_aggregate(c), b = build_aggregate(c);
+  ASSERT_EQ(a.size(), 60u);
+  EXPECT_EQ(0, std::memcmp(a.position.data(), b.position.data(), 60 * sizeof(Vec3)));
+  const AggregateStructure s = measure_structure(a.position, a.radius, 4e-9);
+  EXPECT_GT(s.coordination_number, 3.0) << "a connected, compact cluster";
+  c.apply_override("aggregate.seed=2");
+  EXPECT_NE(0,
+            std::memcmp(a.position.data(), build_aggregate(c).position.data(), 60 * sizeof(Vec3)));
+}
+
+Config indent_config(double strength) {
+  Config c = small_fcc(200);
+  c.apply_override("indentation.max_displacement=60 nm");
+  c.apply_override("bond.strength_factor=" + std::to_string(strength));
+  return c;
+}
+
+TEST(Indentation, StrongBondsHoldAndUnloadSteeperWeakBondsBreakAndDissipateMore) {
+  const Config strong_c = indent_config(100.0), weak_c = indent_config(0.01);
+  const IndentationResult strong = run_indentation(strong_c, build_aggregate(strong_c));
+  const IndentationResult weak = run_indentation(weak_c, build_aggregate(weak_c));
+  EXPECT_EQ(strong.intact_final, strong.bonds_initial) << "no bond breaks";
+  EXPECT_FALSE(strong.breakage.found);
+  EXPECT_GT(strong.energies.elastic, 0.0);
+  EXPECT_LT(strong.energies.elastic, strong.energies.total) << "unloading runs below loading";
+  EXPECT_LT(weak.intact_final, weak.bonds_initial) << "weak bonds break";
+  EXPECT_GT(weak.energies.plastic_over_elastic(), strong.energies.plastic_over_elastic());
+  // MODEL.md §6: the budget closes to 1 % of the punch work, with breakage, friction, damping.
+  for (const IndentationResult* r : {&strong, &weak}) {
+    EXPECT_LT(r->energy_balance_error, 0.01);
+    EXPECT_GT(r->ledger.friction + r->ledger.contact_damping, 0.0);
+  }
+  EXPECT_GT(weak.ledger.bond_breakage, 0.0);
+  EXPECT_NEAR(strong.max_displacement, 60e-9, 1e-11);
+}
+
+// Largest difference of the normalized curves (F/F_max and h/h_max) and of Ep/Eel between an
+// unscaled run and one scaled by s.
+struct Similarity {
+  double curve = 0, ratio = 0, force = 0;
+  std::size_t intact_plain = 0, intact_scaled = 0;
+};
+Similarity compare_scaled(double s) {
+  Config c = indent_config(100.0);
+  c.apply_override("indentation.max_displacement=20 nm");
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult plain = run_indentation(c, a);
+  c.set_number("similarity.scale", s);
+  const IndentationResult scaled = run_indentation(c, a);
+  Similarity out;
+  EXPECT_EQ(plain.series.size(), scaled.series.size());
+  for (std::size_t k = 0; k < std::min(plain.series.size(), scaled.series.size()); ++k) {
+    out.curve = std::max(out.curve, std::fabs(plain.series[k].punch_force / plain.max_force -
+                                              scaled.series[k].punch_force / scaled.max_force));
+    out.curve = std::max(out.curve, std::fabs(plain.series[k].h - scaled.series[k].h) / 20e-9);
+  }
+  const double r = plain.energies.plastic_over_elastic();
+  out.ratio = std::fabs(scaled.energies.plastic_over_elastic() - r) / r;
+  out.force = std::fabs(scaled.max_force - plain.max_force) / plain.max_force;
+  out.intact_plain = plain.intact_final;
+  out.intact_scaled = scaled.intact_final;
+  return out;
+}
+
+TEST(Indentation, SimilarityTransformLeavesDimensionlessResultsUnchanged) {
+  // MODEL.md §7: lengths x s, forces x s^3; results come back in physical units, so a scaled
+  // and an unscaled run agree. With s = 4^10 (about 1e6) every scale factor is a power of two,
+  // the arithmetic is the same up to exponents and the runs agree to 1e-9 (observed: 0).
+  const Similarity exact = compare_scaled(1048576.0);
+  EXPECT_LT(exact.curve, 1e-9);
+  EXPECT_LT(exact.ratio, 1e-9);
+  EXPECT_LT(exact.force, 1e-9);
+  EXPECT_EQ(exact.intact_plain, exact.intact_scaled);
+}
+
+TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {
+  // s = 1e6 (the paper's): rounding differs in the last bit, and contact dynamics amplify it
+  // over thousands of steps (observed 4e-5 after 20 nm), so the bound is 1e-3.
+  const Similarity paper = compare_scaled(1e6);
+  EXPECT_LT(paper.curve, 1e-3);
+  EXPECT_LT(paper.ratio, 1e-3);
+  EXPECT_EQ(paper.intact_plain, paper.intact_scaled);
+}
+
+}  // namespace
+}  // namespace aggfit
