@@ -38,3 +38,28 @@ time:
   bond_fraction: 0.2      # and at most 0.2 x the bond limit 2/sqrt(k/m*)
 damping:
   global: 0 1/s           # no artificial damping (MODEL.md §6)
+aggregate:                # the paper aggregate, MODEL.md §8 (aggfit generate)
+  structure: random       # centripetal aggregation; fcc / hcp balls also available
+  particle_count: 3300
+  particle_diameter: 400 nm
+  diameter_spread: 0      # monodisperse
+  seed: 1
+  friction: 0             # during aggregation: higher gives a looser aggregate
+  hamaker: 6.5e-20 J      # attraction during aggregation
+  drift_speed: 2 m/s
+  damping: 1e7 1/s        # drag during aggregation only
+  cloud_fraction: 0.1
+  max_steps: 1000000
+  vacancy_fraction: 0
+  lattice_gap: 0 nm
+indentation:              # flat punch, MODEL.md §9
+  speed: 0.25 m/s         # docs/quasi-static.md
+  max_displacement: 600 nm
+  record_interval: 2 nm
+  start_gap: 1 nm
+  layer_spacing: 0.1      # Fig. 8 slices, in aggregate radii
+  layers: 5
+breakage:
+  drop_fraction: 0.05
+similarity:
+  scale: 1                # MODEL.md §7; 1e6 reproduces the paper's scaled system
