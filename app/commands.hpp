@@ -21,5 +21,9 @@ int run_simulate(const CommonOptions& options);
 int run_generate(const CommonOptions& options);
 // `aggregate_file` (--aggregate): an aggregate.h5 or particle table; empty = generate one.
 int run_indent(const CommonOptions& options, const std::string& aggregate_file);
+// The quasi-static study of MODEL.md §6: `levels` speeds halving from indentation.speed, for each
+// bond damping ratio (empty: the config's).
+int run_speed_study(const CommonOptions& options, const std::string& aggregate_file, int levels,
+                    const std::vector<double>& damping_ratios);
 
 }  // namespace aggfit::cli

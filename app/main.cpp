@@ -46,6 +46,16 @@ int main(int argc, char** argv) {
   ind->add_option("--aggregate", aggregate_file,
                   "aggregate.h5 or particle table (default: generate from the config)")
       ->check(CLI::ExistingFile);
+  bool speed_study = false;
+  int speed_levels = 4;
+  std::vector<double> damping_ratios;
+  ind->add_flag("--speed-study", speed_study,
+                "run the quasi-static study (MODEL.md 6): speeds v, v/2, v/4, ...");
+  ind->add_option("--speed-levels", speed_levels, "number of speeds in the study (default 4)")
+      ->check(CLI::Range(2, 12));
+  ind->add_option("--damping-ratios", damping_ratios,
+                  "bond damping ratios to study (default: bond.damping_ratio)")
+      ->delimiter(',');
 
   try {
     app.parse(argc, argv);
@@ -57,6 +67,8 @@ int main(int argc, char** argv) {
   try {
     if (sim->parsed()) return aggfit::cli::run_simulate(simulate);
     if (gen->parsed()) return aggfit::cli::run_generate(generate);
+    if (ind->parsed() && speed_study)
+      return aggfit::cli::run_speed_study(indent, aggregate_file, speed_levels, damping_ratios);
     if (ind->parsed()) return aggfit::cli::run_indent(indent, aggregate_file);
   } catch (const aggfit::ConfigError& e) {
     std::fprintf(stderr, "aggfit: config error: %s\n", e.what());

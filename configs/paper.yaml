@@ -57,6 +57,7 @@ indentation:              # flat punch, MODEL.md §9
   max_displacement: 600 nm
   record_interval: 2 nm
   start_gap: 1 nm
+  ramp: 20 nm             # speed-up from rest and slow-down at the turn (limits the impact)
   layer_spacing: 0.1      # Fig. 8 slices, in aggregate radii
   layers: 5
 breakage:

@@ -25,6 +25,7 @@ add_library(aggfit_engine STATIC
   protocol/aggregate_builder.cpp
   analysis/structure.cpp
   analysis/curve.cpp
+  analysis/resample.cpp
   protocol/indentation.cpp
   analysis/force_analysis.cpp
   analysis/series_recorder.cpp

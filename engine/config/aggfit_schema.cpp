@@ -162,6 +162,9 @@ SchemaNode indentation_section() {
                             "punch travel between recorded samples"),
                      number("start_gap", dim::kLength, 1e-9, Rule::nonnegative(),
                             "gap between punch and aggregate top at the start"),
+                     number("ramp", dim::kLength, 20e-9, Rule::nonnegative(),
+                            "punch travel over which it speeds up from rest (start, turn) and "
+                            "slows down before h_max; 0 = instant start (a shock)"),
                      list("snapshots", "extra snapshots on the loading branch (max and end always)",
                           {number("at", dim::kNone, 0.5, Rule::closed(0.0, 1.0), "h / h_max")}),
                      number("layer_spacing", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),

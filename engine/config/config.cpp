@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 
 #include "engine/core/errors.hpp"
@@ -96,8 +97,11 @@ class Merger {
   void merge_section(const YAML::Node& n, const SchemaNode& s, const std::string& path) {
     if (n.IsNull()) return;
     if (!n.IsMap()) fail(n, path, "expected a section of keys");
+    std::set<std::string> seen;
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.Scalar();
+      if (!seen.insert(key).second)
+        fail(it->first, join(path, key), "given twice (the second would silently win)");
       const SchemaNode* c = s.child(key);
       if (!c) fail(it->first, join(path, key), unknown_key_message(s, key));
       merge(it->second, *c, join(path, key));

@@ -133,8 +133,10 @@ void analyse(IndentationResult& r, double drop_fraction) {
   double work_max = 0.0;
   for (const IndentationSample& x : r.series) work_max = std::max(work_max, x.work);
   r.kinetic_to_work_ratio_max = 0.0;
+  // Over the samples after the punch has done 1 % of its largest work (the first touch of a
+  // resting aggregate is all kinetic and says nothing about the loading rate).
   for (const IndentationSample& x : r.series)
-    if (x.work > 1e-3 * work_max && x.work > 0.0)
+    if (x.work > 1e-2 * work_max && x.work > 0.0)
       r.kinetic_to_work_ratio_max =
           std::max(r.kinetic_to_work_ratio_max, x.kinetic_energy / x.work);
   r.intact_final = r.bonds.intact_count();
@@ -220,13 +222,26 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   };
   sample(false);
   const double total = gap + 2.0 * hmax;
-  double travelled = 0.0, last_record = 0.0;
+  const double ramp = c.number("indentation.ramp");
+  const double leg1 = gap + hmax;
+  // Trapezoidal speed profile: constant acceleration from (nearly) rest over `ramp` of travel,
+  // v^2 = 2 a s, full speed, and the mirror image before h_max; the unloading leg starts the
+  // same way. A punch that hits at full speed sends a shock through the stiff bonded network.
+  auto speed = [&](double into_leg, double left_in_leg) {
+    if (!(ramp > 0.0)) return v;
+    const double start = std::sqrt((into_leg + 1e-4 * ramp) / ramp);
+    const double stop = std::sqrt((std::max(left_in_leg, 0.0) + 1e-4 * ramp) / ramp);
+    return v * std::min({1.0, start, stop});
+  };
+  double travelled = 0.0, last_record = 0.0, leg_start = 0.0;
   bool unloading = false;
-  s.walls()[pw].velocity = {0, 0, -v};
-  const auto max_steps = static_cast<std::uint64_t>(4.0 * total / (v * s.time_step())) + 1000;
+  double vp = speed(0.0, leg1);
+  s.walls()[pw].velocity = {0, 0, -vp};
+  const auto max_steps =
+      static_cast<std::uint64_t>(4.0 * (total + 3.0 * ramp) / (v * s.time_step())) + 1000;
   while (true) {
     s.step();
-    travelled += v * s.time_step();
+    travelled += vp * s.time_step();
     const double h = h_now();
     if (!unloading) {
       while (next_mark < marks.size() && h >= marks[next_mark]) {
@@ -240,7 +255,9 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
         last_record = travelled;
         snapshot("max");
         unloading = true;
-        s.walls()[pw].velocity = {0, 0, v};
+        leg_start = travelled;
+        vp = speed(0.0, hmax);
+        s.walls()[pw].velocity = {0, 0, vp};
         continue;
       }
     } else if (s.walls()[pw].force.z <= 0.0 || h <= 0.0) {
@@ -251,6 +268,8 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
       sample(unloading);
       last_record = travelled;
     }
+    vp = unloading ? speed(travelled - leg_start, hmax) : speed(travelled, leg1 - travelled);
+    s.walls()[pw].velocity = {0, 0, unloading ? vp : -vp};
     if (progress && (s.step_count() & 511u) == 0) progress(std::min(1.0, travelled / total), r);
     if (s.step_count() > max_steps)
       throw SimulationDiverged("indentation did not finish within " + std::to_string(max_steps) +

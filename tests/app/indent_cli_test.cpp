@@ -116,7 +116,10 @@ TEST(IndentCli, TextTableAggregateAndBadInput) {
 TEST(IndentCli, AKilledRunLeavesAReadablePartialFile) {
   // A slow run (tiny speed): killed with SIGKILL once run.partial.h5 exists, the partial file
   // opens and holds the series so far, and no run.h5 appears.
-  const std::string cfg = config_file(std::string(kSmall) + "indentation: {speed: 0.002}\n");
+  const std::string cfg = config_file(R"(aggregate: {structure: fcc, particle_count: 150}
+indentation: {max_displacement: 40 nm, speed: 0.002, ramp: 0 nm}
+bond: {strength_factor: 100}
+)");
   const fs::path dir = temp("killed");
   fs::remove_all(dir);
   const pid_t pid = fork();

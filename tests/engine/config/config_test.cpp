@@ -69,6 +69,13 @@ TEST(Config, UnknownKeyNamesFileLineKeyAndSuggestion) {
   EXPECT_EQ(error_of("bogus_section: 1\n"), "case.yaml:1: bogus_section: unknown key");
 }
 
+TEST(Config, AKeyGivenTwiceIsAnError) {
+  EXPECT_EQ(error_of("bond: {radius: 10 nm}\nbond: {radius: 30 nm}\n"),
+            "case.yaml:2: bond: given twice (the second would silently win)");
+  EXPECT_EQ(error_of("bond:\n  radius: 10 nm\n  radius: 30 nm\n"),
+            "case.yaml:3: bond.radius: given twice (the second would silently win)");
+}
+
 TEST(Config, WrongTypeNamesTheKey) {
   EXPECT_EQ(error_of("material:\n  density: [1, 2]\n"),
             "case.yaml:2: material.density: expected a number");

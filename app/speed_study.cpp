@@ -1,0 +1,177 @@
+// aggfit indent CONFIG --speed-study: the quasi-static convergence study of MODEL.md §6. The
+// indentation runs at v, v/2, v/4, ... (v = indentation.speed), for each bond damping ratio
+// asked for; every run is a single-threaded deterministic simulation and the runs go in
+// parallel. Per speed: the max |F/F_max| difference to the next slower speed over the loading
+// and unloading branches (on a 201-point grid of h/h_max), Ep/Eel, n/n0 and the kinetic-to-work
+// ratio. The recommended speed is the fastest within 1 % of the next slower one.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/config_loading.hpp"
+#include "app/progress.hpp"
+#include "engine/analysis/resample.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/io/hdf5_file.hpp"
+#include "engine/io/output_dir.hpp"
+#include "engine/protocol/indentation.hpp"
+
+namespace aggfit::cli {
+
+int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, int levels,
+                    const std::vector<double>& damping_ratios) {
+  const Config base = load_config(o);
+  if (levels < 2) throw ConfigError("--speed-levels: must be >= 2");
+  const Aggregate aggregate =
+      aggregate_file.empty() ? build_aggregate(base) : load_aggregate(aggregate_file);
+  std::vector<double> zetas = damping_ratios;
+  if (zetas.empty()) zetas.push_back(base.number("bond.damping_ratio"));
+  struct Case {
+    double speed, zeta;
+    IndentationResult result;
+    std::string error;
+    double wall = 0;
+  };
+  std::vector<Case> cases;
+  for (double z : zetas)
+    for (int k = 0; k < levels; ++k)
+      cases.push_back({base.number("indentation.speed") / std::pow(2.0, k), z, {}, {}, 0.0});
+  for (Case& c : cases) {
+    Config probe = base;
+    probe.set_number("bond.damping_ratio", c.zeta);  // validates the value before any run
+  }
+  OutputDir out(o.output);
+  const int threads =
+      o.threads > 0 ? o.threads : static_cast<int>(base.integer("parallel.threads"));
+  Progress progress("speed study", static_cast<double>(cases.size()), "runs", o.progress);
+  int done = 0;
+  // Slowest (longest) runs first so that the batch ends together.
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::size_t k = cases.size() - 1 - i;
+    Case& c = cases[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    try {  // nothing may escape an OpenMP region: a failed run is recorded with its message
+      Config cfg = base;
+      cfg.set_number("indentation.speed", c.speed);
+      cfg.set_number("bond.damping_ratio", c.zeta);
+      cfg.apply_override("parallel.threads=1");
+      c.result = run_indentation(cfg, aggregate);
+    } catch (const std::exception& e) {
+      c.error = e.what();
+    }
+    c.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+#pragma omp critical
+    progress.update(++done);
+  }
+  progress.finish();
+
+  const std::vector<double> grid = unit_grid(200);
+  auto curve = [&](const IndentationResult& r) {
+    std::vector<double> v = resample(r.loading, grid, r.max_displacement, r.max_force);
+    const std::vector<double> u = resample(r.unloading, grid, r.max_displacement, r.max_force);
+    v.insert(v.end(), u.begin(), u.end());
+    return v;
+  };
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  std::ostringstream table;
+  table << "damping_ratio,speed,max_curve_difference,Ep_over_Eel,intact_bond_fraction,"
+           "kinetic_to_work_ratio_max,steps,wall_seconds\n";
+  nlohmann::ordered_json recommended = nlohmann::ordered_json::object();
+  {
+    Hdf5File h5(out.stage("speed_study.h5"), Hdf5File::Mode::kCreate);
+    h5.write("/grid", grid, 1, "h / h_max");
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const Case& c = cases[k];
+      nlohmann::ordered_json j;
+      j["damping_ratio"] = c.zeta;
+      j["speed"] = c.speed;
+      if (!c.error.empty()) {
+        j["status"] = c.error;
+        runs.push_back(j);
+        continue;
+      }
+      const IndentationResult& r = c.result;
+      const std::vector<double> mine = curve(r);
+      const std::string g = "/runs/" + std::to_string(k);
+      h5.create_group(g);
+      h5.write_attribute(g, "speed", c.speed);
+      h5.write_attribute(g, "damping_ratio", c.zeta);
+      h5.write(g + "/normalized_force", mine, 1, "F / F_max (loading, then unloading)");
+      const bool has_slower = (k + 1) % static_cast<std::size_t>(levels) != 0;
+      double diff = std::nan("");
+      if (has_slower && cases[k + 1].error.empty()) {
+        const std::vector<double> slower = curve(cases[k + 1].result);
+        diff = 0.0;
+        for (std::size_t i = 0; i < mine.size(); ++i)
+          diff = std::max(diff, std::fabs(mine[i] - slower[i]));
+      }
+      const double ratio = r.energies.plastic_over_elastic();
+      const double n_rel =
+          r.bonds_initial ? static_cast<double>(r.intact_final) / r.bonds_initial : 1.0;
+      j["status"] = "ok";
+      j["max_curve_difference_to_slower"] =
+          std::isfinite(diff) ? nlohmann::ordered_json(diff) : nlohmann::ordered_json(nullptr);
+      j["Ep_over_Eel"] = std::isfinite(ratio) ? nlohmann::ordered_json(ratio) : nullptr;
+      j["intact_bond_fraction"] = n_rel;
+      j["kinetic_to_work_ratio_max"] = r.kinetic_to_work_ratio_max;
+      j["F_max"] = r.max_force;
+      j["steps"] = r.steps;
+      j["wall_seconds"] = c.wall;
+      runs.push_back(j);
+      table << c.zeta << "," << c.speed << "," << diff << "," << ratio << "," << n_rel << ","
+            << r.kinetic_to_work_ratio_max << "," << r.steps << "," << c.wall << "\n";
+      const std::string key = std::to_string(c.zeta);
+      if (std::isfinite(diff) && diff <= 0.01 && !recommended.contains(key))
+        recommended[key] = c.speed;
+    }
+  }
+  nlohmann::ordered_json j;
+  j["command"] = "indent --speed-study";
+  j["criterion"] = "fastest speed whose normalized curve is within 0.01 of the next slower one";
+  j["recommended_speed"] = recommended;  // per damping ratio; absent = none converged
+  j["runs"] = runs;
+  j["outputs"] = {"speed_study.json", "speed_study.csv", "speed_study.h5", "config.resolved.yaml"};
+  const std::string summary = j.dump(2) + "\n";
+  out.write_text("speed_study.json", summary);
+  out.write_text("speed_study.csv", table.str());
+  out.write_text("config.resolved.yaml", base.to_yaml());
+  out.commit();
+  if (o.json) {
+    std::cout << summary;
+  } else {
+    std::printf("aggfit indent --speed-study: %zu runs on %d thread(s)\n", cases.size(), threads);
+    std::printf("  %-8s %-10s %-12s %-10s %-8s %-10s\n", "zeta", "speed", "max dF/Fmax", "Ep/Eel",
+                "n/n0", "Ek/W max");
+    for (const auto& r : runs) {
+      if (r["status"] != "ok") {
+        std::printf("  %-8g %-10g failed: %s\n", r["damping_ratio"].get<double>(),
+                    r["speed"].get<double>(), r["status"].get<std::string>().c_str());
+        continue;
+      }
+      const auto num = [](const nlohmann::ordered_json& v) {
+        return v.is_null() ? std::nan("") : v.get<double>();
+      };
+      std::printf("  %-8g %-10g %-12.4g %-10.4g %-8.4g %-10.3g\n", r["damping_ratio"].get<double>(),
+                  r["speed"].get<double>(), num(r["max_curve_difference_to_slower"]),
+                  num(r["Ep_over_Eel"]), r["intact_bond_fraction"].get<double>(),
+                  r["kinetic_to_work_ratio_max"].get<double>());
+    }
+    for (const auto& [zeta, v] : recommended.items())
+      std::printf("  recommended speed at damping ratio %s: %g m/s\n", zeta.c_str(),
+                  v.get<double>());
+    if (recommended.empty()) std::printf("  no speed converged to 1 %%\n");
+    std::printf("  wrote %s/{speed_study.json, speed_study.csv, speed_study.h5}\n",
+                out.path().c_str());
+  }
+  return 0;
+}
+
+}  // namespace aggfit::cli
