@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds aggfit (release preset) and runs the main job on shipped
-# inputs: a 1000-particle silica packing compressed between two walls and released.
+# inputs: a flat-punch indentation of a 400-particle silica aggregate with its analysis
+# (configs/indent-small.yaml), written to out/indent-small/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
-./build/release/app/aggfit simulate configs/compress-small.yaml -o out/compress-small "$@"
+./build/release/app/aggfit indent configs/indent-small.yaml -o out/indent-small "$@"
