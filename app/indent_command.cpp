@@ -92,7 +92,7 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   const auto t0 = std::chrono::steady_clock::now();
   Aggregate aggregate;
   OutputDir out(o.output);
-  Progress progress("indent", 1.0, "", o.progress);
+  Progress progress("indent", 100.0, "%", o.progress);
   if (!aggregate_file.empty()) {
     aggregate = load_aggregate(aggregate_file);
   } else {
@@ -106,7 +106,14 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   auto last_partial = std::chrono::steady_clock::now();
   const IndentationResult r =
       run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {
-        progress.update(f, std::to_string(so_far.series.size()) + " samples");
+        char extra[160] = "";
+        if (!so_far.series.empty()) {
+          const IndentationSample& x = so_far.series.back();
+          std::snprintf(extra, sizeof extra, "step %llu  h %.1f nm  F %.3g N  bonds %lld",
+                        static_cast<unsigned long long>(so_far.steps), x.h * 1e9, x.punch_force,
+                        static_cast<long long>(x.intact_bonds));
+        }
+        progress.update(100.0 * f, extra);
         const auto now = std::chrono::steady_clock::now();
         if (now - last_partial > std::chrono::seconds(3)) {
           write_run_h5(partial_tmp.string(), config, aggregate, so_far, false);

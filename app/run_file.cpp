@@ -1,5 +1,7 @@
 #include "app/run_file.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "engine/io/hdf5_file.hpp"
@@ -84,6 +86,28 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   f.write_attribute("/bonds/mode", "values", "0 intact, 1 tension, 2 shear");
   f.write("/bonds/broken_step", step);
   f.write("/bonds/broken_at", bt.broken_at, "m");
+  // The map of broken bonds in x-y sections: where each broke, and its section (horizontal
+  // slices one particle diameter thick, counted from the substrate).
+  {
+    double diameter = 0.0;
+    for (double rad : aggregate.radius) diameter += 2.0 * rad;
+    diameter /= std::max<std::size_t>(1, aggregate.radius.size());
+    std::vector<Vec3> where;
+    std::vector<std::int64_t> how, section;
+    for (std::size_t b = 0; b < bt.size(); ++b) {
+      if (bt.intact[b]) continue;
+      where.push_back(bt.broken_at[b]);
+      how.push_back(static_cast<std::int64_t>(bt.mode[b]));
+      section.push_back(static_cast<std::int64_t>(std::floor(bt.broken_at[b].z / diameter)));
+    }
+    f.create_group("/analysis/broken_bond_map");
+    f.write_attribute("/analysis/broken_bond_map", "section_height", diameter);
+    if (!where.empty()) {
+      f.write("/analysis/broken_bond_map/position", where, "m");
+      f.write("/analysis/broken_bond_map/mode", how);
+      f.write("/analysis/broken_bond_map/section", section);
+    }
+  }
   // Fig. 8 and Fig. 9 analyses at maximum displacement.
   for (const Snapshot& sn : r.snapshots) {
     if (sn.label != "max") continue;

@@ -270,7 +270,10 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
     }
     vp = unloading ? speed(travelled - leg_start, hmax) : speed(travelled, leg1 - travelled);
     s.walls()[pw].velocity = {0, 0, unloading ? vp : -vp};
-    if (progress && (s.step_count() & 511u) == 0) progress(std::min(1.0, travelled / total), r);
+    if (progress && (s.step_count() & 511u) == 0) {
+      r.steps = s.step_count();
+      progress(std::min(1.0, travelled / total), r);
+    }
     if (s.step_count() > max_steps)
       throw SimulationDiverged("indentation did not finish within " + std::to_string(max_steps) +
                                " steps");

@@ -734,7 +734,7 @@ std::vector<InteractionForce> System::interaction_forces() const {
       f.wall = static_cast<int>(w);
       f.force_i = -hm.normal().force(k.r_eff, k.overlap) * k.n +
                   hm.tangential().stiffness(k.r_eff, k.overlap) * wall_history_[a * nw + w];
-      f.contact_point = p.position[a] - d * walls_[w].normal;
+      f.contact_point = p.position[a] + k.arm_i * k.n;  // R - delta/2, as for particle pairs
       out.push_back(f);
     }
   }
