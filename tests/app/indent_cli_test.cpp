@@ -117,7 +117,7 @@ TEST(IndentCli, AKilledRunLeavesAReadablePartialFile) {
   // A slow run (tiny speed): killed with SIGKILL once run.partial.h5 exists, the partial file
   // opens and holds the series so far, and no run.h5 appears.
   const std::string cfg = config_file(R"(aggregate: {structure: fcc, particle_count: 150}
-indentation: {max_displacement: 40 nm, speed: 0.002, ramp: 0 nm}
+indentation: {max_displacement: 40 nm, speed: 0.002, ramp: 0 nm, record_interval: 0.01 nm}
 bond: {strength_factor: 100}
 )");
   const fs::path dir = temp("killed");
