@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
@@ -69,13 +70,13 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
   j["kinetic_energy_change"] = (r.kinetic_end - r.kinetic_start);
   j["energy_balance_error"] = r.energy_balance_error;
   // Rumpf (Eq. 19–20): sigma = (1 - eps) k F_primary / (pi x^2), F_primary = pi R_b^2 N sigma_n.
-  const double x = 2.0 * c.number("aggregate.particle_diameter") / 2.0;
+  const double x = r.structure.particle_diameter;
   const double rb = c.number("bond.radius");
   const double f_primary =
-      M_PI * rb * rb * c.number("bond.strength_factor") * c.number("bond.normal_strength");
+      std::numbers::pi * rb * rb * c.number("bond.strength_factor") * c.number("bond.normal_strength");
   const double sigma =
-      (1.0 - r.structure.porosity) * r.structure.coordination_number * f_primary / (M_PI * x * x);
-  const double area = M_PI * 0.25 * r.structure.diameter * r.structure.diameter;
+      (1.0 - r.structure.porosity) * r.structure.coordination_number * f_primary / (std::numbers::pi * x * x);
+  const double area = std::numbers::pi * 0.25 * r.structure.diameter * r.structure.diameter;
   j["rumpf"] = {{"primary_force", f_primary},
                 {"stress", sigma},
                 {"force", sigma * area},

@@ -30,6 +30,7 @@ AggregateStructure measure_structure(const std::vector<Vec3>& position,
   c *= 1.0 / static_cast<double>(n);
   s.centre = c;
   double outer = 0.0;
+  for (double r : radius) s.particle_diameter += 2.0 * r / static_cast<double>(n);
   for (std::size_t k = 0; k < n; ++k) outer = std::max(outer, norm(position[k] - c) + radius[k]);
   s.diameter = 2.0 * outer;
   s.probe_radius = 0.75 * outer;

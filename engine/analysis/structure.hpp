@@ -16,7 +16,8 @@ double sphere_intersection_volume(double r1, double r2, double d);
 struct AggregateStructure {
   std::size_t particle_count = 0;
   Vec3 centre;                     // centroid of the centres
-  double diameter = 0;             // 2 x max centre distance from the centroid + mean x
+  double diameter = 0;             // 2 x max (centre distance from the centroid + radius)
+  double particle_diameter = 0;    // mean primary particle diameter x
   double porosity = 0;             // 1 - solid fraction in the probe sphere
   double probe_radius = 0;         // 0.75 x aggregate radius
   std::size_t bond_count = 0;      // pairs within create_gap of touching

@@ -97,6 +97,7 @@ void unscale(IndentationResult& r, double s) {
   r.top_z *= k.length;
   r.aggregate_radius *= k.length;
   r.structure.diameter *= k.length;
+  r.structure.particle_diameter *= k.length;
   r.structure.probe_radius *= k.length;
   r.structure.centre *= k.length;
 }
