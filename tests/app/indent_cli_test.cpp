@@ -91,6 +91,16 @@ TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {
   xs << x.rdbuf();
   EXPECT_NE(xs.str().find("run.h5:/snapshots/1/position"), std::string::npos);
   EXPECT_NE(xs.str().find("Polyline"), std::string::npos) << "bonds as lines";
+  // Every dataset the XDMF names exists in run.h5 (ParaView reads them by these paths).
+  std::size_t refs = 0;
+  for (std::size_t at = xs.str().find("run.h5:"); at != std::string::npos;
+       at = xs.str().find("run.h5:", at + 1)) {
+    const std::size_t begin = at + 7, end = xs.str().find('<', begin);
+    EXPECT_TRUE(h5.exists(xs.str().substr(begin, end - begin)))
+        << xs.str().substr(begin, end - begin);
+    ++refs;
+  }
+  EXPECT_GT(refs, 20u);
   EXPECT_FALSE(fs::exists(run / "run.partial.h5")) << "removed once complete";
 }
 
