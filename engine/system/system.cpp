@@ -102,17 +102,35 @@ double System::rayleigh_time() const {
 }
 
 double System::bond_time() const {
-  std::vector<double> stiffness(particles_.size(), 0.0);
+  // Gershgorin bound of the bond network's highest frequency per particle, omega_a^2 =
+  // 2 sum_b k_b / m_a, and with bond damping the central-difference limit of a damped
+  // oscillator, dt = 2/omega (sqrt(1 + xi^2) - xi) (Belytschko), with xi_a = sum_b c_b /
+  // (2 m_a omega_a): without that factor bond.damping_ratio = 1 is unstable at the bond step.
+  const std::size_t n = particles_.size();
+  std::vector<double> stiffness(n, 0.0), damping(n, 0.0);
+  const double zeta = bond_law_.params().damping_ratio;
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
     if (!bonds_.intact[b]) continue;
+    const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
     const double k = bond_law_.axial_stiffness(bonds_.state[b].length0);
-    stiffness[bonds_.index_i[b]] += k;
-    stiffness[bonds_.index_j[b]] += k;
+    stiffness[i] += k;
+    stiffness[j] += k;
+    if (zeta > 0.0) {
+      const double m_eff =
+          particles_.mass[i] * particles_.mass[j] / (particles_.mass[i] + particles_.mass[j]);
+      const double c = 2.0 * zeta * std::sqrt(m_eff * k);
+      damping[i] += c;
+      damping[j] += c;
+    }
   }
-  double omega2 = 0.0;
-  for (std::size_t a = 0; a < particles_.size(); ++a)
-    omega2 = std::max(omega2, 2.0 * stiffness[a] / particles_.mass[a]);
-  return omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < n; ++a) {
+    if (stiffness[a] == 0.0) continue;
+    const double omega = std::sqrt(2.0 * stiffness[a] / particles_.mass[a]);
+    const double xi = damping[a] / (2.0 * particles_.mass[a] * omega);
+    dt = std::min(dt, 2.0 / omega * (std::sqrt(1.0 + xi * xi) - xi));
+  }
+  return dt;
 }
 
 std::size_t System::create_bonds(double create_gap) {

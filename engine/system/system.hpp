@@ -112,7 +112,8 @@ class System {
   // Rayleigh time step of the smallest particle, MODEL.md §6, s.
   double rayleigh_time() const;
   // Bond limit 2 / sqrt(max_p 2 sum_b k_axial,b / m_p) over intact bonds (for a dimer this is
-  // MODEL.md §6's 2 / sqrt(k_axial / m*); for networks a Gershgorin bound), s; inf without bonds.
+  // MODEL.md §6's 2 / sqrt(k_axial / m*); for networks a Gershgorin bound), reduced by
+  // sqrt(1 + xi^2) - xi for bond damping (docs/decisions.md 28), s; inf without bonds.
   double bond_time() const;
 
   // Bonds every pair within `create_gap` of touching (MODEL.md §3), loads zero. Call before
