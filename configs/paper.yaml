@@ -49,6 +49,7 @@ aggregate:                # the paper aggregate, MODEL.md §8 (aggfit generate)
   drift_speed: 2 m/s
   damping: 1e7 1/s        # drag during aggregation only
   cloud_fraction: 0.1
+  settle_energy: 1e-6      # stop aggregating at this kinetic / drift energy
   max_steps: 1000000
   vacancy_fraction: 0
   lattice_gap: 0 nm

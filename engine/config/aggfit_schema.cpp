@@ -142,6 +142,8 @@ SchemaNode aggregate_section() {
                  "viscous drag during aggregation only (never in the indentation)"),
           number("cloud_fraction", dim::kNone, 0.1, Rule::open_closed(0.0, 0.3),
                  "solid fraction of the initial random cloud"),
+          number("settle_energy", dim::kNone, 1e-6, Rule::open_closed(0.0, 1.0),
+                 "aggregation stops when the kinetic energy is this fraction of the drift energy"),
           integer("max_steps", 1000000, Rule::closed(1000, 1e9),
                   "aggregation gives up (with an error) after this many steps"),
           number("vacancy_fraction", dim::kNone, 0.0, Rule::closed_open(0.0, 1.0),

@@ -137,10 +137,11 @@ Aggregate random_aggregate(const Config& c, const BuildProgress& progress) {
   const double v = c.number("aggregate.drift_speed");
   const double e_ref = 0.5 * static_cast<double>(count) * m * v * v;
   const auto max_steps = static_cast<std::uint64_t>(c.integer("aggregate.max_steps"));
-  // The drift crosses the cloud in ~ side / (2 v); settled when the mean speed is 1e-3 v.
+  // The drift crosses the cloud in ~ side / (2 v); settled at aggregate.settle_energy (1e-6:
+  // mean speed 1e-3 v).
   const auto crossing = static_cast<std::uint64_t>(0.5 * side / v / s->time_step());
-  std::uint64_t steps =
-      settle(*s, 1e-6 * e_ref, crossing, max_steps, "aggregating", e_ref, progress);
+  std::uint64_t steps = settle(*s, c.number("aggregate.settle_energy") * e_ref, crossing, max_steps,
+                               "aggregating", e_ref, progress);
   // 3. Relaxation without pull and attraction: compressed contacts open to zero force, so the
   //    bonds made from this state start stress-free (MODEL.md §3). The drag is near critical for
   //    a contact (c dt = 0.1): released particles stop within a fraction of a nanometre
