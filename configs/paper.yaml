@@ -46,10 +46,10 @@ aggregate:                # the paper aggregate, MODEL.md §8 (aggfit generate)
   seed: 1
   friction: 0             # during aggregation: higher gives a looser aggregate
   hamaker: 6.5e-20 J      # attraction during aggregation
-  drift_speed: 2 m/s
+  drift_speed: 5 m/s
   damping: 1e7 1/s        # drag during aggregation only
   cloud_fraction: 0.1
-  settle_energy: 1e-6      # stop aggregating at this kinetic / drift energy
+  settle_energy: 1e-4     # stop aggregating at this kinetic / drift energy
   max_steps: 1000000
   vacancy_fraction: 0
   lattice_gap: 0 nm

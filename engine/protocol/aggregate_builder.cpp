@@ -137,8 +137,8 @@ Aggregate random_aggregate(const Config& c, const BuildProgress& progress) {
   const double v = c.number("aggregate.drift_speed");
   const double e_ref = 0.5 * static_cast<double>(count) * m * v * v;
   const auto max_steps = static_cast<std::uint64_t>(c.integer("aggregate.max_steps"));
-  // The drift crosses the cloud in ~ side / (2 v); settled at aggregate.settle_energy (1e-6:
-  // mean speed 1e-3 v).
+  // The drift crosses the cloud in ~ side / (2 v); settled at aggregate.settle_energy (1e-4:
+  // mean speed 1e-2 v); the relaxation below then quenches what is left.
   const auto crossing = static_cast<std::uint64_t>(0.5 * side / v / s->time_step());
   std::uint64_t steps = settle(*s, c.number("aggregate.settle_energy") * e_ref, crossing, max_steps,
                                "aggregating", e_ref, progress);
