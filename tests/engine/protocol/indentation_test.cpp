@@ -84,6 +84,26 @@ TEST(Indentation, StrongBondsHoldAndUnloadSteeperWeakBondsBreakAndDissipateMore)
   EXPECT_NEAR(strong.max_displacement, 60e-9, 1e-11);
 }
 
+TEST(Indentation, BitwiseTheSameAtOneAndTwoThreads) {
+  // Weak bonds, so bonds break, contacts slide and vdW acts: the curve, the budget and the
+  // bond table are bitwise equal whatever the thread count.
+  Config c = indent_config(0.05);
+  c.apply_override("indentation.max_displacement=30 nm");
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult one = run_indentation(c, a);
+  c.apply_override("parallel.threads=2");
+  const IndentationResult two = run_indentation(c, a);
+  ASSERT_EQ(one.series.size(), two.series.size());
+  for (std::size_t k = 0; k < one.series.size(); ++k) {
+    EXPECT_EQ(0,
+              std::memcmp(&one.series[k].punch_force, &two.series[k].punch_force, sizeof(double)));
+    EXPECT_EQ(one.series[k].intact_bonds, two.series[k].intact_bonds);
+  }
+  EXPECT_EQ(0, std::memcmp(&one.ledger, &two.ledger, sizeof(EnergyLedger)));
+  EXPECT_EQ(one.bonds.broken_step, two.bonds.broken_step);
+  EXPECT_LT(one.intact_final, one.bonds_initial) << "bonds must break for this to mean much";
+}
+
 // Largest difference of the normalized curves (F/F_max and h/h_max) and of Ep/Eel between an
 // unscaled run and one scaled by s.
 struct Similarity {
