@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
@@ -72,10 +72,10 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
   // Rumpf (Eq. 19–20): sigma = (1 - eps) k F_primary / (pi x^2), F_primary = pi R_b^2 N sigma_n.
   const double x = r.structure.particle_diameter;
   const double rb = c.number("bond.radius");
-  const double f_primary =
-      std::numbers::pi * rb * rb * c.number("bond.strength_factor") * c.number("bond.normal_strength");
-  const double sigma =
-      (1.0 - r.structure.porosity) * r.structure.coordination_number * f_primary / (std::numbers::pi * x * x);
+  const double f_primary = std::numbers::pi * rb * rb * c.number("bond.strength_factor") *
+                           c.number("bond.normal_strength");
+  const double sigma = (1.0 - r.structure.porosity) * r.structure.coordination_number * f_primary /
+                       (std::numbers::pi * x * x);
   const double area = std::numbers::pi * 0.25 * r.structure.diameter * r.structure.diameter;
   j["rumpf"] = {{"primary_force", f_primary},
                 {"stress", sigma},
