@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
+#include "app/summary.hpp"
 #include "engine/analysis/structure.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
@@ -51,12 +52,7 @@ int run_generate(const CommonOptions& o) {
   j["aggregation_steps"] = a.steps;
   j["wall_seconds"] = wall;
   j["outputs"] = {"aggregate.h5", "config.resolved.yaml", "summary.json"};
-  const std::string summary = j.dump(2) + "\n";
-  out.write_text("summary.json", summary);
-  out.commit();
-  if (o.json) {
-    std::cout << summary;
-  } else {
+  if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf("aggfit generate: %s aggregate, %zu particles, diameter %.3g um\n",
                 a.structure.c_str(), s.particle_count, s.diameter * 1e6);
     std::printf("  porosity %.3f, %zu bonds (coordination %.2f), %.3g s\n", s.porosity,

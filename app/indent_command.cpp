@@ -15,6 +15,7 @@
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
 #include "app/run_file.hpp"
+#include "app/summary.hpp"
 #include "engine/io/output_dir.hpp"
 #include "engine/protocol/indentation.hpp"
 
@@ -129,14 +130,10 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   out.write_text("config.resolved.yaml", config.to_yaml());
   nlohmann::ordered_json j = indentation_summary(r, config, wall);
   j["outputs"] = {"run.h5", "run.xdmf", "config.resolved.yaml", "summary.json"};
-  const std::string summary = j.dump(2) + "\n";
-  out.write_text("summary.json", summary);
-  out.commit();
+  const bool text = commit_with_summary(out, j, "summary.json", o.json);
   std::error_code ignored;
   fs::remove(partial, ignored);
-  if (o.json) {
-    std::cout << summary;
-  } else {
+  if (text) {
     std::printf("aggfit indent: %zu particles, %zu bonds, %llu steps of %.3g s (%s), %.3g s\n",
                 r.structure.particle_count, r.bonds_initial,
                 static_cast<unsigned long long>(r.steps), r.time_step, r.time_step_source.c_str(),

@@ -89,9 +89,7 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   // The map of broken bonds in x-y sections: where each broke, and its section (horizontal
   // slices one particle diameter thick, counted from the substrate).
   {
-    double diameter = 0.0;
-    for (double rad : aggregate.radius) diameter += 2.0 * rad;
-    diameter /= std::max<std::size_t>(1, aggregate.radius.size());
+    const double diameter = r.structure.particle_diameter;
     std::vector<Vec3> where;
     std::vector<std::int64_t> how, section;
     for (std::size_t b = 0; b < bt.size(); ++b) {
@@ -122,8 +120,7 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
       f.write(g + "/radius", profiles[k].radius, 1, "m");
       f.write(g + "/force", profiles[k].force, 1, "F / F_max");
     }
-    const RadialProfile radial =
-        radial_forces(sn, aggregate.radius.empty() ? 1e-7 : 2.0 * aggregate.radius[0]);
+    const RadialProfile radial = radial_forces(sn, r.structure.particle_diameter);
     f.create_group("/analysis/radial_forces");
     f.write("/analysis/radial_forces/radius", radial.radius, 1, "m");
     f.write("/analysis/radial_forces/mean_force", radial.mean_force, 1, "N");

@@ -10,6 +10,7 @@
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
+#include "app/summary.hpp"
 #include "engine/analysis/series_recorder.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
@@ -133,13 +134,7 @@ int run_simulate(const CommonOptions& o) {
   }
   j["walls"] = walls;
   j["outputs"] = {"simulate.h5", "config.resolved.yaml", "summary.json"};
-  const std::string summary = j.dump(2) + "\n";
-  out.write_text("summary.json", summary);
-  out.commit();
-
-  if (o.json) {
-    std::cout << summary;
-  } else {
+  if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf("aggfit simulate: %zu particles, %llu steps of %.3g s (%s), %.3g s simulated\n",
                 p.size(), static_cast<unsigned long long>(system->step_count()),
                 system->time_step(), system->time_step_source().c_str(), system->time());

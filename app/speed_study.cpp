@@ -17,8 +17,10 @@
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
+#include "app/summary.hpp"
 #include "engine/analysis/resample.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/format.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
 #include "engine/protocol/indentation.hpp"
@@ -43,10 +45,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   for (double z : zetas)
     for (int k = 0; k < levels; ++k)
       cases.push_back({base.number("indentation.speed") / std::pow(2.0, k), z, {}, {}, 0.0});
-  for (Case& c : cases) {
-    Config probe = base;
-    probe.set_number("bond.damping_ratio", c.zeta);  // validates the value before any run
-  }
+  for (double z : zetas) Config(base).set_number("bond.damping_ratio", z);  // reject bad values now
   OutputDir out(o.output);
   const int threads =
       o.threads > 0 ? o.threads : static_cast<int>(base.integer("parallel.threads"));
@@ -128,7 +127,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       runs.push_back(j);
       table << c.zeta << "," << c.speed << "," << diff << "," << ratio << "," << n_rel << ","
             << r.kinetic_to_work_ratio_max << "," << r.steps << "," << c.wall << "\n";
-      const std::string key = std::to_string(c.zeta);
+      const std::string key = shortest(c.zeta);  // "0.1", not "0.100000"
       if (std::isfinite(diff) && diff <= 0.01 && !recommended.contains(key))
         recommended[key] = c.speed;
     }
@@ -139,14 +138,9 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   j["recommended_speed"] = recommended;  // per damping ratio; absent = none converged
   j["runs"] = runs;
   j["outputs"] = {"speed_study.json", "speed_study.csv", "speed_study.h5", "config.resolved.yaml"};
-  const std::string summary = j.dump(2) + "\n";
-  out.write_text("speed_study.json", summary);
   out.write_text("speed_study.csv", table.str());
   out.write_text("config.resolved.yaml", base.to_yaml());
-  out.commit();
-  if (o.json) {
-    std::cout << summary;
-  } else {
+  if (commit_with_summary(out, j, "speed_study.json", o.json)) {
     std::printf("aggfit indent --speed-study: %zu runs on %d thread(s)\n", cases.size(), threads);
     std::printf("  %-8s %-10s %-12s %-10s %-8s %-10s\n", "zeta", "speed", "max dF/Fmax", "Ep/Eel",
                 "n/n0", "Ek/W max");

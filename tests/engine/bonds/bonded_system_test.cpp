@@ -286,6 +286,20 @@ TEST(BondedEnergy, ReleasedStrainEnergyIsAccountedForWhenBondsBreak) {
   EXPECT_LT(worst, 1e-4);
 }
 
+// Glass plates 1.2 um below and above the ball's centre; the lid moves at `lid_velocity`.
+// Returns the lid's wall index.
+std::size_t add_floor_and_lid(System& s, const Vec3& lid_velocity) {
+  PlaneWall floor, lid;
+  floor.point = {0, 0, -1.2e-6};
+  floor.material = 1;
+  lid.point = {0, 0, 1.2e-6};
+  lid.normal = {0, 0, -1};
+  lid.velocity = lid_velocity;
+  lid.material = 1;
+  s.add_wall(floor);
+  return s.add_wall(lid);
+}
+
 TEST(EnergyBudget, ClosesWithinOnePercentWhileALidCrushesABondedBall) {
   // MODEL.md §6: wall work = kinetic + strain (contacts, bonds, vdW) + every dissipation
   // channel + energy lost in broken bonds. All channels are on: contact damping (e = 0.85),
@@ -297,14 +311,7 @@ TEST(EnergyBudget, ClosesWithinOnePercentWhileALidCrushesABondedBall) {
   o.bond.damping_ratio = 0.05;
   o.global_damping = 1e6;
   auto s = bonded_ball(o, 0.0, 9);
-  PlaneWall floor, lid;
-  floor.point = {0, 0, -1.2e-6};
-  floor.material = 1;
-  lid.point = {0, 0, 1.2e-6};
-  lid.normal = {0, 0, -1};
-  lid.material = 1;
-  s->add_wall(floor);
-  const std::size_t top = s->add_wall(lid);
+  const std::size_t top = add_floor_and_lid(*s, {});
   s->add_motion(WallMotion(top, {0, 0, -2.0}, 0.25e-6, true));
   s->initialize();
   const double e0 = s->kinetic_energy() + s->potential_energy();
@@ -342,15 +349,7 @@ BondSnapshot crush(int threads, bool sort) {
   o.threads = threads;
   o.sort_particles = sort;
   auto s = bonded_ball(o, 0.0, 9);
-  PlaneWall floor, lid;
-  floor.point = {0, 0, -1.2e-6};
-  floor.material = 1;
-  lid.point = {0, 0, 1.2e-6};
-  lid.normal = {0, 0, -1};
-  lid.velocity = {0, 0, -10.0};
-  lid.material = 1;
-  s->add_wall(floor);
-  s->add_wall(lid);
+  add_floor_and_lid(*s, {0, 0, -10.0});
   s->initialize();
   s->run(2500);
   BondSnapshot snap;

@@ -1,0 +1,17 @@
+// The last act of every command: write the summary JSON into the output directory, make all
+// staged files appear at once, and with --json print the summary on stdout.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/io/output_dir.hpp"
+
+namespace aggfit::cli {
+
+// Writes `summary` as `name` in `out`, commits `out` and, when `json`, prints it. Returns true
+// when the caller should print its text summary instead (no --json).
+bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
+                         const std::string& name, bool json);
+
+}  // namespace aggfit::cli
