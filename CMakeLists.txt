@@ -36,6 +36,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 add_subdirectory(engine)
+add_subdirectory(calibrate)
 add_subdirectory(app)
 if(AGGFIT_BUILD_TESTS)
   enable_testing()

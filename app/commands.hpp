@@ -17,6 +17,17 @@ struct CommonOptions {
   bool progress = true;           // --no-progress disables it
 };
 
+// `aggfit import FILE... -o DIR`: the config is optional (--config).
+struct ImportCommandOptions {
+  std::vector<std::string> files;
+  std::string config;
+  std::string output;
+  std::vector<std::string> sets;
+  std::string format;                // --format (empty: from config)
+  std::vector<std::string> exclude;  // --exclude NAME
+  bool json = false;
+};
+
 int run_simulate(const CommonOptions& options);
 int run_generate(const CommonOptions& options);
 // `aggregate_file` (--aggregate): an aggregate.h5 or particle table; empty = generate one.
@@ -25,5 +36,7 @@ int run_indent(const CommonOptions& options, const std::string& aggregate_file);
 // bond damping ratio (empty: the config's).
 int run_speed_study(const CommonOptions& options, const std::string& aggregate_file, int levels,
                     const std::vector<double>& damping_ratios);
+int run_import(const ImportCommandOptions& options);
+int run_synthesize(const CommonOptions& options);
 
 }  // namespace aggfit::cli

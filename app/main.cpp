@@ -57,6 +57,25 @@ int main(int argc, char** argv) {
                   "bond damping ratios to study (default: bond.damping_ratio)")
       ->delimiter(',');
 
+  aggfit::cli::ImportCommandOptions import;
+  CLI::App* imp = app.add_subcommand(
+      "import", "read measured force-displacement files, clean, normalize, average: data.h5");
+  imp->add_option("FILE", import.files, "instrument exports (.txt, .hld, .csv)")->required();
+  imp->add_option("-o,--output", import.output, "output directory (created if missing)")
+      ->required();
+  imp->add_option("--config", import.config, "YAML config with an import: block")
+      ->check(CLI::ExistingFile);
+  imp->add_option("--set", import.sets, "override a config key: dotted.key=value (repeatable)");
+  imp->add_option("--format", import.format, "file layout (default: import.format, auto)")
+      ->check(CLI::IsMember({"auto", "hysitron-txt", "hysitron-hld", "csv"}));
+  imp->add_option("--exclude", import.exclude, "leave the curve NAME out of the mean (repeatable)");
+  imp->add_flag("--json", import.json, "print the summary JSON to stdout");
+
+  aggfit::cli::CommonOptions synthesize;
+  CLI::App* syn = app.add_subcommand(
+      "synthesize", "simulated tests written as instrument .txt files with noise (known truth)");
+  add_common(syn, synthesize);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,6 +89,8 @@ int main(int argc, char** argv) {
     if (ind->parsed() && speed_study)
       return aggfit::cli::run_speed_study(indent, aggregate_file, speed_levels, damping_ratios);
     if (ind->parsed()) return aggfit::cli::run_indent(indent, aggregate_file);
+    if (imp->parsed()) return aggfit::cli::run_import(import);
+    if (syn->parsed()) return aggfit::cli::run_synthesize(synthesize);
   } catch (const aggfit::ConfigError& e) {
     std::fprintf(stderr, "aggfit: config error: %s\n", e.what());
     return 2;

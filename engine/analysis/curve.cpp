@@ -7,10 +7,12 @@
 namespace aggfit {
 
 double integrate(const Branch& b) {
+  // Signed along the branch, then its magnitude: noise or ringing in h that goes back and
+  // forth cancels instead of adding up.
   double e = 0.0;
   for (std::size_t k = 1; k < b.size(); ++k)
-    e += std::fabs(b.h[k] - b.h[k - 1]) * 0.5 * (b.f[k] + b.f[k - 1]);
-  return e;
+    e += (b.h[k] - b.h[k - 1]) * 0.5 * (b.f[k] + b.f[k - 1]);
+  return std::fabs(e);
 }
 
 double CurveEnergies::plastic_over_elastic() const {

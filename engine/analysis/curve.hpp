@@ -14,7 +14,8 @@ struct Branch {
   std::size_t size() const { return h.size(); }
 };
 
-// Trapezoidal integral of f over h, whatever the direction of h: sum of |dh| (f_k + f_k+1)/2.
+// Trapezoidal work of f along h, whatever the direction of h: |sum dh (f_k + f_k+1)/2|
+// (signed, so that noise in a measured h cancels rather than adding up).
 double integrate(const Branch& b);
 
 struct CurveEnergies {

@@ -104,6 +104,31 @@ void Hdf5File::write_attribute(const std::string& object, const std::string& nam
     fail(path_, "cannot write attribute " + object + "@" + name);
 }
 
+double Hdf5File::read_double_attribute(const std::string& object, const std::string& name) const {
+  Handle a{H5Aopen_by_name(static_cast<hid_t>(file_), object.c_str(), name.c_str(), H5P_DEFAULT,
+                           H5P_DEFAULT),
+           H5Aclose};
+  double v = 0;
+  if (a.id < 0 || H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0)
+    fail(path_, "no numeric attribute " + object + "@" + name);
+  return v;
+}
+
+std::string Hdf5File::read_string_attribute(const std::string& object,
+                                            const std::string& name) const {
+  Handle a{H5Aopen_by_name(static_cast<hid_t>(file_), object.c_str(), name.c_str(), H5P_DEFAULT,
+                           H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(path_, "no attribute " + object + "@" + name);
+  Handle type{H5Aget_type(a.id), H5Tclose};
+  if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
+    fail(path_, "attribute " + object + "@" + name + " is not a fixed-length string");
+  std::string v(H5Tget_size(type.id), '\0');
+  if (H5Aread(a.id, type.id, v.data()) < 0) fail(path_, "cannot read " + object + "@" + name);
+  while (!v.empty() && v.back() == '\0') v.pop_back();
+  return v;
+}
+
 bool Hdf5File::exists(const std::string& path) const {
   return H5Lexists(static_cast<hid_t>(file_), path.c_str(), H5P_DEFAULT) > 0;
 }

@@ -1,0 +1,369 @@
+#include "calibrate/experiment/clean.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+
+#include "calibrate/experiment/text_file.hpp"
+#include "engine/core/errors.hpp"
+
+namespace aggfit {
+namespace {
+
+struct Line {
+  double intercept = 0, slope = 0;
+  bool ok = false;
+};
+
+// Least-squares y = a + b x over [begin, end).
+Line fit_line(const std::vector<double>& x, const std::vector<double>& y, std::size_t begin,
+              std::size_t end) {
+  Line l;
+  const double n = static_cast<double>(end - begin);
+  if (end <= begin + 1) return l;
+  double mx = 0, my = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    mx += x[k];
+    my += y[k];
+  }
+  mx /= n;
+  my /= n;
+  double sxx = 0, sxy = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxy += (x[k] - mx) * (y[k] - my);
+  }
+  if (!(sxx > 0)) return l;
+  l.slope = sxy / sxx;
+  l.intercept = my - l.slope * mx;
+  l.ok = std::isfinite(l.slope) && std::isfinite(l.intercept);
+  return l;
+}
+
+std::string si(double v, const char* unit) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g %s", v, unit);
+  return buf;
+}
+
+std::size_t argmax(const std::vector<double>& v, std::size_t begin, std::size_t end) {
+  return static_cast<std::size_t>(std::max_element(v.begin() + static_cast<long>(begin),
+                                                   v.begin() + static_cast<long>(end)) -
+                                  v.begin());
+}
+
+// Kinds of the file's own segments, from what depth and force do in them.
+void classify(std::vector<Segment>& segments, const CurveData& d, double tol) {
+  const auto [hmin, hmax] = std::minmax_element(d.h.begin(), d.h.end());
+  const auto [fmin, fmax] = std::minmax_element(d.f.begin(), d.f.end());
+  const double h_range = *hmax - *hmin, f_range = *fmax - *fmin;
+  for (Segment& s : segments) {
+    const double dh = d.h[s.end - 1] - d.h[s.begin];
+    const double df = d.f[s.end - 1] - d.f[s.begin];
+    const double top = *std::max_element(d.f.begin() + static_cast<long>(s.begin),
+                                         d.f.begin() + static_cast<long>(s.end));
+    if (top - *fmin < 0.05 * f_range)
+      s.kind = dh < 0 ? SegmentKind::kLiftOff : SegmentKind::kApproach;
+    else if (std::fabs(dh) <= tol * h_range ||
+             (std::fabs(df) <= tol * f_range && std::fabs(dh) <= 0.25 * h_range))
+      s.kind = SegmentKind::kHold;  // depth held, or force held with creep (not a loading
+                                    // that ends where it began after breakage)
+    else
+      s.kind = dh > 0 ? SegmentKind::kLoad : SegmentKind::kUnload;
+  }
+}
+
+// Segments of a file without separators: a leading lift-off, the test up to the maximum depth,
+// a hold around it (where depth and force both change at less than `tol` of their loading
+// rates), the unloading.
+std::vector<Segment> infer(const CurveData& d, bool has_time, double tol) {
+  const std::size_t n = d.size();
+  const std::size_t i_hmax = argmax(d.h, 0, n);
+  std::vector<Segment> out;
+  std::size_t start = 0;
+  const std::size_t i_min = static_cast<std::size_t>(
+      std::min_element(d.h.begin(), d.h.begin() + static_cast<long>(i_hmax) + 1) - d.h.begin());
+  if (i_min > 0 && d.h[0] - d.h[i_min] > 0.05 * (d.h[i_hmax] - d.h[i_min])) {
+    out.push_back({0, i_min, SegmentKind::kLiftOff});
+    start = i_min;
+  }
+  std::size_t hold_begin = i_hmax, hold_end = i_hmax + 1;
+  if (has_time && i_hmax > start + 4) {
+    const std::size_t i_fmax = argmax(d.f, start, n);
+    const double t_load_h = d.t[i_hmax] - d.t[start];
+    const double t_load_f = d.t[std::min(i_fmax, i_hmax)] - d.t[start];
+    const double rate_h = t_load_h > 0 ? (d.h[i_hmax] - d.h[start]) / t_load_h : 0;
+    const double rate_f = t_load_f > 0 ? (d.f[std::min(i_fmax, i_hmax)] - d.f[start]) / t_load_f : 0;
+    const std::size_t w = std::max<std::size_t>(5, n / 100);
+    const double f_top = d.f[i_fmax];
+    // A hold keeps the controlled quantity at its top value: the force (load control, the
+    // depth creeps) or the depth (displacement control, the force relaxes).
+    // Least-squares slope over the window: sensor noise averages out.
+    auto rate = [&](const std::vector<double>& x, std::size_t i) {
+      const std::size_t a = i >= w ? i - w : 0, b = std::min(n, i + w + 1);
+      const Line l = fit_line(d.t, x, a, b);
+      return l.ok ? std::fabs(l.slope) : std::numeric_limits<double>::infinity();
+    };
+    auto held_f = [&](std::size_t i) {
+      return rate_f > 0 && rate(d.f, i) < tol * rate_f && d.f[i] >= (1 - tol) * f_top;
+    };
+    auto held_h = [&](std::size_t i) {
+      return rate_h > 0 && rate(d.h, i) < tol * rate_h && d.h[i] >= d.h[i_hmax] - tol * (d.h[i_hmax] - d.h[start]);
+    };
+    auto run = [&](auto held) -> std::pair<std::size_t, std::size_t> {
+      // The hold must reach the maximum depth (within one window).
+      for (std::size_t i = i_hmax >= w ? i_hmax - w : 0; i <= std::min(n - 1, i_hmax + w); ++i) {
+        if (!held(i)) continue;
+        std::size_t b = i, e = i + 1;
+        while (b > start + 1 && held(b - 1)) --b;
+        while (e < n && held(e)) ++e;
+        return {b, e};
+      }
+      return {i_hmax, i_hmax + 1};
+    };
+    const auto by_force = run(held_f), by_depth = run(held_h);
+    const auto best = by_force.second - by_force.first > by_depth.second - by_depth.first
+                          ? by_force
+                          : by_depth;
+    if (best.second - best.first >= 2 * w) {
+      hold_begin = best.first;
+      hold_end = best.second;
+    }
+  }
+  if (hold_end - hold_begin > 1) {
+    out.push_back({start, hold_begin, SegmentKind::kLoad});
+    out.push_back({hold_begin, hold_end, SegmentKind::kHold});
+    if (hold_end < n) out.push_back({hold_end, n, SegmentKind::kUnload});
+  } else {
+    out.push_back({start, i_hmax + 1, SegmentKind::kLoad});
+    if (i_hmax + 1 < n) out.push_back({i_hmax + 1, n, SegmentKind::kUnload});
+  }
+  return out;
+}
+
+Branch branch(const CurveData& c, std::size_t first, std::size_t last) {
+  Branch b;
+  for (std::size_t k = first; k <= last && k < c.size(); ++k) {
+    b.h.push_back(c.h[k]);
+    b.f.push_back(c.f[k]);
+  }
+  return b;
+}
+
+}  // namespace
+
+CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
+                         std::optional<double> contact_override) {
+  const std::string& path = m.path;
+  auto fail = [&](const std::string& what) { throw DataFormatError(located(path, 0, what)); };
+  CleanedCurve c;
+  c.name = m.name;
+  CurveData d = m.data;
+  const std::size_t n = d.size();
+  if (n < 10) fail("only " + std::to_string(n) + " points: too few for a test");
+  if (!m.has_time) {
+    d.t.resize(n);
+    std::iota(d.t.begin(), d.t.end(), 0.0);  // sample index stands in for time
+  }
+
+  // Segments and the test range [s, e): leading lift-off and trailing lift-off/approach dropped.
+  c.segments = m.segments;
+  if (c.segments.empty()) {
+    c.segments = infer(d, m.has_time, o.hold_tolerance);
+  } else {
+    classify(c.segments, d, o.hold_tolerance);
+  }
+  std::size_t s = 0, e = n;
+  for (const Segment& g : c.segments) {
+    if (g.kind != SegmentKind::kLiftOff) break;
+    s = g.end;
+  }
+  for (auto g = c.segments.rbegin(); g != c.segments.rend(); ++g) {
+    if (g->kind != SegmentKind::kLiftOff && g->kind != SegmentKind::kApproach) break;
+    if (g->begin <= s) break;
+    e = g->begin;
+  }
+  if (s > 0) c.notes.push_back("lift-off removed (" + std::to_string(s) + " points)");
+  if (e < n) c.notes.push_back("final lift-off removed (" + std::to_string(n - e) + " points)");
+  if (e <= s + 10) fail("too few points between lift-off and the end of the unloading");
+
+  // Hold: the longest hold segment in the test.
+  const Segment* hold = nullptr;
+  for (const Segment& g : c.segments)
+    if (g.kind == SegmentKind::kHold && g.begin >= s && g.end <= e &&
+        (hold == nullptr || g.size() > hold->size()))
+      hold = &g;
+
+  // Thermal drift: a line h = a + r t fitted to the drift section or the hold.
+  if (o.drift.correct) {
+    if (!m.has_time) fail("import.drift.correct needs a time column");
+    const bool section = !m.drift.h.empty() && o.drift.source != "hold";
+    if (o.drift.source == "drift-section" && m.drift.h.empty())
+      fail("import.drift.source is drift-section but the file has no drift measurement");
+    Line fit;
+    if (section) {
+      const CurveData& dr = m.drift;
+      double window = (dr.t.back() - dr.t.front()) * (1.0 - o.drift.discard_fraction);
+      for (const auto& [key, value] : m.metadata)
+        if (key == "Drift Analysis Time") window = std::atof(value.c_str());
+      const std::size_t b = static_cast<std::size_t>(
+          std::lower_bound(dr.t.begin(), dr.t.end(), dr.t.back() - window) - dr.t.begin());
+      fit = fit_line(dr.t, dr.h, b, dr.size());
+      c.drift_source = "drift measurement section (last " + si(window, "s") + ")";
+    } else {
+      if (hold == nullptr) fail("import.drift.correct is on but the test has no hold segment");
+      const double t0 = d.t[hold->begin], t1 = d.t[hold->end - 1];
+      const std::size_t b = static_cast<std::size_t>(
+          std::lower_bound(d.t.begin() + static_cast<long>(hold->begin),
+                           d.t.begin() + static_cast<long>(hold->end),
+                           t0 + o.drift.discard_fraction * (t1 - t0)) -
+          d.t.begin());
+      fit = fit_line(d.t, d.h, b, hold->end);
+      c.drift_source = "hold segment";
+    }
+    if (!fit.ok) fail("cannot fit the drift rate (" + c.drift_source + ")");
+    c.drift_corrected = true;
+    c.drift_rate = fit.slope;
+    const double t_first = d.t[0];
+    for (std::size_t k = 0; k < n; ++k) d.h[k] -= fit.slope * (d.t[k] - t_first);
+    c.notes.push_back("drift " + si(fit.slope * 1e9, "nm/s") + " subtracted (" + c.drift_source + ")");
+  }
+
+  // Contact point.
+  const std::size_t i_hmax = argmax(d.h, s, e);
+  const double f_top = d.f[argmax(d.f, s, e)];
+  ContactPoint& cp = c.contact;
+  std::string method = o.contact.method;
+  if (contact_override) method = "override";
+  cp.method = method;
+  std::size_t i_c = i_hmax;
+  if (method == "auto" || method == "threshold") {
+    const auto B = static_cast<std::size_t>(o.contact.baseline_points);
+    const auto P = static_cast<std::size_t>(o.contact.persist_points);
+    if (i_hmax < s + B + P + 2)
+      fail("only " + std::to_string(i_hmax - s) + " points before the maximum depth: too few for a " +
+           std::to_string(B) + "-point baseline (import.contact.baseline_points)");
+    double mean = 0, var = 0;
+    for (std::size_t k = s; k < s + B; ++k) mean += d.f[k];
+    mean /= static_cast<double>(B);
+    for (std::size_t k = s; k < s + B; ++k) var += (d.f[k] - mean) * (d.f[k] - mean);
+    const double sigma = std::sqrt(var / static_cast<double>(B - 1));
+    cp.baseline_force = mean;
+    cp.baseline_sigma = sigma;
+    // The floor only matters for noiseless (simulated) records, where sigma = 0.
+    cp.threshold = mean + std::max(o.contact.sigma_factor * sigma, 1e-6 * (f_top - mean));
+    std::vector<double> index(n);
+    std::iota(index.begin(), index.end(), 0.0);
+    const Line trend = fit_line(index, d.f, s, s + B);
+    if (trend.ok && trend.slope * static_cast<double>(B) > cp.threshold - mean)
+      fail("the force rises through the baseline window (" + si(trend.slope * static_cast<double>(B), "N") +
+           " over " + std::to_string(B) +
+           " points): the test seems to start in contact; set import.contact.method to "
+           "instrument or fixed");
+    i_c = n;
+    for (std::size_t k = s + B; k + P <= i_hmax + 1; ++k) {
+      bool above = true;
+      for (std::size_t j = k; j < k + P && above; ++j) above = d.f[j] > cp.threshold;
+      if (above) {
+        i_c = k;
+        break;
+      }
+    }
+    if (i_c == n)
+      fail("never makes contact: the force never stays above the threshold " + si(cp.threshold, "N") +
+           " (baseline " + si(mean, "N") + " + " + std::to_string(o.contact.sigma_factor).substr(0, 4) +
+           " sigma) before the maximum depth");
+    // Threshold crossing, interpolated between the last point below and the first above.
+    cp.threshold_depth = d.h[i_c];
+    if (i_c > s && d.f[i_c] > d.f[i_c - 1]) {
+      const double w = (cp.threshold - d.f[i_c - 1]) / (d.f[i_c] - d.f[i_c - 1]);
+      cp.threshold_depth = d.h[i_c - 1] + std::clamp(w, 0.0, 1.0) * (d.h[i_c] - d.h[i_c - 1]);
+    }
+    cp.depth = cp.threshold_depth;
+    if (method == "auto") {
+      // Back-extrapolate the initial loading (threshold to fit_fraction of F_max) to F = mean.
+      std::size_t i_f = i_c;
+      const double f_fit = mean + o.contact.fit_fraction * (f_top - mean);
+      while (i_f < i_hmax && d.f[i_f] < f_fit) ++i_f;
+      i_f = std::min(std::max(i_f + 1, i_c + 4), i_hmax + 1);
+      const Line l = fit_line(d.h, d.f, i_c, i_f);
+      if (l.ok && l.slope > 0) {
+        double h0 = (mean - l.intercept) / l.slope;
+        // Bounded by the threshold crossing and the last baseline-level point before it.
+        double h_lo = d.h[s];
+        for (std::size_t k = i_c; k-- > s;)
+          if (d.f[k] <= mean) {
+            h_lo = d.h[k];
+            break;
+          }
+        if (h0 > cp.threshold_depth || h0 < h_lo) {
+          c.notes.push_back(h0 > cp.threshold_depth
+                                ? "back-extrapolation lands past the threshold crossing (curved "
+                                  "initial loading): the crossing is used"
+                                : "back-extrapolation lands before the last baseline-level "
+                                  "point: that point is used");
+          h0 = std::clamp(h0, std::min(h_lo, cp.threshold_depth), cp.threshold_depth);
+        }
+        cp.depth = h0;
+      } else {
+        c.notes.push_back("back-extrapolation failed (no rising initial loading): threshold crossing used");
+      }
+    }
+  } else if (method == "fixed" || method == "override") {
+    cp.depth = contact_override ? *contact_override : o.contact.depth;
+  } else if (method == "instrument") {
+    cp.depth = 0.0;
+  } else {
+    fail("unknown import.contact.method '" + method + "'");
+  }
+  // The first point of the cleaned curve: after the last point before i_c still short of h0.
+  std::size_t i0 = s;
+  for (std::size_t k = std::min(i_c, i_hmax); k-- > s;)
+    if (d.h[k] < cp.depth) {
+      i0 = k + 1;
+      break;
+    }
+  if (d.h[i_hmax] <= cp.depth)
+    fail("the contact point " + si(cp.depth, "m") + " is at or beyond the maximum depth " +
+         si(d.h[i_hmax], "m"));
+  cp.time = d.t[i0];
+  if (i0 > s && d.h[i0] > d.h[i0 - 1])
+    cp.time = d.t[i0 - 1] + (d.t[i0] - d.t[i0 - 1]) * (cp.depth - d.h[i0 - 1]) / (d.h[i0] - d.h[i0 - 1]);
+  if (!m.has_time) cp.time = 0;
+
+  // The cleaned curve, starting at (0, 0).
+  CurveData& out = c.curve;
+  out.t.push_back(m.has_time ? cp.time : 0.0);
+  out.h.push_back(0.0);
+  out.f.push_back(0.0);
+  for (std::size_t k = i0; k < e; ++k) {
+    out.t.push_back(m.has_time ? d.t[k] : 0.0);
+    out.h.push_back(d.h[k] - cp.depth);
+    out.f.push_back(d.f[k] - cp.baseline_force);
+  }
+  auto cleaned = [&](std::size_t raw) { return raw < i0 ? 1 : raw - i0 + 1; };
+
+  // Branches: split at the maximum depth, or around the hold.
+  std::size_t a = cleaned(i_hmax), b = a;
+  if (hold != nullptr && hold->begin >= i0) {
+    a = cleaned(hold->begin);
+    b = cleaned(hold->end - 1);
+  }
+  c.loading = branch(out, 0, a);
+  c.hold = a < b ? branch(out, a, b) : Branch{};
+  c.unloading = branch(out, b, out.size() - 1);
+  c.h_max = *std::max_element(out.h.begin(), out.h.end());
+  c.f_max = *std::max_element(out.f.begin(), out.f.end());
+  Branch work = c.loading;
+  for (std::size_t k = 1; k < c.hold.size(); ++k) {
+    work.h.push_back(c.hold.h[k]);
+    work.f.push_back(c.hold.f[k]);
+  }
+  c.energies = curve_energies(work, c.unloading);
+  c.breakage = detect_breakage(c.loading, o.breakage_drop_fraction);
+  return c;
+}
+
+}  // namespace aggfit
