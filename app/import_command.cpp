@@ -76,7 +76,8 @@ int run_import(const ImportCommandOptions& o) {
     f["flags"] = flags;
     f["notes"] = c.notes;
     f["excluded"] = static_cast<bool>(r.excluded[k]);
-    if (!ds.outliers[k].empty()) outliers.push_back({{"curve", m.name}, {"reasons", ds.outliers[k]}});
+    if (!ds.outliers[k].empty())
+      outliers.push_back({{"curve", m.name}, {"reasons", ds.outliers[k]}});
     files.push_back(f);
   }
   j["files"] = files;
@@ -98,7 +99,9 @@ int run_import(const ImportCommandOptions& o) {
       std::printf("  %-28s %7zu %10.2f %10.2f %10.3f %10.4g %9.3g%s\n", c.name.c_str(),
                   r.raw[k].data.size(), c.contact.depth * 1e9, c.h_max * 1e9, c.f_max * 1e6,
                   c.energies.elastic * 1e12, c.energies.plastic_over_elastic(),
-                  r.excluded[k] ? "  (excluded)" : ds.outliers[k].empty() ? "" : "  OUTLIER");
+                  r.excluded[k]            ? "  (excluded)"
+                  : ds.outliers[k].empty() ? ""
+                                           : "  OUTLIER");
       for (const auto& why : ds.outliers[k]) std::printf("      outlier: %s\n", why.c_str());
     }
     std::printf("  mean curve: Ep/Eel %.3g\n", ds.mean_energies.plastic_over_elastic());

@@ -31,9 +31,7 @@ double normal(Random& r) {
 }
 
 // F of a simulated branch at depth h (linear interpolation; 0 outside).
-double force_at(const Branch& b, double h) {
-  return resample(b, {h}, 1.0, 1.0)[0];
-}
+double force_at(const Branch& b, double h) { return resample(b, {h}, 1.0, 1.0)[0]; }
 
 struct Test {
   std::int64_t seed = 0;
@@ -96,7 +94,8 @@ std::string instrument_file(const Config& c, Test& t) {
        << "Depth (nm)\tLoad (\xB5N)\tTime (s)\n"
        << body.str();
   std::string text = file.str();
-  if (!text.empty() && text.back() == '\n') text.pop_back();  // no empty line after the last segment
+  if (!text.empty() && text.back() == '\n')
+    text.pop_back();  // no empty line after the last segment
   if (!text.empty() && text.back() == '\n') text.pop_back();
   return text + "\n";
 }
@@ -132,23 +131,25 @@ int run_synthesize(const CommonOptions& o) {
   progress.finish();
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   for (Test& t : tests) {
-    if (!t.error.empty()) throw SimulationDiverged("aggregate seed " + std::to_string(t.seed) + ": " + t.error);
+    if (!t.error.empty())
+      throw SimulationDiverged("aggregate seed " + std::to_string(t.seed) + ": " + t.error);
     t.file = base.text("synthetic.name") + "_" + std::to_string(t.seed) + ".txt";
     out.write_text(t.file, instrument_file(base, t));
     const IndentationResult& r = t.result;
-    runs.push_back({{"file", t.file},
-                    {"aggregate_seed", t.seed},
-                    {"points", t.points},
-                    {"contact_offset", t.contact_offset},
-                    {"drift_rate", t.drift_rate},
-                    {"h_max", r.max_displacement},
-                    {"F_max", r.max_force},
-                    {"E_el", r.energies.elastic},
-                    {"E_pl", r.energies.plastic},
-                    {"breakage_force", r.breakage.found ? nlohmann::ordered_json(r.breakage.force)
-                                                        : nlohmann::ordered_json(nullptr)},
-                    {"intact_bond_fraction",
-                     r.bonds_initial ? static_cast<double>(r.intact_final) / r.bonds_initial : 1.0}});
+    runs.push_back(
+        {{"file", t.file},
+         {"aggregate_seed", t.seed},
+         {"points", t.points},
+         {"contact_offset", t.contact_offset},
+         {"drift_rate", t.drift_rate},
+         {"h_max", r.max_displacement},
+         {"F_max", r.max_force},
+         {"E_el", r.energies.elastic},
+         {"E_pl", r.energies.plastic},
+         {"breakage_force", r.breakage.found ? nlohmann::ordered_json(r.breakage.force)
+                                             : nlohmann::ordered_json(nullptr)},
+         {"intact_bond_fraction",
+          r.bonds_initial ? static_cast<double>(r.intact_final) / r.bonds_initial : 1.0}});
   }
   out.write_text("config.resolved.yaml", base.to_yaml());
   nlohmann::ordered_json j;

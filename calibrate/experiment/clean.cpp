@@ -49,9 +49,9 @@ std::string si(double v, const char* unit) {
 }
 
 std::size_t argmax(const std::vector<double>& v, std::size_t begin, std::size_t end) {
-  return static_cast<std::size_t>(std::max_element(v.begin() + static_cast<long>(begin),
-                                                   v.begin() + static_cast<long>(end)) -
-                                  v.begin());
+  return static_cast<std::size_t>(
+      std::max_element(v.begin() + static_cast<long>(begin), v.begin() + static_cast<long>(end)) -
+      v.begin());
 }
 
 // Kinds of the file's own segments, from what depth and force do in them.
@@ -95,7 +95,8 @@ std::vector<Segment> infer(const CurveData& d, bool has_time, double tol) {
     const double t_load_h = d.t[i_hmax] - d.t[start];
     const double t_load_f = d.t[std::min(i_fmax, i_hmax)] - d.t[start];
     const double rate_h = t_load_h > 0 ? (d.h[i_hmax] - d.h[start]) / t_load_h : 0;
-    const double rate_f = t_load_f > 0 ? (d.f[std::min(i_fmax, i_hmax)] - d.f[start]) / t_load_f : 0;
+    const double rate_f =
+        t_load_f > 0 ? (d.f[std::min(i_fmax, i_hmax)] - d.f[start]) / t_load_f : 0;
     const std::size_t w = std::max<std::size_t>(5, n / 100);
     const double f_top = d.f[i_fmax];
     // A hold keeps the controlled quantity at its top value: the force (load control, the
@@ -110,7 +111,8 @@ std::vector<Segment> infer(const CurveData& d, bool has_time, double tol) {
       return rate_f > 0 && rate(d.f, i) < tol * rate_f && d.f[i] >= (1 - tol) * f_top;
     };
     auto held_h = [&](std::size_t i) {
-      return rate_h > 0 && rate(d.h, i) < tol * rate_h && d.h[i] >= d.h[i_hmax] - tol * (d.h[i_hmax] - d.h[start]);
+      return rate_h > 0 && rate(d.h, i) < tol * rate_h &&
+             d.h[i] >= d.h[i_hmax] - tol * (d.h[i_hmax] - d.h[start]);
     };
     auto run = [&](auto held) -> std::pair<std::size_t, std::size_t> {
       // The hold must reach the maximum depth (within one window).
@@ -124,9 +126,8 @@ std::vector<Segment> infer(const CurveData& d, bool has_time, double tol) {
       return {i_hmax, i_hmax + 1};
     };
     const auto by_force = run(held_f), by_depth = run(held_h);
-    const auto best = by_force.second - by_force.first > by_depth.second - by_depth.first
-                          ? by_force
-                          : by_depth;
+    const auto best =
+        by_force.second - by_force.first > by_depth.second - by_depth.first ? by_force : by_depth;
     if (best.second - best.first >= 2 * w) {
       hold_begin = best.first;
       hold_end = best.second;
@@ -215,11 +216,11 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
     } else {
       if (hold == nullptr) fail("import.drift.correct is on but the test has no hold segment");
       const double t0 = d.t[hold->begin], t1 = d.t[hold->end - 1];
-      const std::size_t b = static_cast<std::size_t>(
-          std::lower_bound(d.t.begin() + static_cast<long>(hold->begin),
-                           d.t.begin() + static_cast<long>(hold->end),
-                           t0 + o.drift.discard_fraction * (t1 - t0)) -
-          d.t.begin());
+      const std::size_t b =
+          static_cast<std::size_t>(std::lower_bound(d.t.begin() + static_cast<long>(hold->begin),
+                                                    d.t.begin() + static_cast<long>(hold->end),
+                                                    t0 + o.drift.discard_fraction * (t1 - t0)) -
+                                   d.t.begin());
       fit = fit_line(d.t, d.h, b, hold->end);
       c.drift_source = "hold segment";
     }
@@ -228,7 +229,8 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
     c.drift_rate = fit.slope;
     const double t_first = d.t[0];
     for (std::size_t k = 0; k < n; ++k) d.h[k] -= fit.slope * (d.t[k] - t_first);
-    c.notes.push_back("drift " + si(fit.slope * 1e9, "nm/s") + " subtracted (" + c.drift_source + ")");
+    c.notes.push_back("drift " + si(fit.slope * 1e9, "nm/s") + " subtracted (" + c.drift_source +
+                      ")");
   }
 
   // Contact point.
@@ -243,8 +245,9 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
     const auto B = static_cast<std::size_t>(o.contact.baseline_points);
     const auto P = static_cast<std::size_t>(o.contact.persist_points);
     if (i_hmax < s + B + P + 2)
-      fail("only " + std::to_string(i_hmax - s) + " points before the maximum depth: too few for a " +
-           std::to_string(B) + "-point baseline (import.contact.baseline_points)");
+      fail("only " + std::to_string(i_hmax - s) +
+           " points before the maximum depth: too few for a " + std::to_string(B) +
+           "-point baseline (import.contact.baseline_points)");
     double mean = 0, var = 0;
     for (std::size_t k = s; k < s + B; ++k) mean += d.f[k];
     mean /= static_cast<double>(B);
@@ -256,10 +259,18 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
     cp.threshold = mean + std::max(o.contact.sigma_factor * sigma, 1e-6 * (f_top - mean));
     std::vector<double> index(n);
     std::iota(index.begin(), index.end(), 0.0);
+    // A baseline that rises by more than its own (detrended) noise is already in contact.
     const Line trend = fit_line(index, d.f, s, s + B);
-    if (trend.ok && trend.slope * static_cast<double>(B) > cp.threshold - mean)
-      fail("the force rises through the baseline window (" + si(trend.slope * static_cast<double>(B), "N") +
-           " over " + std::to_string(B) +
+    double resid = 0;
+    for (std::size_t k = s; k < s + B; ++k) {
+      const double r = d.f[k] - trend.intercept - trend.slope * index[k];
+      resid += r * r;
+    }
+    resid = std::sqrt(resid / static_cast<double>(B - 2));
+    const double rise = trend.slope * static_cast<double>(B);
+    if (trend.ok && rise > std::max(o.contact.sigma_factor * resid, 1e-3 * (f_top - mean)))
+      fail("the force rises through the baseline window (" +
+           si(trend.slope * static_cast<double>(B), "N") + " over " + std::to_string(B) +
            " points): the test seems to start in contact; set import.contact.method to "
            "instrument or fixed");
     i_c = n;
@@ -272,8 +283,9 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
       }
     }
     if (i_c == n)
-      fail("never makes contact: the force never stays above the threshold " + si(cp.threshold, "N") +
-           " (baseline " + si(mean, "N") + " + " + std::to_string(o.contact.sigma_factor).substr(0, 4) +
+      fail("never makes contact: the force never stays above the threshold " +
+           si(cp.threshold, "N") + " (baseline " + si(mean, "N") + " + " +
+           std::to_string(o.contact.sigma_factor).substr(0, 4) +
            " sigma) before the maximum depth");
     // Threshold crossing, interpolated between the last point below and the first above.
     cp.threshold_depth = d.h[i_c];
@@ -308,7 +320,8 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
         }
         cp.depth = h0;
       } else {
-        c.notes.push_back("back-extrapolation failed (no rising initial loading): threshold crossing used");
+        c.notes.push_back(
+            "back-extrapolation failed (no rising initial loading): threshold crossing used");
       }
     }
   } else if (method == "fixed" || method == "override") {
@@ -330,7 +343,8 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
          si(d.h[i_hmax], "m"));
   cp.time = d.t[i0];
   if (i0 > s && d.h[i0] > d.h[i0 - 1])
-    cp.time = d.t[i0 - 1] + (d.t[i0] - d.t[i0 - 1]) * (cp.depth - d.h[i0 - 1]) / (d.h[i0] - d.h[i0 - 1]);
+    cp.time =
+        d.t[i0 - 1] + (d.t[i0] - d.t[i0 - 1]) * (cp.depth - d.h[i0 - 1]) / (d.h[i0] - d.h[i0 - 1]);
   if (!m.has_time) cp.time = 0;
 
   // The cleaned curve, starting at (0, 0).

@@ -18,11 +18,11 @@ struct ContactOptions {
   // "threshold": the threshold crossing only; "fixed": `depth` for every curve;
   // "instrument": the file's own zero (h = 0, no force offset).
   std::string method = "auto";
-  int baseline_points = 20;      // the baseline window: the first points of the approach, >= 3
-  double sigma_factor = 5.0;     // k in threshold = mean + k sigma, > 0
-  int persist_points = 3;        // the force must stay above the threshold this many points
-  double fit_fraction = 0.05;    // back-extrapolation fits F up to this fraction of F_max
-  double depth = 0.0;            // m, for "fixed"
+  int baseline_points = 20;    // the baseline window: the first points of the approach, >= 3
+  double sigma_factor = 5.0;   // k in threshold = mean + k sigma, > 0
+  int persist_points = 3;      // the force must stay above the threshold this many points
+  double fit_fraction = 0.05;  // back-extrapolation fits F up to this fraction of F_max
+  double depth = 0.0;          // m, for "fixed"
 };
 
 struct DriftOptions {

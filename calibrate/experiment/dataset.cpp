@@ -214,8 +214,8 @@ Dataset build_dataset(const std::vector<CleanedCurve>& curves, const std::vector
         const double z = 0.6745 * (x[i] - med) / mad;
         if ((one_sided ? z : std::fabs(z)) > o.outlier_limit)
           ds.outliers[ds.included[i]].push_back(name + " = " + fmt(x[i]) + unit + " is " +
-                                                fmt(std::fabs(z)) +
-                                                " robust SDs from the median " + fmt(med) + unit);
+                                                fmt(std::fabs(z)) + " robust SDs from the median " +
+                                                fmt(med) + unit);
       }
     };
     for (const Feature& f : features) {

@@ -37,8 +37,8 @@ std::vector<double> resample_measured(const Branch& b, const std::vector<double>
 
 struct Dataset {
   std::string normalization;
-  double h_ref = 0, f_ref = 0;  // the scales of the normalized mean (per-curve: mean maxima)
-  std::vector<double> grid;     // normalized displacement
+  double h_ref = 0, f_ref = 0;        // the scales of the normalized mean (per-curve: mean maxima)
+  std::vector<double> grid;           // normalized displacement
   std::vector<std::size_t> included;  // indices into the input curves
   std::vector<GridCurve> curves;      // per input curve (empty for excluded ones)
   std::vector<double> mean_loading, sd_loading, mean_unloading, sd_unloading;

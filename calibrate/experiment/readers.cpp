@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
@@ -15,22 +16,32 @@ namespace aggfit {
 
 const char* SegmentKindToString(SegmentKind k) {
   switch (k) {
-    case SegmentKind::kUnknown: return "unknown";
-    case SegmentKind::kLiftOff: return "lift-off";
-    case SegmentKind::kApproach: return "approach";
-    case SegmentKind::kLoad: return "load";
-    case SegmentKind::kHold: return "hold";
-    case SegmentKind::kUnload: return "unload";
+    case SegmentKind::kUnknown:
+      return "unknown";
+    case SegmentKind::kLiftOff:
+      return "lift-off";
+    case SegmentKind::kApproach:
+      return "approach";
+    case SegmentKind::kLoad:
+      return "load";
+    case SegmentKind::kHold:
+      return "hold";
+    case SegmentKind::kUnload:
+      return "unload";
   }
   return "unknown";
 }
 
 const char* ImportFormatToString(ImportFormat f) {
   switch (f) {
-    case ImportFormat::kAuto: return "auto";
-    case ImportFormat::kHysitronTxt: return "hysitron-txt";
-    case ImportFormat::kHysitronHld: return "hysitron-hld";
-    case ImportFormat::kCsv: return "csv";
+    case ImportFormat::kAuto:
+      return "auto";
+    case ImportFormat::kHysitronTxt:
+      return "hysitron-txt";
+    case ImportFormat::kHysitronHld:
+      return "hysitron-hld";
+    case ImportFormat::kCsv:
+      return "csv";
   }
   return "auto";
 }
@@ -55,6 +66,17 @@ std::string lower(std::string_view s) {
 }
 
 bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
+
+// A record or point count: a whole number in [0, 1e12] (casting a larger double is undefined;
+// fuzzing found "Number of Points = 1e30").
+bool parse_count(std::string_view text, std::size_t* n) {
+  double v = 0;
+  bool non_finite = false;
+  if (!parse_number(text, false, &v, &non_finite)) return false;
+  if (!(v >= 0 && v <= 1e12) || v != std::floor(v)) return false;
+  *n = static_cast<std::size_t>(v);
+  return true;
+}
 
 std::string base_name(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -115,8 +137,8 @@ struct Roles {
 };
 
 struct RoleSpec {
-  const char* what;   // "depth"
-  const char* key;    // "import.columns.depth"
+  const char* what;  // "depth"
+  const char* key;   // "import.columns.depth"
   std::vector<std::string> names;
   Dimension dimension;
   const std::string* override_name;
@@ -151,8 +173,8 @@ int find_role(const std::vector<Column>& cols, const RoleSpec& spec, const std::
   } else {
     for (std::size_t k = 0; k < cols.size() && found < 0; ++k) {
       const auto u = unit_of(cols[k]);
-      const bool named = std::find(spec.names.begin(), spec.names.end(), cols[k].name) !=
-                         spec.names.end();
+      const bool named =
+          std::find(spec.names.begin(), spec.names.end(), cols[k].name) != spec.names.end();
       if (named && (!u || u->dimension == spec.dimension)) found = static_cast<int>(k);
     }
     if (found < 0) return -1;
@@ -160,15 +182,15 @@ int find_role(const std::vector<Column>& cols, const RoleSpec& spec, const std::
   const Column& c = cols[static_cast<std::size_t>(found)];
   const auto u = unit_of(c);
   if (!u)
-    throw DataFormatError(located(
-        path, line,
-        std::string("column '") + c.header + "' has no unit" +
-            (c.unit_text.empty() ? "" : " that aggfit knows ('" + c.unit_text + "')") +
-            "; write it in the header, e.g. '" + c.name + " [" +
-            (spec.dimension == dim::kLength  ? "nm"
-             : spec.dimension == dim::kForce ? "uN"
-                                             : "s") +
-            "]', or set " + spec.key + "_unit"));
+    throw DataFormatError(
+        located(path, line,
+                std::string("column '") + c.header + "' has no unit" +
+                    (c.unit_text.empty() ? "" : " that aggfit knows ('" + c.unit_text + "')") +
+                    "; write it in the header, e.g. '" + c.name + " [" +
+                    (spec.dimension == dim::kLength  ? "nm"
+                     : spec.dimension == dim::kForce ? "uN"
+                                                     : "s") +
+                    "]', or set " + spec.key + "_unit"));
   if (u->dimension != spec.dimension)
     throw DataFormatError(located(path, line,
                                   std::string("column '") + c.header + "' is the " + spec.what +
@@ -181,13 +203,16 @@ int find_role(const std::vector<Column>& cols, const RoleSpec& spec, const std::
 Roles assign_roles(const std::vector<Column>& cols, const ColumnOptions& o, const std::string& path,
                    std::size_t line) {
   Roles r;
-  const RoleSpec depth{"depth", "import.columns.depth",
+  const RoleSpec depth{"depth",
+                       "import.columns.depth",
                        {"depth", "displacement", "disp", "h", "penetration", "indentation depth"},
-                       dim::kLength, &o.depth, &o.depth_unit};
-  const RoleSpec force{"force", "import.columns.force", {"load", "force", "f", "p"},
-                       dim::kForce, &o.force, &o.force_unit};
-  const RoleSpec time{"time", "import.columns.time", {"time", "t"}, dim::kTime, &o.time,
-                      &o.time_unit};
+                       dim::kLength,
+                       &o.depth,
+                       &o.depth_unit};
+  const RoleSpec force{"force",  "import.columns.force", {"load", "force", "f", "p"}, dim::kForce,
+                       &o.force, &o.force_unit};
+  const RoleSpec time{"time",  "import.columns.time", {"time", "t"}, dim::kTime,
+                      &o.time, &o.time_unit};
   r.depth = find_role(cols, depth, path, line, &r.depth_unit);
   r.force = find_role(cols, force, path, line, &r.force_unit);
   r.time = find_role(cols, time, path, line, &r.time_unit);
@@ -242,9 +267,10 @@ struct RecordParser {
     if (has_time) {
       const double t = field(fields, roles.time, line, roles.time_unit);
       if (!out.t.empty() && t < out.t.back())
-        throw DataFormatError(located(file.path, line.number,
-                                      "time goes backwards (" + std::string(fields[static_cast<std::size_t>(roles.time)]) +
-                                          " after a later time): not one monotonic test"));
+        throw DataFormatError(located(
+            file.path, line.number,
+            "time goes backwards (" + std::string(fields[static_cast<std::size_t>(roles.time)]) +
+                " after a later time): not one monotonic test"));
       out.t.push_back(t);
     }
     out.h.push_back(h);
@@ -303,13 +329,10 @@ MeasuredCurve read_hysitron_txt(const TextFile& f, const ColumnOptions& o) {
     if (l.empty()) continue;
     if (starts_with(lower(l), "number of points")) {
       const auto eq = l.find('=');
-      double n = 0;
-      bool nf = false;
-      if (eq == std::string_view::npos || !parse_number(l.substr(eq + 1), false, &n, &nf) ||
-          n < 0 || n != static_cast<double>(static_cast<std::size_t>(n)))
-        throw DataFormatError(located(f.path, f.lines[k].number,
-                                      "cannot read the point count of '" + std::string(l) + "'"));
-      expected = static_cast<std::size_t>(n);
+      if (eq == std::string_view::npos || !parse_count(l.substr(eq + 1), &expected))
+        throw DataFormatError(located(
+            f.path, f.lines[k].number,
+            "cannot read the point count of '" + std::string(l) + "' (a whole number up to 1e12)"));
       count_line = f.lines[k].number;
       m.metadata.push_back({"Number of Points", std::to_string(expected)});
       continue;
@@ -321,7 +344,8 @@ MeasuredCurve read_hysitron_txt(const TextFile& f, const ColumnOptions& o) {
     break;  // the column header
   }
   if (count_line == 0)
-    throw DataFormatError(located(f.path, 0, "no 'Number of Points =' line: not a TriboScan curve export"));
+    throw DataFormatError(
+        located(f.path, 0, "no 'Number of Points =' line: not a TriboScan curve export"));
   if (k == f.lines.size())
     throw DataFormatError(located(f.path, count_line, "no column header after the point count"));
   const TextLine& header = f.lines[k];
@@ -349,11 +373,11 @@ MeasuredCurve read_hysitron_txt(const TextFile& f, const ColumnOptions& o) {
   if (blank_seen && m.data.size() > seg_begin)
     m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
   if (m.data.size() != expected)
-    throw DataFormatError(located(
-        f.path, f.lines.back().number,
-        "the header promises " + std::to_string(expected) + " points (line " +
-            std::to_string(count_line) + ") but the file has " + std::to_string(m.data.size()) +
-            (m.data.size() < expected ? ": truncated?" : "")));
+    throw DataFormatError(located(f.path, f.lines.back().number,
+                                  "the header promises " + std::to_string(expected) +
+                                      " points (line " + std::to_string(count_line) +
+                                      ") but the file has " + std::to_string(m.data.size()) +
+                                      (m.data.size() < expected ? ": truncated?" : "")));
   m.format = std::string("hysitron-txt (") + std::to_string(cols.size()) + " columns, " +
              (m.segments.empty() ? "no segment separators" : "segmented by empty lines") + ")";
   return m;
@@ -379,22 +403,23 @@ MeasuredCurve read_hysitron_hld(const TextFile& f, const ColumnOptions& o) {
     }
     const auto colon = l.find(':');
     if (colon == std::string_view::npos)
-      throw DataFormatError(located(f.path, line.number,
-                                    "expected 'Key: value' or a data section, found '" +
-                                        std::string(l.substr(0, 40)) + "'"));
+      throw DataFormatError(located(
+          f.path, line.number,
+          "expected 'Key: value' or a data section, found '" + std::string(l.substr(0, 40)) + "'"));
     const std::string key(trim(l.substr(0, colon)));
     const std::string value(trim(l.substr(colon + 1)));
     ++k;
     if (key.size() > 12 && key.compare(key.size() - 12, 12, " Data Points") == 0) {
       const std::string section = key.substr(0, key.size() - 12);
-      double n = 0;
-      bool nf = false;
-      if (!parse_number(value, false, &n, &nf) || n < 0)
-        throw DataFormatError(located(f.path, line.number, "cannot read the count of '" + key + "'"));
-      const auto count = static_cast<std::size_t>(n);
+      std::size_t count = 0;
+      if (!parse_count(value, &count))
+        throw DataFormatError(
+            located(f.path, line.number,
+                    "cannot read the count of '" + key + "' (a whole number up to 1e12)"));
       m.metadata.push_back({key, value});
       if (k >= f.lines.size())
-        throw DataFormatError(located(f.path, line.number, "section '" + section + "' has no header: truncated?"));
+        throw DataFormatError(
+            located(f.path, line.number, "section '" + section + "' has no header: truncated?"));
       const TextLine& header = f.lines[k++];
       const char sep = header.text.find('\t') != std::string::npos ? '\t' : '\0';
       std::vector<Column> cols;
@@ -406,15 +431,16 @@ MeasuredCurve read_hysitron_hld(const TextFile& f, const ColumnOptions& o) {
       if (is_test) {
         roles = assign_roles(cols, o, f.path, header.number);
         if (roles.time < 0)
-          throw DataFormatError(located(f.path, header.number, "the test section has no time column"));
+          throw DataFormatError(
+              located(f.path, header.number, "the test section has no time column"));
         set_columns(m, cols, roles);
         target = &m.data;
       } else if (is_drift) {
         ColumnOptions drift_columns;  // the drift section has time and depth only
-        const RoleSpec depth{"depth", "import.columns.depth", {"disp", "depth"}, dim::kLength,
-                             &drift_columns.depth, &drift_columns.depth_unit};
-        const RoleSpec time{"time", "import.columns.time", {"time"}, dim::kTime,
-                            &drift_columns.time, &drift_columns.time_unit};
+        const RoleSpec depth{"depth",      "import.columns.depth", {"disp", "depth"},
+                             dim::kLength, &drift_columns.depth,   &drift_columns.depth_unit};
+        const RoleSpec time{"time",     "import.columns.time", {"time"},
+                            dim::kTime, &drift_columns.time,   &drift_columns.time_unit};
         roles.depth = find_role(cols, depth, f.path, header.number, &roles.depth_unit);
         roles.time = find_role(cols, time, f.path, header.number, &roles.time_unit);
         if (roles.depth >= 0 && roles.time >= 0) target = &m.drift;
@@ -422,23 +448,24 @@ MeasuredCurve read_hysitron_hld(const TextFile& f, const ColumnOptions& o) {
       const RecordParser parser{f, cols, roles, sep, false};
       for (std::size_t r = 0; r < count; ++r, ++k) {
         if (k >= f.lines.size())
-          throw DataFormatError(located(f.path, f.lines.back().number,
-                                        "section '" + section + "' promises " +
-                                            std::to_string(count) + " records (line " +
-                                            std::to_string(line.number) + "), the file ends after " +
-                                            std::to_string(r) + ": truncated?"));
+          throw DataFormatError(
+              located(f.path, f.lines.back().number,
+                      "section '" + section + "' promises " + std::to_string(count) +
+                          " records (line " + std::to_string(line.number) +
+                          "), the file ends after " + std::to_string(r) + ": truncated?"));
         const TextLine& rec = f.lines[k];
         if (target == nullptr) {
           if (!is_numeric_line(rec.text, sep, false))
-            throw DataFormatError(located(f.path, rec.number,
-                                          "a record of section '" + section + "' expected"));
+            throw DataFormatError(
+                located(f.path, rec.number, "a record of section '" + section + "' expected"));
           continue;
         }
         if (target == &m.drift) {
           const auto fields = split_fields(rec.text, sep);
           if (fields.size() != cols.size())
             throw DataFormatError(located(f.path, rec.number,
-                                          std::to_string(fields.size()) + " fields, the header has " +
+                                          std::to_string(fields.size()) +
+                                              " fields, the header has " +
                                               std::to_string(cols.size()) + " columns"));
           double t = 0, h = 0;
           bool bad = false;
@@ -465,10 +492,13 @@ MeasuredCurve read_hysitron_hld(const TextFile& f, const ColumnOptions& o) {
     if (key == "Segment Number") table.emplace_back();
     if (key == "Segment Begin Time" && !table.empty() && parse_number(number, false, &v, &nf))
       table.back().begin_time = v;
-    if (key == "Segment Points" && !table.empty() && parse_number(number, false, &v, &nf))
-      table.back().points = static_cast<long>(v);
+    std::size_t points = 0;
+    if (key == "Segment Points" && !table.empty() && parse_count(number, &points))
+      table.back().points = static_cast<long>(points);
   }
-  if (!test_found) throw DataFormatError(located(f.path, 0, "no 'Test Data Points' section: not an indentation .hld file"));
+  if (!test_found)
+    throw DataFormatError(
+        located(f.path, 0, "no 'Test Data Points' section: not an indentation .hld file"));
   // Segments: by the table's point counts when they add up, else by begin times.
   long total = 0;
   bool counts = !table.empty();
@@ -479,7 +509,8 @@ MeasuredCurve read_hysitron_hld(const TextFile& f, const ColumnOptions& o) {
   if (counts && static_cast<std::size_t>(total) == m.data.size()) {
     std::size_t begin = 0;
     for (const auto& s : table) {
-      m.segments.push_back({begin, begin + static_cast<std::size_t>(s.points), SegmentKind::kUnknown});
+      m.segments.push_back(
+          {begin, begin + static_cast<std::size_t>(s.points), SegmentKind::kUnknown});
       begin += static_cast<std::size_t>(s.points);
     }
   } else if (!table.empty()) {
@@ -512,10 +543,10 @@ MeasuredCurve read_csv(const TextFile& f, const ColumnOptions& o) {
   for (std::size_t k = 0; k < f.lines.size(); ++k) {
     const std::string_view l = trim(f.lines[k].text);
     if (l.empty() || is_comment(l)) continue;
-    const char sep = l.find('\t') != std::string_view::npos   ? '\t'
-                     : l.find(';') != std::string_view::npos  ? ';'
-                     : l.find(',') != std::string_view::npos  ? ','
-                                                              : '\0';
+    const char sep = l.find('\t') != std::string_view::npos  ? '\t'
+                     : l.find(';') != std::string_view::npos ? ';'
+                     : l.find(',') != std::string_view::npos ? ','
+                                                             : '\0';
     if (is_numeric_line(l, sep, sep != ',')) {
       first_data = k;
       break;
@@ -523,14 +554,16 @@ MeasuredCurve read_csv(const TextFile& f, const ColumnOptions& o) {
     header = k;
   }
   if (header == f.lines.size())
-    throw DataFormatError(located(f.path, first_data < f.lines.size() ? f.lines[first_data].number : 0,
+    throw DataFormatError(located(f.path,
+                                  first_data < f.lines.size() ? f.lines[first_data].number : 0,
                                   "no header line with column names before the data"));
   for (std::size_t k = 0; k < header; ++k) {
     const std::string_view l = trim(f.lines[k].text);
     if (l.empty()) continue;
     const auto colon = l.find_first_of(":=");
     if (colon != std::string_view::npos && !is_comment(l))
-      m.metadata.push_back({std::string(trim(l.substr(0, colon))), std::string(trim(l.substr(colon + 1)))});
+      m.metadata.push_back(
+          {std::string(trim(l.substr(0, colon))), std::string(trim(l.substr(colon + 1)))});
     else
       m.metadata.push_back({"Comment", std::string(l)});
   }
@@ -571,12 +604,14 @@ MeasuredCurve read_csv(const TextFile& f, const ColumnOptions& o) {
   if (blank_seen && m.data.size() > seg_begin)
     m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
   const char* sep_name = sep == '\t' ? "tab" : sep == ';' ? "';'" : sep == ',' ? "','" : "blank";
-  m.format = std::string("csv (") + sep_name + " separated, decimal " + (comma ? "comma" : "point") + ")";
+  m.format =
+      std::string("csv (") + sep_name + " separated, decimal " + (comma ? "comma" : "point") + ")";
   return m;
 }
 
 ImportFormat detect(const TextFile& f, const std::string& path) {
-  if (path.size() > 4 && lower(path.substr(path.size() - 4)) == ".hld") return ImportFormat::kHysitronHld;
+  if (path.size() > 4 && lower(path.substr(path.size() - 4)) == ".hld")
+    return ImportFormat::kHysitronHld;
   for (std::size_t k = 0; k < f.lines.size() && k < 10; ++k) {
     const std::string l = lower(trim(f.lines[k].text));
     if (starts_with(l, "file version: hysitron")) return ImportFormat::kHysitronHld;
@@ -586,23 +621,38 @@ ImportFormat detect(const TextFile& f, const std::string& path) {
   return ImportFormat::kCsv;
 }
 
-}  // namespace
-
-MeasuredCurve read_measured_curve(const std::string& path, ImportFormat format,
-                                  const ColumnOptions& columns) {
-  const TextFile file = read_text_file(path);
+MeasuredCurve parse_measured_curve_text(const TextFile& file, const std::string& path,
+                                        ImportFormat format, const ColumnOptions& columns) {
   if (format == ImportFormat::kAuto) format = detect(file, path);
   MeasuredCurve m;
   switch (format) {
-    case ImportFormat::kHysitronTxt: m = read_hysitron_txt(file, columns); break;
-    case ImportFormat::kHysitronHld: m = read_hysitron_hld(file, columns); break;
-    default: m = read_csv(file, columns); break;
+    case ImportFormat::kHysitronTxt:
+      m = read_hysitron_txt(file, columns);
+      break;
+    case ImportFormat::kHysitronHld:
+      m = read_hysitron_hld(file, columns);
+      break;
+    default:
+      m = read_csv(file, columns);
+      break;
   }
   m.name = base_name(path);
   m.path = path;
   m.metadata.push_back({"Encoding", file.encoding});
   m.metadata.push_back({"Line ends", file.line_ending});
   return m;
+}
+
+}  // namespace
+
+MeasuredCurve read_measured_curve(const std::string& path, ImportFormat format,
+                                  const ColumnOptions& columns) {
+  return parse_measured_curve_text(read_text_file(path), path, format, columns);
+}
+
+MeasuredCurve parse_measured_curve(std::string bytes, const std::string& path, ImportFormat format,
+                                   const ColumnOptions& columns) {
+  return parse_measured_curve_text(decode_text(std::move(bytes), path), path, format, columns);
 }
 
 }  // namespace aggfit

@@ -29,4 +29,8 @@ struct ColumnOptions {
 MeasuredCurve read_measured_curve(const std::string& path, ImportFormat format,
                                   const ColumnOptions& columns = {});
 
+// The same on a file's bytes already in memory (`path` names it; fuzzing, tests).
+MeasuredCurve parse_measured_curve(std::string bytes, const std::string& path, ImportFormat format,
+                                   const ColumnOptions& columns = {});
+
 }  // namespace aggfit

@@ -21,10 +21,14 @@ std::size_t utf8_length(const std::string& s, std::size_t i) {
   const auto c = static_cast<unsigned char>(s[i]);
   std::size_t n = 0;
   if (c < 0x80) return 1;
-  if ((c & 0xE0) == 0xC0 && c >= 0xC2) n = 2;
-  else if ((c & 0xF0) == 0xE0) n = 3;
-  else if ((c & 0xF8) == 0xF0 && c <= 0xF4) n = 4;
-  else return 0;
+  if ((c & 0xE0) == 0xC0 && c >= 0xC2)
+    n = 2;
+  else if ((c & 0xF0) == 0xE0)
+    n = 3;
+  else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
+    n = 4;
+  else
+    return 0;
   if (i + n > s.size()) return 0;
   for (std::size_t k = 1; k < n; ++k)
     if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return 0;
@@ -72,8 +76,11 @@ TextFile read_text_file(const std::string& path) {
     throw DataFormatError(located(path, 0, std::string("cannot open: ") + std::strerror(errno)));
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw DataFormatError(located(path, 0, "read error"));
-  if (bytes.empty()) throw DataFormatError(located(path, 0, "file is empty"));
+  return decode_text(std::move(bytes), path);
+}
 
+TextFile decode_text(std::string bytes, const std::string& path) {
+  if (bytes.empty()) throw DataFormatError(located(path, 0, "file is empty"));
   TextFile file;
   file.path = path;
   bool ascii = true;
@@ -85,9 +92,8 @@ TextFile read_text_file(const std::string& path) {
     if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02X", c);
-      throw DataFormatError(located(path, line,
-                                    std::string("binary data (byte ") + hex +
-                                        "): not a text export"));
+      throw DataFormatError(
+          located(path, line, std::string("binary data (byte ") + hex + "): not a text export"));
     }
   }
   std::string text;

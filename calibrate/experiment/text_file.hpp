@@ -27,6 +27,9 @@ struct TextFile {
 // directory, or binary content (NUL or control bytes).
 TextFile read_text_file(const std::string& path);
 
+// Decodes bytes already read (`path` names them in errors): the checks after opening.
+TextFile decode_text(std::string bytes, const std::string& path);
+
 // "path:line: what" (line 0: "path: what").
 std::string located(const std::string& path, std::size_t line, const std::string& what);
 

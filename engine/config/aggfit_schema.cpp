@@ -177,8 +177,9 @@ SchemaNode indentation_section() {
 
 SchemaNode import_section() {
   return section(
-      "import", "experimental curves: reading, cleaning, normalization, MODEL.md §11 "
-                "(docs/experimental-data.md)",
+      "import",
+      "experimental curves: reading, cleaning, normalization, MODEL.md §11 "
+      "(docs/experimental-data.md)",
       {
           choice("format", "auto", {"auto", "hysitron-txt", "hysitron-hld", "csv"},
                  "file layout; auto: by extension and content"),

@@ -1,0 +1,53 @@
+// Running the aggfit binary from a test: per-test temporary paths, exit code, stdout, stderr.
+// Header-only because AGGFIT_BINARY is defined per test executable.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace aggfit::testing {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// A path in a directory of the current test's own (ctest runs tests in parallel processes).
+inline std::filesystem::path test_temp(const std::string& prefix, const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (prefix + std::string(info->name()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+inline std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+#ifdef AGGFIT_BINARY
+inline CliRun run_aggfit(const std::string& args, const std::string& prefix = "aggfit_") {
+  const std::filesystem::path err_file = test_temp(prefix, "stderr.txt");
+  const std::string cmd = std::string(AGGFIT_BINARY) + " " + args + " 2>" + err_file.string();
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_all(err_file);
+  return r;
+}
+#endif
+
+}  // namespace aggfit::testing
