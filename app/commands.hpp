@@ -38,5 +38,6 @@ int run_speed_study(const CommonOptions& options, const std::string& aggregate_f
                     const std::vector<double>& damping_ratios);
 int run_import(const ImportCommandOptions& options);
 int run_synthesize(const CommonOptions& options);
+int run_calibrate(const CommonOptions& options);
 
 }  // namespace aggfit::cli

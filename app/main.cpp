@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/report.hpp"
 #include "engine/core/errors.hpp"
 
 #ifndef AGGFIT_VERSION
@@ -76,6 +77,16 @@ int main(int argc, char** argv) {
       "synthesize", "simulated tests written as instrument .txt files with noise (known truth)");
   add_common(syn, synthesize);
 
+  aggfit::cli::CommonOptions calibrate;
+  CLI::App* cal = app.add_subcommand(
+      "calibrate",
+      "fit config keys to measured curves: summary.json, calibrated.yaml, report.html");
+  add_common(cal, calibrate);
+  std::string report_dir;
+  CLI::App* rep =
+      app.add_subcommand("report", "regenerate DIR/report.html from a calibration's journal");
+  rep->add_option("DIR", report_dir, "calibration output directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,6 +102,8 @@ int main(int argc, char** argv) {
     if (ind->parsed()) return aggfit::cli::run_indent(indent, aggregate_file);
     if (imp->parsed()) return aggfit::cli::run_import(import);
     if (syn->parsed()) return aggfit::cli::run_synthesize(synthesize);
+    if (cal->parsed()) return aggfit::cli::run_calibrate(calibrate);
+    if (rep->parsed()) return aggfit::cli::run_report(report_dir);
   } catch (const aggfit::ConfigError& e) {
     std::fprintf(stderr, "aggfit: config error: %s\n", e.what());
     return 2;

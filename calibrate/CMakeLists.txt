@@ -1,12 +1,24 @@
-# aggfit::calibrate — measured data (import, cleaning, normalization) and, from step 5, the
-# calibration layer. Sees the engine through config in, result out.
+# aggfit::calibrate — measured data (import, cleaning, normalization) and the calibration
+# layer: parameter space, objective, journal, evaluator, drivers. Sees the engine through
+# config in, result out. NLopt and Ceres headers stay in the driver sources.
 add_library(aggfit_calibrate STATIC
   experiment/text_file.cpp
   experiment/readers.cpp
   experiment/clean.cpp
   experiment/dataset.cpp
   experiment/import.cpp
+  core/design.cpp
+  core/parameter_space.cpp
+  core/target.cpp
+  core/objective.cpp
+  core/journal.cpp
+  core/evaluator.cpp
+  drivers/nlopt_driver.cpp
+  drivers/ceres_driver.cpp
+  core/calibration.cpp
 )
 add_library(aggfit::calibrate ALIAS aggfit_calibrate)
 target_include_directories(aggfit_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aggfit_calibrate PUBLIC aggfit::engine PRIVATE aggfit_warnings)
+target_link_libraries(aggfit_calibrate PUBLIC aggfit::engine OpenMP::OpenMP_CXX
+                                       PRIVATE Ceres::ceres NLopt::nlopt Eigen3::Eigen aggfit_warnings)
+target_compile_definitions(aggfit_calibrate PRIVATE AGGFIT_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,160 @@
+// aggfit calibrate CONFIG -o DIR: fit the calibration.parameters to the measured curves
+// (MODEL.md §12). DIR/journal.h5 is written as candidates finish (the cache: re-running the
+// command resumes); at the end DIR/summary.json, calibrated.yaml, report.html and
+// config.resolved.yaml appear at once. SIGINT/SIGTERM finish cleanly with the best so far.
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/config_loading.hpp"
+#include "app/progress.hpp"
+#include "app/report.hpp"
+#include "app/summary.hpp"
+#include "calibrate/core/calibration.hpp"
+#include "engine/io/output_dir.hpp"
+
+namespace aggfit::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+nlohmann::ordered_json num(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+std::string short_params(const ParameterSpace& s, const std::vector<double>& x) {
+  std::ostringstream o;
+  o.precision(3);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    std::string name = s[k].path.substr(s[k].path.find_last_of('.') + 1);
+    o << (k ? " " : "") << name << "=" << x[k];
+  }
+  return o.str();
+}
+
+}  // namespace
+
+int run_calibrate(const CommonOptions& o) {
+  const Config config = load_config(o);
+  const std::string config_dir = std::filesystem::path(o.config).parent_path().string();
+  OutputDir out(o.output);
+  const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
+  const int threads =
+      o.threads > 0 ? o.threads : static_cast<int>(config.integer("calibration.threads"));
+  Calibration cal(config, config_dir, journal, threads, &g_stop);
+  write_target_file((std::filesystem::path(o.output) / "target.h5").string(),
+                    cal.objective().target());
+
+  g_stop.store(false);
+  auto old_int = std::signal(SIGINT, on_signal);
+  auto old_term = std::signal(SIGTERM, on_signal);
+  const int budget = static_cast<int>(config.integer("calibration.max_evaluations"));
+  const double total = budget +
+                       static_cast<double>(cal.objective().space().size()) *
+                           static_cast<double>(config.integer("calibration.profile_points")) +
+                       static_cast<double>(config.integer("calibration.fresh_seeds"));
+  Progress progress("calibrate", total, "candidates", o.progress);
+  const ParameterSpace& space = cal.objective().space();
+  const CalibrationResult r = cal.run([&](const CalibrationProgress& p) {
+    std::ostringstream extra;
+    extra.precision(4);
+    extra << p.phase;
+    if (std::isfinite(p.best))
+      extra << ", best " << p.best << " at " << short_params(space, p.best_x);
+    progress.update(static_cast<double>(p.done), extra.str());
+  });
+  progress.finish();
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+
+  nlohmann::ordered_json j;
+  j["command"] = "calibrate";
+  j["driver"] = r.driver;
+  j["termination"] = r.termination;
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  for (const ParameterEstimate& e : r.parameters)
+    params[e.path] = {{"value", e.value},
+                      {"std_error", num(e.std_error)},
+                      {"ci95", {num(e.ci_low), num(e.ci_high)}},
+                      {"at_bound", e.at_bound}};
+  j["parameters"] = params;
+  j["objective"] = num(r.objective);
+  j["evaluations"] = r.evaluations;
+  j["simulated"] = r.simulated;
+  j["cache_hits"] = r.cache_hits;
+  j["failed"] = r.failed;
+  j["journal_entries_at_start"] = r.journal_loaded;
+  j["wall_seconds"] = r.wall_seconds;
+  j["threads"] = r.threads;
+  j["aggregate_seeds"] = r.best_candidate.seeds;
+  j["flags"] = r.flags;
+  j["uncertainty"] = r.uncertainty ? (r.uncertainty_relative ? "relative" : "absolute") : "none";
+  j["correlation"] = r.correlation;
+  j["singular_values"] = r.singular_values;
+  nlohmann::ordered_json features = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < kFeatureCount && k < r.best.features.size(); ++k)
+    features[kFeatureNames[k]] = num(r.best.features[k]);
+  j["best_features"] = features;
+  double fm = 0, fs = 0;
+  std::size_t fn = 0;
+  for (double f : r.fresh_objective)
+    if (std::isfinite(f)) fm += f, ++fn;
+  if (fn) fm /= static_cast<double>(fn);
+  for (double f : r.fresh_objective)
+    if (std::isfinite(f)) fs += (f - fm) * (f - fm);
+  j["fresh_seeds"] = {{"seeds", r.fresh_seeds},
+                      {"objective", r.fresh_objective},
+                      {"mean", fn ? num(fm) : nullptr},
+                      {"sd", fn > 1 ? num(std::sqrt(fs / static_cast<double>(fn - 1))) : nullptr}};
+  nlohmann::ordered_json profiles = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < space.size() && k < r.profile_x.size(); ++k) {
+    nlohmann::ordered_json obj = nlohmann::ordered_json::array();
+    for (double f : r.profile_objective[k]) obj.push_back(num(f));
+    profiles[space[k].path] = {{"x", r.profile_x[k]}, {"objective", obj}};
+  }
+  j["profiles"] = profiles;
+  j["outputs"] = {"summary.json",         "calibrated.yaml", "report.html",
+                  "config.resolved.yaml", "journal.h5",      "target.h5"};
+
+  Config calibrated = config;
+  std::ostringstream head;
+  head << "# Calibrated by aggfit calibrate (" << r.driver << ", objective " << r.objective
+       << "):\n";
+  for (const ParameterEstimate& e : r.parameters) {
+    calibrated.set_number(e.path, e.value);
+    head << "#   " << e.path << " = " << e.value << "  (95 % interval " << e.ci_low << " .. "
+         << e.ci_high << ")\n";
+  }
+  head << "# Every key below is the calibration's config with these values; aggfit indent takes it "
+          "as it is.\n";
+  out.write_text("calibrated.yaml", head.str() + calibrated.to_yaml());
+  out.write_text("config.resolved.yaml", config.to_yaml());
+  out.write_text("report.html", build_report(o.output, &j));
+  if (commit_with_summary(out, j, "summary.json", o.json)) {
+    std::printf(
+        "aggfit calibrate: %s, %d evaluations (%ld simulated, %ld from the journal), %.3g s on %d "
+        "threads\n",
+        r.driver.c_str(), r.evaluations, r.simulated, r.cache_hits, r.wall_seconds, r.threads);
+    std::printf("  %s\n", r.termination.c_str());
+    for (const ParameterEstimate& e : r.parameters)
+      std::printf("  %-26s %12.5g   95 %% interval [%.4g, %.4g]%s\n", e.path.c_str(), e.value,
+                  e.ci_low, e.ci_high, e.at_bound ? "  AT BOUND" : "");
+    std::printf("  objective %.5g", r.objective);
+    if (fn)
+      std::printf("; on %zu fresh aggregate seeds %.4g +- %.2g", fn, fm,
+                  fn > 1 ? std::sqrt(fs / static_cast<double>(fn - 1)) : 0.0);
+    std::printf("\n");
+    for (const auto& f : r.flags) std::printf("  flag: %s\n", f.c_str());
+    std::printf("  report: %s/report.html; calibrated set: %s/calibrated.yaml\n", o.output.c_str(),
+                o.output.c_str());
+  }
+  return r.stopped ? 130 : 0;
+}
+
+}  // namespace aggfit::cli

@@ -1,0 +1,257 @@
+#include "app/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <unistd.h>
+
+#include "calibrate/core/journal.hpp"
+#include "calibrate/core/target.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/io/output_dir.hpp"
+
+namespace aggfit::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+std::string escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
+  }
+  return o;
+}
+
+std::string g(double v) {
+  if (!std::isfinite(v)) return "–";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+// Runs a gnuplot script whose data blocks are inline; returns the SVG (empty on failure).
+std::string plot(const fs::path& work, const std::string& name, const std::string& script) {
+  const fs::path gp = work / (name + ".gp"), svg = work / (name + ".svg");
+  std::ofstream(gp) << "set terminal svg size 720,420 dynamic font 'sans,11'\nset output '"
+                    << svg.string() << "'\n"
+                    << script << "\n";
+  const std::string cmd =
+      "gnuplot '" + gp.string() + "' 2>'" + (work / (name + ".err")).string() + "'";
+  if (std::system(cmd.c_str()) != 0) return "";
+  std::ifstream in(svg);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  const auto at = s.find("<svg");
+  return at == std::string::npos ? "" : s.substr(at);
+}
+
+std::string block(const std::string& name, const std::vector<std::vector<double>>& columns) {
+  std::ostringstream o;
+  o << "$" << name << " << EOD\n";
+  const std::size_t n = columns.empty() ? 0 : columns[0].size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const double v = columns[c][i];
+      o << (c ? " " : "") << (std::isfinite(v) ? g(v) : "NaN");
+    }
+    o << "\n";
+  }
+  o << "EOD\n";
+  return o.str();
+}
+
+}  // namespace
+
+std::string build_report(const std::string& dir, const json* summary_in) {
+  const fs::path d(dir);
+  if (!fs::exists(d / "journal.h5"))
+    throw DataFormatError(dir + ": no journal.h5 (not a calibration output directory)");
+  std::vector<std::string> paths;
+  const std::vector<JournalEntry> entries = Journal::read((d / "journal.h5").string(), &paths);
+  const MeasuredTarget t = read_target_file((d / "target.h5").string());
+  json summary;
+  if (summary_in) {
+    summary = *summary_in;
+  } else if (fs::exists(d / "summary.json")) {
+    std::ifstream in(d / "summary.json");
+    summary = json::parse(in, nullptr, false);
+    if (summary.is_discarded()) summary = json();
+  }
+  // Best successful entry of the search (design, local, jacobian phases).
+  const JournalEntry* best = nullptr;
+  for (const auto& e : entries)
+    if (e.evaluation.ok() && e.candidate.phase != "fresh-seed" && e.candidate.phase != "profile" &&
+        (best == nullptr || e.evaluation.objective < best->evaluation.objective))
+      best = &e;
+
+  const fs::path work = fs::temp_directory_path() / ("aggfit_report_" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  std::ostringstream h;
+  h << "<!doctype html><html><head><meta charset='utf-8'><title>aggfit calibration</title><style>"
+       "body{font-family:sans-serif;max-width:980px;margin:2em auto;color:#222}"
+       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px "
+       "8px;text-align:right}"
+       "th{background:#f3f3f3}.flag{color:#a40}.note{color:#666}</style></head><body>";
+  h << "<h1>aggfit calibration</h1><p class='note'>" << escape(dir)
+    << " — data: " << escape(t.source) << " (" << t.curves() << " curves, "
+    << escape(t.normalization) << " normalization)</p>";
+
+  h << "<h2>Parameters</h2><table><tr><th>parameter</th><th>value</th><th>std. error</th><th>95 % "
+       "interval</th></tr>";
+  if (summary.contains("parameters")) {
+    for (auto& [name, p] : summary["parameters"].items()) {
+      auto val = [](const json& v) {
+        return v.is_number() ? g(v.get<double>()) : std::string("–");
+      };
+      h << "<tr><td style='text-align:left'>" << escape(name) << "</td><td>" << val(p["value"])
+        << "</td><td>" << val(p["std_error"]) << "</td><td>" << val(p["ci95"][0]) << " … "
+        << val(p["ci95"][1]) << "</td></tr>";
+    }
+  } else if (best) {
+    for (std::size_t k = 0; k < paths.size(); ++k)
+      h << "<tr><td style='text-align:left'>" << escape(paths[k]) << "</td><td>"
+        << g(best->candidate.x[k])
+        << "</td><td>–</td><td>– (calibration not finished: best so far)</td></tr>";
+  }
+  h << "</table>";
+  if (summary.contains("objective"))
+    h << "<p>Objective "
+      << (summary["objective"].is_number() ? g(summary["objective"].get<double>()) : "–")
+      << ", uncertainty " << escape(summary.value("uncertainty", std::string("none"))) << ".</p>";
+  if (summary.contains("flags") && !summary["flags"].empty()) {
+    h << "<h2>Identifiability and warnings</h2><ul>";
+    for (const auto& f : summary["flags"])
+      h << "<li class='flag'>" << escape(f.get<std::string>()) << "</li>";
+    h << "</ul>";
+  }
+  if (summary.contains("correlation") && !summary["correlation"].empty()) {
+    const std::size_t n = paths.size();
+    h << "<h2>Correlation</h2><table><tr><th></th>";
+    for (const auto& p : paths) h << "<th>" << escape(p) << "</th>";
+    h << "</tr>";
+    for (std::size_t i = 0; i < n; ++i) {
+      h << "<tr><th>" << escape(paths[i]) << "</th>";
+      for (std::size_t k = 0; k < n; ++k) {
+        const double c = summary["correlation"][i * n + k].get<double>();
+        const int shade = static_cast<int>(255 - 120 * std::min(1.0, std::fabs(c)));
+        h << "<td style='background:rgb(255," << shade << "," << shade << ")'>" << g(c) << "</td>";
+      }
+      h << "</tr>";
+    }
+    h << "</table>";
+  }
+
+  const bool gp = have_gnuplot();
+  if (!gp)
+    h << "<p class='flag'>Plots need gnuplot (Debian: apt install gnuplot-nox); rerun aggfit "
+         "report DIR.</p>";
+  if (gp && best) {
+    const std::size_t G = t.grid.size();
+    std::vector<double> lo(G), hi(G), ulo(G), uhi(G), sim_l(G), sim_u(G);
+    for (std::size_t i = 0; i < G; ++i) {
+      const double sl = std::isfinite(t.loading_sd[i]) ? t.loading_sd[i] : 0.0;
+      const double su = std::isfinite(t.unloading_sd[i]) ? t.unloading_sd[i] : 0.0;
+      lo[i] = t.loading[i] - sl, hi[i] = t.loading[i] + sl;
+      ulo[i] = t.unloading[i] - su, uhi[i] = t.unloading[i] + su;
+      sim_l[i] = best->evaluation.curve[i];
+      sim_u[i] = best->evaluation.curve[G + i];
+    }
+    const std::string s =
+        block("M", {t.grid, t.loading, lo, hi, t.unloading, ulo, uhi, sim_l, sim_u}) +
+        "set xlabel 'h / h_{ref}'\nset ylabel 'F / F_{ref}'\nset key top left\n"
+        "plot $M u 1:3:4 w filledcurves lc rgb '#c6dbef' t 'measured loading ± SD', "
+        "$M u 1:6:7 w filledcurves lc rgb '#fdd0a2' t 'measured unloading ± SD', "
+        "$M u 1:2 w l lw 2 lc rgb '#08519c' t 'measured mean', "
+        "$M u 1:5 w l lw 2 lc rgb '#a63603' notitle, "
+        "$M u 1:8 w l lw 2 dt 2 lc rgb 'black' t 'best simulation', "
+        "$M u 1:9 w l lw 2 dt 2 lc rgb 'black' notitle";
+    h << "<h2>Measured and simulated curves</h2>" << plot(work, "curves", s);
+  }
+  if (gp && !entries.empty()) {
+    std::vector<double> idx, obj, running;
+    std::vector<std::vector<double>> xs(paths.size());
+    double r = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const auto& e = entries[i];
+      if (e.candidate.phase == "profile" || e.candidate.phase == "fresh-seed") continue;
+      idx.push_back(static_cast<double>(idx.size() + 1));
+      const double f =
+          e.evaluation.ok() ? e.evaluation.objective : std::numeric_limits<double>::quiet_NaN();
+      obj.push_back(f);
+      if (std::isfinite(f)) r = std::min(r, f);
+      running.push_back(r);
+      for (std::size_t k = 0; k < paths.size(); ++k) xs[k].push_back(e.candidate.x[k]);
+    }
+    const std::string s =
+        block("H", {idx, obj, running}) +
+        "set logscale y\nset xlabel 'evaluation (canonical order)'\nset ylabel 'objective'\n"
+        "plot $H u 1:2 w p pt 7 ps 0.6 t 'candidate', $H u 1:3 w l lw 2 t 'best so far'";
+    h << "<h2>Objective over evaluations</h2>" << plot(work, "history", s);
+    for (std::size_t k = 0; k < paths.size(); ++k) {
+      const std::string ps = block("P", {idx, xs[k]}) +
+                             "set logscale y\nset xlabel 'evaluation'\nset ylabel '" + paths[k] +
+                             "'\nplot $P u 1:2 w lp pt 7 ps 0.5 notitle";
+      h << "<h3>" << escape(paths[k]) << " over evaluations</h3>"
+        << plot(work, "param" + std::to_string(k), ps);
+    }
+  }
+  if (gp && summary.contains("profiles")) {
+    int k = 0;
+    for (auto& [name, p] : summary["profiles"].items()) {
+      std::vector<double> x, f;
+      for (std::size_t i = 0; i < p["x"].size(); ++i) {
+        x.push_back(p["x"][i].get<double>());
+        f.push_back(p["objective"][i].is_number() ? p["objective"][i].get<double>()
+                                                  : std::numeric_limits<double>::quiet_NaN());
+      }
+      if (x.empty()) continue;
+      const std::string s = block("F", {x, f}) + "set logscale xy\nset xlabel '" + name +
+                            "'\nset ylabel 'objective'\nplot $F u 1:2 w lp pt 7 notitle";
+      h << "<h3>Profile through the optimum: " << escape(name) << "</h3>"
+        << plot(work, "profile" + std::to_string(k++), s);
+    }
+  }
+  h << "<h2>Run</h2><table>";
+  auto row = [&](const std::string& k, const std::string& v) {
+    h << "<tr><td style='text-align:left'>" << escape(k) << "</td><td style='text-align:left'>"
+      << escape(v) << "</td></tr>";
+  };
+  row("journal entries", std::to_string(entries.size()));
+  for (const char* key : {"driver", "termination", "evaluations", "simulated", "cache_hits",
+                          "failed", "wall_seconds", "threads", "aggregate_seeds", "fresh_seeds"})
+    if (summary.contains(key))
+      row(key, summary[key].is_string() ? summary[key].get<std::string>() : summary[key].dump());
+  h << "</table><p class='note'>Regenerate with: aggfit report " << escape(dir)
+    << "</p></body></html>\n";
+  std::error_code ec;
+  fs::remove_all(work, ec);
+  return h.str();
+}
+
+int run_report(const std::string& dir) {
+  const std::string html = build_report(dir);
+  OutputDir out(dir);
+  out.write_text("report.html", html);
+  out.commit();
+  std::printf("aggfit report: wrote %s/report.html\n", dir.c_str());
+  return 0;
+}
+
+}  // namespace aggfit::cli

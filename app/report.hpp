@@ -1,0 +1,17 @@
+// report.html of a calibration: self-contained (plots as inline SVG drawn by gnuplot), opens
+// offline. Built from DIR/journal.h5, DIR/target.h5 and, when the calibration finished,
+// DIR/summary.json, so `aggfit report DIR` regenerates it at any time, also after a kill.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace aggfit::cli {
+
+// The HTML, from DIR's journal and target and `summary` (DIR/summary.json when null and
+// present). Throws DataFormatError if DIR has no journal.
+std::string build_report(const std::string& dir, const nlohmann::ordered_json* summary = nullptr);
+
+int run_report(const std::string& dir);
+
+}  // namespace aggfit::cli

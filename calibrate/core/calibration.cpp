@@ -1,0 +1,208 @@
+#include "calibrate/core/calibration.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include "engine/config/config.hpp"
+#include "engine/core/errors.hpp"
+
+#ifndef AGGFIT_VERSION
+#define AGGFIT_VERSION "unknown"
+#endif
+
+namespace aggfit {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+// The physical value of a unit coordinate, extrapolated beyond the box (for intervals).
+double extrapolated(const Parameter& p, double u) {
+  if (!p.log) return p.lower + u * (p.upper - p.lower);
+  return std::pow(10.0, std::log10(p.lower) + u * (std::log10(p.upper) - std::log10(p.lower)));
+}
+
+}  // namespace
+
+Calibration::Calibration(const Config& config, const std::string& config_dir,
+                         const std::string& journal_path, int threads,
+                         const std::atomic<bool>* stop)
+    : threads_(threads > 0 ? threads : omp_get_num_procs()), stop_(stop) {
+  ParameterSpace space = ParameterSpace::from_config(config);
+  options_ = DriverOptions::from_config(config);
+  MeasuredTarget target = load_target(config.text("calibration.data"), config_dir, config);
+  objective_ = std::make_unique<Objective>(config, std::move(space), std::move(target),
+                                           ObjectiveOptions::from_config(config));
+  std::vector<std::string> paths;
+  for (const Parameter& p : objective_->space().parameters()) paths.push_back(p.path);
+  journal_ =
+      std::make_unique<Journal>(journal_path, objective_->config_hash(), paths, AGGFIT_VERSION);
+  evaluator_ = std::make_unique<OpenMpEvaluator>(*objective_, *journal_, threads_, stop_);
+  profile_points_ = static_cast<int>(config.integer("calibration.profile_points"));
+  fresh_seeds_ = static_cast<int>(config.integer("calibration.fresh_seeds"));
+  first_seed_ = config.integer("calibration.first_seed");
+}
+
+Calibration::~Calibration() = default;
+
+CalibrationResult Calibration::run(
+    const std::function<void(const CalibrationProgress&)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CalibrationResult res;
+  res.driver = options_.driver;
+  res.threads = threads_;
+  res.journal_loaded = journal_->loaded();
+  const ParameterSpace& space = objective_->space();
+  const std::size_t n = space.size();
+
+  std::mutex mutex;
+  CalibrationProgress p;
+  p.budget = options_.max_evaluations;
+  p.best = std::numeric_limits<double>::infinity();
+  DriverContext ctx{*objective_, *evaluator_, options_, stop_,
+                    [&](const Candidate& c, const Evaluation& e) {
+                      std::lock_guard<std::mutex> lock(mutex);
+                      ++p.done;
+                      p.phase = c.phase;
+                      if (e.ok() && e.objective < p.best) {
+                        p.best = e.objective;
+                        p.best_x = c.x;
+                      }
+                      if (progress) progress(p);
+                    }};
+  const DriverResult d = run_driver(ctx);
+  res.evaluations = d.evaluations;
+  res.termination = d.termination;
+  res.found = d.found;
+  res.stopped = stop_ && stop_->load();
+  if (!d.found) {
+    res.flags.push_back("no candidate succeeded: see the journal's statuses");
+  } else {
+    res.objective = d.objective;
+    res.best_candidate = {space.to_physical(d.u), options_.seeds, "local", {1, 0, 0, 0}};
+    res.best = evaluator_->evaluate({res.best_candidate})[0];  // cached: its curve
+    std::vector<double> cov, sv;
+    if (!res.stopped && covariance_at(ctx, d.u, &cov, &sv)) {
+      res.uncertainty = true;
+      res.singular_values = sv;
+      res.uncertainty_relative = !objective_->scaled_by_sd();
+      const double m = static_cast<double>(objective_->residual_count());
+      // Without a measured SD the scale of the residuals is unknown: estimate it from the fit.
+      const double s2 = res.uncertainty_relative && m > static_cast<double>(n)
+                            ? 2.0 * d.objective / (m - static_cast<double>(n))
+                            : 1.0;
+      for (double& c : cov) c *= s2;
+      res.correlation.assign(n * n, 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+          const double den = std::sqrt(cov[i * n + i] * cov[j * n + j]);
+          res.correlation[i * n + j] = den > 0 ? cov[i * n + j] / den : (i == j ? 1.0 : 0.0);
+        }
+      for (std::size_t i = 0; i < n; ++i) {
+        ParameterEstimate e;
+        const double su = std::sqrt(std::max(0.0, cov[i * n + i]));
+        e.path = space[i].path;
+        e.unit = d.u[i];
+        e.value = space.to_physical(i, d.u[i]);
+        e.std_error = su * space.derivative(i, d.u[i]);
+        e.ci_low = extrapolated(space[i], d.u[i] - 1.96 * su);
+        e.ci_high = extrapolated(space[i], d.u[i] + 1.96 * su);
+        res.parameters.push_back(e);
+        if (1.96 * su > 0.5)
+          res.flags.push_back(
+              e.path +
+              ": poorly identified (its 95 % interval spans more than half the search range)");
+      }
+      const double smax = sv.empty() ? 0 : sv.front();
+      for (std::size_t k = 0; k < sv.size(); ++k)
+        if (!(sv[k] > 1e-3 * smax))
+          res.flags.push_back("flat direction: singular value " + fmt(sv[k]) +
+                              " of the Jacobian is < 1e-3 of the largest (" + fmt(smax) + ")");
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j)
+          if (std::fabs(res.correlation[i * n + j]) > 0.95)
+            res.flags.push_back("correlation " + space[i].path + " / " + space[j].path + " = " +
+                                fmt(res.correlation[i * n + j]) + " (> 0.95)");
+      if (res.uncertainty_relative)
+        res.flags.push_back(
+            "uncertainty is relative only: the residuals are not scaled by a measured SD "
+            "(fewer than two curves, or objective.use_sd false)");
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        ParameterEstimate e;
+        e.path = space[i].path;
+        e.unit = d.u[i];
+        e.value = space.to_physical(i, d.u[i]);
+        e.std_error = e.ci_low = e.ci_high = std::numeric_limits<double>::quiet_NaN();
+        res.parameters.push_back(e);
+      }
+      if (!res.stopped)
+        res.flags.push_back("no uncertainty: a finite-difference simulation at the optimum failed");
+    }
+    for (ParameterEstimate& e : res.parameters) {
+      e.at_bound = e.unit < 0.01 || e.unit > 0.99;
+      if (e.at_bound)
+        res.flags.push_back(e.path + ": at a bound of the search range (" + fmt(e.value) + ")");
+    }
+    // 1-D profiles through the optimum and fresh seeds: one parallel batch.
+    std::vector<Candidate> batch;
+    if (!res.stopped) {
+      for (std::size_t i = 0; i < n && profile_points_ > 1; ++i)
+        for (int k = 0; k < profile_points_; ++k) {
+          std::vector<double> u = d.u;
+          u[i] = static_cast<double>(k) / (profile_points_ - 1);
+          batch.push_back({space.to_physical(u),
+                           options_.seeds,
+                           "profile",
+                           {3, static_cast<std::int64_t>(i), k, 0}});
+        }
+      for (int k = 0; k < fresh_seeds_; ++k) {
+        const std::int64_t seed = first_seed_ + 1000 + k;
+        res.fresh_seeds.push_back(seed);
+        batch.push_back({res.best_candidate.x, {seed}, "fresh-seed", {4, k, 0, 0}});
+      }
+    }
+    const std::vector<Evaluation> extra = evaluator_->evaluate(
+        batch,
+        [&](std::size_t, const Candidate& c, const Evaluation& e) { ctx.on_evaluated(c, e); });
+    res.profile_x.assign(n, {});
+    res.profile_objective.assign(n, {});
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      const Candidate& c = batch[b];
+      const double f =
+          extra[b].ok() ? extra[b].objective : std::numeric_limits<double>::quiet_NaN();
+      if (c.phase == "profile") {
+        const auto i = static_cast<std::size_t>(c.order[1]);
+        res.profile_x[i].push_back(c.x[i]);
+        res.profile_objective[i].push_back(f);
+      } else {
+        res.fresh_objective.push_back(f);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      double lo = std::numeric_limits<double>::infinity();
+      for (double f : res.profile_objective[i]) lo = std::min(lo, f);
+      if (lo < 0.9 * d.objective)
+        res.flags.push_back(space[i].path + ": the profile finds a lower objective (" + fmt(lo) +
+                            ") than the optimum (" + fmt(d.objective) + "): a local minimum?");
+    }
+  }
+  res.simulated = evaluator_->stats().simulated;
+  res.cache_hits = evaluator_->stats().cache_hits;
+  res.failed = evaluator_->stats().failed;
+  res.stopped = stop_ && stop_->load();
+  if (res.stopped) res.termination = "stopped by signal: best so far";
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace aggfit

@@ -1,0 +1,82 @@
+// A whole calibration (MODEL.md §12): data and parameter space from the config, the driver,
+// then at the optimum the uncertainty (Ceres covariance), identifiability flags, 1-D
+// profiles and a re-run on fresh aggregate seeds. Library code: progress goes through the
+// callback, nothing is printed.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "calibrate/core/evaluator.hpp"
+#include "calibrate/drivers/driver.hpp"
+
+namespace aggfit {
+
+struct ParameterEstimate {
+  std::string path;
+  double value = 0;                // physical
+  double unit = 0;                 // in the search box
+  double std_error = 0;            // physical (NaN if unknown)
+  double ci_low = 0, ci_high = 0;  // 95 %, physical (through the scale: asymmetric for log)
+  bool at_bound = false;
+};
+
+struct CalibrationResult {
+  std::string driver, termination;
+  std::vector<ParameterEstimate> parameters;
+  double objective = 0;
+  Candidate best_candidate;
+  Evaluation best;  // its curve and features
+  bool found = false;
+  bool uncertainty = false;           // covariance computed
+  bool uncertainty_relative = false;  // residuals not scaled by a measured SD
+  std::vector<double> correlation;    // n x n
+  std::vector<double> singular_values;
+  std::vector<std::string> flags;  // identifiability and other warnings
+  // Per parameter: physical values and objectives along the 1-D profile.
+  std::vector<std::vector<double>> profile_x, profile_objective;
+  std::vector<std::int64_t> fresh_seeds;
+  std::vector<double> fresh_objective;
+  int evaluations = 0;  // requested by the driver
+  long simulated = 0, cache_hits = 0, failed = 0;
+  std::size_t journal_loaded = 0;
+  double wall_seconds = 0;
+  int threads = 1;
+  bool stopped = false;
+};
+
+struct CalibrationProgress {
+  long done = 0;    // candidates evaluated so far (all phases)
+  int budget = 0;   // driver budget
+  double best = 0;  // best objective so far
+  std::vector<double> best_x;
+  std::string phase;
+};
+
+class Calibration {
+ public:
+  // `config_dir` resolves a relative calibration.data; `journal_path` empty: in memory.
+  Calibration(const Config& config, const std::string& config_dir, const std::string& journal_path,
+              int threads, const std::atomic<bool>* stop = nullptr);
+  ~Calibration();
+
+  CalibrationResult run(const std::function<void(const CalibrationProgress&)>& progress = {});
+
+  const Objective& objective() const { return *objective_; }
+  const Journal& journal() const { return *journal_; }
+
+ private:
+  std::unique_ptr<Objective> objective_;
+  std::unique_ptr<Journal> journal_;
+  std::unique_ptr<OpenMpEvaluator> evaluator_;
+  DriverOptions options_;
+  int threads_;
+  int profile_points_, fresh_seeds_;
+  std::int64_t first_seed_;
+  const std::atomic<bool>* stop_;
+};
+
+}  // namespace aggfit

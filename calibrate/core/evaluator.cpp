@@ -1,0 +1,56 @@
+#include "calibrate/core/evaluator.hpp"
+
+#include <omp.h>
+
+#include <mutex>
+
+namespace aggfit {
+
+OpenMpEvaluator::OpenMpEvaluator(const Objective& objective, Journal& journal, int threads,
+                                 const std::atomic<bool>* stop)
+    : objective_(objective), journal_(journal), threads_(threads), stop_(stop) {}
+
+std::vector<Evaluation> OpenMpEvaluator::evaluate(const std::vector<Candidate>& batch,
+                                                  const OnEvaluated& on_evaluated) {
+  std::vector<Evaluation> out(batch.size());
+  std::vector<std::size_t> todo;
+  std::mutex report;
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    if (auto hit = journal_.find(objective_.key(batch[i]))) {
+      out[i] = *hit;
+      out[i].cached = true;
+      if (out[i].ok()) objective_.score(out[i], batch[i].seeds.size());  // weights may differ
+      ++stats_.cache_hits;
+      if (on_evaluated) {
+        std::lock_guard<std::mutex> lock(report);
+        on_evaluated(i, batch[i], out[i]);
+      }
+    } else {
+      todo.push_back(i);
+    }
+  }
+  // Inside another parallel region (a multi-start driver) this runs on the calling thread.
+  const int threads =
+      omp_in_parallel() ? 1 : std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (std::size_t j = 0; j < todo.size(); ++j) {
+    const std::size_t i = todo[j];
+    Evaluation e;
+    if (stop_ && stop_->load()) {
+      e.status = "cancelled";
+    } else {
+      e = objective_.evaluate(batch[i]);
+      journal_.add(objective_.key(batch[i]), batch[i], e);
+      ++stats_.simulated;
+      if (!e.ok()) ++stats_.failed;
+    }
+    out[i] = e;
+    if (on_evaluated) {
+      std::lock_guard<std::mutex> lock(report);
+      on_evaluated(i, batch[i], out[i]);
+    }
+  }
+  return out;
+}
+
+}  // namespace aggfit

@@ -1,0 +1,222 @@
+#include "calibrate/core/objective.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "calibrate/core/hash.hpp"
+#include "engine/analysis/resample.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/protocol/aggregate_builder.hpp"
+#include "engine/protocol/indentation.hpp"
+
+namespace aggfit {
+namespace {
+
+bool valid(double v) { return std::isfinite(v); }
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+
+double sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+double log_ratio(double pl, double el) {
+  const double tot = std::fabs(pl) + std::fabs(el);
+  return std::log10(std::max(pl, 1e-3 * tot + 1e-300) / std::max(el, 1e-3 * tot + 1e-300));
+}
+
+// The model part of a config: every section but those that only steer studies.
+std::uint64_t model_hash(const Config& c) {
+  std::istringstream in(c.to_yaml());
+  std::string line;
+  bool skip = false;
+  Fnv1a h;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') {
+      skip = false;
+      for (const char* s : {"calibration:", "parallel:", "import:", "synthetic:", "sweep:"})
+        if (line.rfind(s, 0) == 0) skip = true;
+    }
+    if (!skip) h.add(line);
+  }
+  return h.value();
+}
+
+}  // namespace
+
+ObjectiveOptions ObjectiveOptions::from_config(const Config& c) {
+  ObjectiveOptions o;
+  const std::string p = "calibration.objective.";
+  o.loading_weight = c.number(p + "loading_weight");
+  o.unloading_weight = c.number(p + "unloading_weight");
+  o.use_sd = c.boolean(p + "use_sd");
+  o.sd_floor = c.number(p + "sd_floor");
+  o.ep_over_eel_weight = c.number(p + "ep_over_eel_weight");
+  o.breakage_weight = c.number(p + "breakage_weight");
+  o.fmax_weight = c.number(p + "fmax_weight");
+  return o;
+}
+
+Objective::Objective(Config base, ParameterSpace space, MeasuredTarget target, ObjectiveOptions o)
+    : base_(std::move(base)), space_(std::move(space)), target_(std::move(target)), o_(o) {
+  base_.apply_override("parallel.threads=1");
+  for (const Parameter& p : space_.parameters())
+    for (const char* s : {"aggregate.", "particles.", "material."})
+      if (p.path.rfind(s, 0) == 0) aggregate_depends_on_parameters_ = true;
+  std::vector<double> lower;
+  for (const Parameter& p : space_.parameters()) lower.push_back(p.lower);
+  config_hash_ = model_hash(space_.apply(base_, lower));
+  target_hash_ = target_hash(target_);
+  const bool has_sd = target_.curves() >= 2;
+  scaled_by_sd_ = o_.use_sd && has_sd;
+  for (std::size_t g = 0; g < target_.grid.size(); ++g) {
+    if (o_.loading_weight > 0 && valid(target_.loading[g])) ++residual_count_;
+    if (o_.unloading_weight > 0 && valid(target_.unloading[g])) ++residual_count_;
+  }
+  std::vector<double> ep, br;
+  for (std::size_t k = 0; k < target_.curves(); ++k) {
+    ep.push_back(log_ratio(target_.e_pl[k], target_.e_el[k]));
+    br.push_back(target_.breakage_ratio[k]);
+  }
+  ep_mean_ = mean(ep), ep_sd_ = sd(ep);
+  br_mean_ = mean(br), br_sd_ = sd(br);
+  fmax_mean_ = mean(target_.f_max), fmax_sd_ = sd(target_.f_max);
+  for (double w : {o_.ep_over_eel_weight, o_.breakage_weight, o_.fmax_weight})
+    if (w > 0) ++residual_count_;
+  if (residual_count_ == 0)
+    throw ConfigError("calibration.objective: no residuals (all weights 0 or no measured points)");
+}
+
+std::shared_ptr<const Aggregate> Objective::aggregate(const Config& c, std::int64_t seed) const {
+  if (!aggregate_depends_on_parameters_) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = aggregates_.find(seed);
+    if (it != aggregates_.end()) return it->second;
+  }
+  Config with_seed = c;
+  with_seed.apply_override("aggregate.seed=" + std::to_string(seed));
+  auto a = std::make_shared<const Aggregate>(build_aggregate(with_seed));
+  if (!aggregate_depends_on_parameters_) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    aggregates_.emplace(seed, a);
+  }
+  return a;
+}
+
+Evaluation Objective::evaluate(const Candidate& cand) const {
+  Evaluation e;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t G = target_.grid.size();
+  e.curve.assign(2 * G, 0.0);
+  try {
+    const Config c = space_.apply(base_, cand.x);
+    const bool fixed = target_.normalization == "fixed-reference";
+    double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0;
+    for (std::int64_t seed : cand.seeds) {
+      Config cs = c;
+      cs.apply_override("aggregate.seed=" + std::to_string(seed));
+      const IndentationResult r = run_indentation(cs, *aggregate(c, seed));
+      if (!(r.max_force > 0) || !std::isfinite(r.max_force))
+        throw SimulationDiverged("no force on the punch (F_max = " + std::to_string(r.max_force) +
+                                 ")");
+      const double hs = fixed ? target_.h_ref : r.max_displacement;
+      const double fs = fixed ? target_.f_ref : r.max_force;
+      const auto up = resample(r.loading, target_.grid, hs, fs);
+      const auto down = resample(r.unloading, target_.grid, hs, fs);
+      for (std::size_t g = 0; g < G; ++g) {
+        e.curve[g] += up[g] / static_cast<double>(cand.seeds.size());
+        e.curve[G + g] += down[g] / static_cast<double>(cand.seeds.size());
+      }
+      f_max += r.max_force;
+      e_el += r.energies.elastic;
+      e_pl += r.energies.plastic;
+      br += r.breakage.found ? r.breakage.force / r.max_force : 1.0;
+      intact += r.bonds_initial
+                    ? static_cast<double>(r.intact_final) / static_cast<double>(r.bonds_initial)
+                    : 1.0;
+    }
+    const double n = static_cast<double>(cand.seeds.size());
+    e.features = {f_max / n, e_el / n,
+                  e_pl / n,  e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
+                  br / n,    intact / n};
+    score(e, cand.seeds.size());
+    e.status = "ok";
+  } catch (const std::exception& ex) {
+    e.status = std::string("failed: ") + ex.what();
+    e.objective = std::numeric_limits<double>::infinity();
+    e.residuals.clear();
+  }
+  e.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return e;
+}
+
+void Objective::score(Evaluation& e, std::size_t seed_count) const {
+  const std::size_t G = target_.grid.size();
+  const double M = static_cast<double>(std::max<std::size_t>(1, target_.curves()));
+  const double K = static_cast<double>(std::max<std::size_t>(1, seed_count));
+  // The difference of two means (M measured curves, K simulated) has the variance
+  // sd^2 (1/M + 1/K) if both scatter alike.
+  const double mean_factor = std::sqrt(1.0 / M + 1.0 / K);
+  std::size_t n_load = 0, n_unload = 0;
+  for (std::size_t g = 0; g < G; ++g) {
+    n_load += valid(target_.loading[g]);
+    n_unload += valid(target_.unloading[g]);
+  }
+  const double n_total = static_cast<double>(n_load + n_unload);
+  auto branch_weight = [&](double w, std::size_t n) {
+    return n > 0 ? std::sqrt(w * n_total / (2.0 * static_cast<double>(n))) : 0.0;
+  };
+  const double wl = branch_weight(o_.loading_weight, n_load);
+  const double wu = branch_weight(o_.unloading_weight, n_unload);
+  e.residuals.clear();
+  auto add_branch = [&](const std::vector<double>& mean_v, const std::vector<double>& sd_v,
+                        const std::vector<std::int64_t>& count, std::size_t offset, double w) {
+    if (w <= 0) return;
+    for (std::size_t g = 0; g < G; ++g) {
+      if (!valid(mean_v[g])) continue;
+      double scale = 1.0;
+      if (scaled_by_sd_)
+        scale =
+            std::max(count[g] >= 2 && valid(sd_v[g]) ? sd_v[g] : 0.0, o_.sd_floor) * mean_factor;
+      e.residuals.push_back(w * (e.curve[offset + g] - mean_v[g]) / scale);
+    }
+  };
+  add_branch(target_.loading, target_.loading_sd, target_.loading_count, 0, wl);
+  add_branch(target_.unloading, target_.unloading_sd, target_.unloading_count, G, wu);
+  auto feature = [&](double w, double sim, double meas, double spread, double floor) {
+    if (w <= 0) return;
+    const double scale = scaled_by_sd_ ? std::max(spread, floor) * mean_factor : floor;
+    e.residuals.push_back(std::sqrt(w) * (sim - meas) / scale);
+  };
+  feature(o_.ep_over_eel_weight, log_ratio(e.features[2], e.features[1]), ep_mean_, ep_sd_, 0.05);
+  feature(o_.breakage_weight, e.features[4], br_mean_, br_sd_, 0.02);
+  feature(o_.fmax_weight, e.features[0], fmax_mean_, fmax_sd_,
+          0.01 * std::fabs(fmax_mean_) + 1e-300);
+  double s = 0;
+  for (double r : e.residuals) s += r * r;
+  e.objective = 0.5 * s;
+}
+
+std::uint64_t Objective::key(const Candidate& c) const {
+  Fnv1a h;
+  h.add(static_cast<std::int64_t>(config_hash_));
+  h.add(static_cast<std::int64_t>(target_hash_));
+  for (std::size_t k = 0; k < c.x.size(); ++k) {
+    h.add(space_[k].path);
+    h.add(c.x[k]);
+  }
+  for (std::int64_t s : c.seeds) h.add(s);
+  return h.value();
+}
+
+}  // namespace aggfit

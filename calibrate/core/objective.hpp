@@ -1,0 +1,93 @@
+// The simulated indentation as an objective (MODEL.md §12): a candidate (physical parameter
+// values and aggregate seeds) runs one single-threaded, deterministic indentation per seed;
+// the mean normalized curve on the data's grid and the features give the residual vector
+// r (simulated minus measured, weighted, divided by the measured spread) and the objective
+// 1/2 sum r^2. Thread-safe: candidates run concurrently.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "calibrate/core/parameter_space.hpp"
+#include "calibrate/core/target.hpp"
+#include "engine/config/config.hpp"
+
+namespace aggfit {
+
+struct Aggregate;
+
+struct ObjectiveOptions {
+  double loading_weight = 1, unloading_weight = 1;
+  bool use_sd = true;
+  double sd_floor = 0.01;
+  double ep_over_eel_weight = 0, breakage_weight = 0, fmax_weight = 0;
+  static ObjectiveOptions from_config(const Config& c);
+};
+
+struct Candidate {
+  std::vector<double> x;            // physical values, in ParameterSpace order
+  std::vector<std::int64_t> seeds;  // aggregate seeds (common random numbers)
+  std::string phase;                // "design", "local", "jacobian", "profile", "fresh-seed"
+  std::vector<std::int64_t> order;  // canonical position (journal order), e.g. {stage, run, step}
+};
+
+// Stable names of the feature slots of an Evaluation.
+inline constexpr const char* kFeatureNames[] = {
+    "F_max", "E_el", "E_pl", "Ep_over_Eel", "breakage_ratio", "intact_bond_fraction"};
+inline constexpr std::size_t kFeatureCount = 6;
+
+struct Evaluation {
+  std::string status = "not run";  // "ok", "failed: <reason>", "cancelled"
+  double objective = 0;
+  std::vector<double> residuals;
+  std::vector<double> curve;  // mean normalized force: loading then unloading on the grid
+  std::vector<double> features = std::vector<double>(kFeatureCount, 0.0);  // means over seeds
+  double wall_seconds = 0;
+  bool cached = false;
+  bool ok() const { return status == "ok"; }
+};
+
+class Objective {
+ public:
+  Objective(Config base, ParameterSpace space, MeasuredTarget target, ObjectiveOptions o);
+
+  // Runs the candidate's simulations; never throws for a failing simulation (the status says).
+  Evaluation evaluate(const Candidate& c) const;
+  // Residuals and objective of a simulated mean curve and features (the part of evaluate
+  // after the simulations; public for tests).
+  void score(Evaluation& e, std::size_t seed_count) const;
+
+  std::size_t residual_count() const { return residual_count_; }
+  // Journal key: config (model part), data grid, parameter values and seeds.
+  std::uint64_t key(const Candidate& c) const;
+  std::uint64_t config_hash() const { return config_hash_; }
+  // True when residuals are scaled by a measured SD (absolute uncertainty).
+  bool scaled_by_sd() const { return scaled_by_sd_; }
+
+  const ParameterSpace& space() const { return space_; }
+  const MeasuredTarget& target() const { return target_; }
+  const Config& base() const { return base_; }
+  const ObjectiveOptions& options() const { return o_; }
+
+ private:
+  std::shared_ptr<const Aggregate> aggregate(const Config& c, std::int64_t seed) const;
+
+  Config base_;
+  ParameterSpace space_;
+  MeasuredTarget target_;
+  ObjectiveOptions o_;
+  std::size_t residual_count_ = 0;
+  std::uint64_t config_hash_ = 0, target_hash_ = 0;
+  bool scaled_by_sd_ = false;
+  bool aggregate_depends_on_parameters_ = false;
+  // Measured feature means and spreads: log10 Ep/Eel, breakage ratio, F_max.
+  double ep_mean_ = 0, ep_sd_ = 0, br_mean_ = 0, br_sd_ = 0, fmax_mean_ = 0, fmax_sd_ = 0;
+  mutable std::mutex mutex_;
+  mutable std::map<std::int64_t, std::shared_ptr<const Aggregate>> aggregates_;
+};
+
+}  // namespace aggfit

@@ -1,0 +1,21 @@
+# The README's main job: calibrate the bond strength and stiffness proportionalities (N, Nsf)
+# of random 300-particle silica aggregates against the shipped synthetic measured set
+# (data/measured/synthetic-silica-300: made with N = 25, Nsf = 1 on aggregate seeds 101-105;
+# the calibration uses its own seeds 1-2, so it never sees those aggregates). A Sobol design
+# in parallel, then Ceres from the best point; about 3 minutes on 2 cores.
+aggregate:
+  structure: random
+  particle_count: 300
+indentation:
+  max_displacement: 150 nm
+calibration:
+  data: ../data/measured/synthetic-silica-300
+  parameters:
+    - {path: bond.strength_factor, lower: 3, upper: 300, scale: log}
+    - {path: bond.stiffness_factor, lower: 0.1, upper: 10, scale: log}
+  driver: global+local
+  aggregate_seeds: 2
+  max_evaluations: 30
+  profile_points: 5
+  fresh_seeds: 2
+  global: {design: sobol, points: 8, refine: 1, local: ceres}
