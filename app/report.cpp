@@ -1,5 +1,7 @@
 #include "app/report.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +10,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <unistd.h>
 
 #include "calibrate/core/journal.hpp"
 #include "calibrate/core/target.hpp"

@@ -25,6 +25,15 @@ std::string fmt(double v) {
   return s.str();
 }
 
+// Two-sided 95 % quantile of Student's t with `dof` degrees of freedom.
+double t95(double dof) {
+  static const double table[] = {12.706, 4.303, 3.182, 2.776, 2.571,
+                                 2.447,  2.365, 2.306, 2.262, 2.228};
+  if (dof < 1) return table[0];
+  if (dof <= 10) return table[static_cast<int>(dof) - 1];
+  return 1.96 + 2.4 / dof;  // within 0.5 % of the exact quantile above 10
+}
+
 // The physical value of a unit coordinate, extrapolated beyond the box (for intervals).
 double extrapolated(const Parameter& p, double u) {
   if (!p.log) return p.lower + u * (p.upper - p.lower);
@@ -36,10 +45,15 @@ double extrapolated(const Parameter& p, double u) {
 Calibration::Calibration(const Config& config, const std::string& config_dir,
                          const std::string& journal_path, int threads,
                          const std::atomic<bool>* stop)
+    : Calibration(config, load_target(config.text("calibration.data"), config_dir, config),
+                  journal_path, threads, stop) {}
+
+Calibration::Calibration(const Config& config, MeasuredTarget target,
+                         const std::string& journal_path, int threads,
+                         const std::atomic<bool>* stop)
     : threads_(threads > 0 ? threads : omp_get_num_procs()), stop_(stop) {
   ParameterSpace space = ParameterSpace::from_config(config);
   options_ = DriverOptions::from_config(config);
-  MeasuredTarget target = load_target(config.text("calibration.data"), config_dir, config);
   objective_ = std::make_unique<Objective>(config, std::move(space), std::move(target),
                                            ObjectiveOptions::from_config(config));
   std::vector<std::string> paths;
@@ -90,69 +104,6 @@ CalibrationResult Calibration::run(
     res.objective = d.objective;
     res.best_candidate = {space.to_physical(d.u), options_.seeds, "local", {1, 0, 0, 0}};
     res.best = evaluator_->evaluate({res.best_candidate})[0];  // cached: its curve
-    std::vector<double> cov, sv;
-    if (!res.stopped && covariance_at(ctx, d.u, &cov, &sv)) {
-      res.uncertainty = true;
-      res.singular_values = sv;
-      res.uncertainty_relative = !objective_->scaled_by_sd();
-      const double m = static_cast<double>(objective_->residual_count());
-      // Without a measured SD the scale of the residuals is unknown: estimate it from the fit.
-      const double s2 = res.uncertainty_relative && m > static_cast<double>(n)
-                            ? 2.0 * d.objective / (m - static_cast<double>(n))
-                            : 1.0;
-      for (double& c : cov) c *= s2;
-      res.correlation.assign(n * n, 0.0);
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = 0; j < n; ++j) {
-          const double den = std::sqrt(cov[i * n + i] * cov[j * n + j]);
-          res.correlation[i * n + j] = den > 0 ? cov[i * n + j] / den : (i == j ? 1.0 : 0.0);
-        }
-      for (std::size_t i = 0; i < n; ++i) {
-        ParameterEstimate e;
-        const double su = std::sqrt(std::max(0.0, cov[i * n + i]));
-        e.path = space[i].path;
-        e.unit = d.u[i];
-        e.value = space.to_physical(i, d.u[i]);
-        e.std_error = su * space.derivative(i, d.u[i]);
-        e.ci_low = extrapolated(space[i], d.u[i] - 1.96 * su);
-        e.ci_high = extrapolated(space[i], d.u[i] + 1.96 * su);
-        res.parameters.push_back(e);
-        if (1.96 * su > 0.5)
-          res.flags.push_back(
-              e.path +
-              ": poorly identified (its 95 % interval spans more than half the search range)");
-      }
-      const double smax = sv.empty() ? 0 : sv.front();
-      for (std::size_t k = 0; k < sv.size(); ++k)
-        if (!(sv[k] > 1e-3 * smax))
-          res.flags.push_back("flat direction: singular value " + fmt(sv[k]) +
-                              " of the Jacobian is < 1e-3 of the largest (" + fmt(smax) + ")");
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = i + 1; j < n; ++j)
-          if (std::fabs(res.correlation[i * n + j]) > 0.95)
-            res.flags.push_back("correlation " + space[i].path + " / " + space[j].path + " = " +
-                                fmt(res.correlation[i * n + j]) + " (> 0.95)");
-      if (res.uncertainty_relative)
-        res.flags.push_back(
-            "uncertainty is relative only: the residuals are not scaled by a measured SD "
-            "(fewer than two curves, or objective.use_sd false)");
-    } else {
-      for (std::size_t i = 0; i < n; ++i) {
-        ParameterEstimate e;
-        e.path = space[i].path;
-        e.unit = d.u[i];
-        e.value = space.to_physical(i, d.u[i]);
-        e.std_error = e.ci_low = e.ci_high = std::numeric_limits<double>::quiet_NaN();
-        res.parameters.push_back(e);
-      }
-      if (!res.stopped)
-        res.flags.push_back("no uncertainty: a finite-difference simulation at the optimum failed");
-    }
-    for (ParameterEstimate& e : res.parameters) {
-      e.at_bound = e.unit < 0.01 || e.unit > 0.99;
-      if (e.at_bound)
-        res.flags.push_back(e.path + ": at a bound of the search range (" + fmt(e.value) + ")");
-    }
     // 1-D profiles through the optimum and fresh seeds: one parallel batch.
     std::vector<Candidate> batch;
     if (!res.stopped) {
@@ -188,12 +139,102 @@ CalibrationResult Calibration::run(
         res.fresh_objective.push_back(f);
       }
     }
+    double fresh = 0;
+    int fresh_n = 0;
+    for (double f : res.fresh_objective)
+      if (std::isfinite(f)) fresh += f, ++fresh_n;
+    if (fresh_n > 0 && fresh / fresh_n > 2.0 * d.objective + 1e-12)
+      res.flags.push_back("on fresh aggregate seeds the objective is " + fmt(fresh / fresh_n) +
+                          ", against " + fmt(d.objective) +
+                          " on the fitted seeds: the fit depends on the aggregate "
+                          "realization (raise calibration.aggregate_seeds)");
     for (std::size_t i = 0; i < n; ++i) {
       double lo = std::numeric_limits<double>::infinity();
       for (double f : res.profile_objective[i]) lo = std::min(lo, f);
       if (lo < 0.9 * d.objective)
         res.flags.push_back(space[i].path + ": the profile finds a lower objective (" + fmt(lo) +
                             ") than the optimum (" + fmt(d.objective) + "): a local minimum?");
+    }
+    std::vector<double> cov, sv;
+    if (!res.stopped && covariance_at(ctx, d.u, &cov, &sv)) {
+      res.uncertainty = true;
+      res.singular_values = sv;
+      res.uncertainty_relative = !objective_->scaled_by_sd();
+      const double m = static_cast<double>(objective_->residual_count());
+      // Without a measured SD the scale of the residuals is unknown: estimate it from the fit.
+      double s2 = res.uncertainty_relative && m > static_cast<double>(n)
+                      ? 2.0 * d.objective / (m - static_cast<double>(n))
+                      : 1.0;
+      // Aggregates other than the fitted ones show the scatter between realizations, which
+      // the fitted seeds cannot: if their residuals are larger than the scaling assumes,
+      // widen the intervals accordingly (s^2 from the fresh seeds' objective).
+      if (fresh_n > 0 && m > static_cast<double>(n)) {
+        const double s2_fresh = 2.0 * (fresh / fresh_n) / (m - static_cast<double>(n));
+        if (s2_fresh > s2) {
+          res.flags.push_back("intervals widened by " + fmt(std::sqrt(s2_fresh / s2)) +
+                              "x for the scatter between aggregates (fresh seeds)");
+          s2 = s2_fresh;
+        }
+      }
+      for (double& c : cov) c *= s2;
+      res.correlation.assign(n * n, 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+          const double den = std::sqrt(cov[i * n + i] * cov[j * n + j]);
+          res.correlation[i * n + j] = den > 0 ? cov[i * n + j] / den : (i == j ? 1.0 : 0.0);
+        }
+      // The residual scale comes from M measured curves (SD) or from the m - n residual
+      // degrees of freedom: Student's t, not the normal 1.96, for the interval.
+      const double dof = res.uncertainty_relative
+                             ? m - static_cast<double>(n)
+                             : static_cast<double>(objective_->target().curves()) - 1.0;
+      const double q = t95(dof);
+      res.interval_quantile = q;
+      for (std::size_t i = 0; i < n; ++i) {
+        ParameterEstimate e;
+        const double su = std::sqrt(std::max(0.0, cov[i * n + i]));
+        e.path = space[i].path;
+        e.unit = d.u[i];
+        e.value = space.to_physical(i, d.u[i]);
+        e.std_error = su * space.derivative(i, d.u[i]);
+        e.ci_low = extrapolated(space[i], d.u[i] - q * su);
+        e.ci_high = extrapolated(space[i], d.u[i] + q * su);
+        res.parameters.push_back(e);
+        if (q * su > 0.5)
+          res.flags.push_back(
+              e.path +
+              ": poorly identified (its 95 % interval spans more than half the search range)");
+      }
+      const double smax = sv.empty() ? 0 : sv.front();
+      for (std::size_t k = 0; k < sv.size(); ++k)
+        if (!(sv[k] > 1e-3 * smax))
+          res.flags.push_back("flat direction: singular value " + fmt(sv[k]) +
+                              " of the Jacobian is < 1e-3 of the largest (" + fmt(smax) + ")");
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j)
+          if (std::fabs(res.correlation[i * n + j]) > 0.95)
+            res.flags.push_back("correlation " + space[i].path + " / " + space[j].path + " = " +
+                                fmt(res.correlation[i * n + j]) + " (> 0.95)");
+      if (res.uncertainty_relative)
+        res.flags.push_back(
+            "uncertainty is relative only: the residuals are not scaled by a measured SD "
+            "(fewer than two curves, or objective.use_sd false)");
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        ParameterEstimate e;
+        e.path = space[i].path;
+        e.unit = d.u[i];
+        e.value = space.to_physical(i, d.u[i]);
+        e.std_error = e.ci_low = e.ci_high = std::numeric_limits<double>::quiet_NaN();
+        res.parameters.push_back(e);
+      }
+      if (!res.stopped)
+        res.flags.push_back("no uncertainty: a finite-difference simulation at the optimum failed");
+    }
+    for (ParameterEstimate& e : res.parameters) {
+      e.at_bound = e.unit < 0.01 || e.unit > 0.99;
+      if (e.at_bound)
+        res.flags.push_back(e.path + ": at a bound of the search range (" + fmt(e.value) + ")");
     }
   }
   res.simulated = evaluator_->stats().simulated;

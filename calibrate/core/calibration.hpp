@@ -17,10 +17,12 @@ namespace aggfit {
 
 struct ParameterEstimate {
   std::string path;
-  double value = 0;                // physical
-  double unit = 0;                 // in the search box
-  double std_error = 0;            // physical (NaN if unknown)
-  double ci_low = 0, ci_high = 0;  // 95 %, physical (through the scale: asymmetric for log)
+  double value = 0;      // physical
+  double unit = 0;       // in the search box
+  double std_error = 0;  // physical (NaN if unknown)
+  // 95 %, physical (through the scale: asymmetric for log), with Student's t for the number
+  // of measured curves behind the SD.
+  double ci_low = 0, ci_high = 0;
   bool at_bound = false;
 };
 
@@ -33,6 +35,7 @@ struct CalibrationResult {
   bool found = false;
   bool uncertainty = false;           // covariance computed
   bool uncertainty_relative = false;  // residuals not scaled by a measured SD
+  double interval_quantile = 1.96;    // Student's t of the 95 % intervals
   std::vector<double> correlation;    // n x n
   std::vector<double> singular_values;
   std::vector<std::string> flags;  // identifiability and other warnings
@@ -60,6 +63,9 @@ class Calibration {
  public:
   // `config_dir` resolves a relative calibration.data; `journal_path` empty: in memory.
   Calibration(const Config& config, const std::string& config_dir, const std::string& journal_path,
+              int threads, const std::atomic<bool>* stop = nullptr);
+  // The same with the target given (twin experiments, tests).
+  Calibration(const Config& config, MeasuredTarget target, const std::string& journal_path,
               int threads, const std::atomic<bool>* stop = nullptr);
   ~Calibration();
 

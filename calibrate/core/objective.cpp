@@ -54,6 +54,51 @@ std::uint64_t model_hash(const Config& c) {
 
 }  // namespace
 
+MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>& seeds,
+                                int grid_intervals, const std::string& normalization) {
+  MeasuredTarget t;
+  t.source = "simulation";
+  t.normalization = normalization;
+  t.grid = unit_grid(grid_intervals);
+  std::vector<IndentationResult> runs;
+  for (std::int64_t seed : seeds) {
+    Config cs = c;
+    cs.apply_override("aggregate.seed=" + std::to_string(seed));
+    runs.push_back(run_indentation(cs, build_aggregate(cs)));
+    const IndentationResult& r = runs.back();
+    t.names.push_back("seed " + std::to_string(seed));
+    t.f_max.push_back(r.max_force);
+    t.e_el.push_back(r.energies.elastic);
+    t.e_pl.push_back(r.energies.plastic);
+    t.breakage_ratio.push_back(r.breakage.found ? r.breakage.force / r.max_force : 1.0);
+    t.h_ref += r.max_displacement / static_cast<double>(seeds.size());
+    t.f_ref += r.max_force / static_cast<double>(seeds.size());
+  }
+  const std::size_t G = t.grid.size();
+  std::vector<std::vector<double>> up, down;
+  for (const IndentationResult& r : runs) {
+    const bool fixed = normalization == "fixed-reference";
+    const double hs = fixed ? t.h_ref : r.max_displacement, fs = fixed ? t.f_ref : r.max_force;
+    up.push_back(resample(r.loading, t.grid, hs, fs));
+    down.push_back(resample(r.unloading, t.grid, hs, fs));
+  }
+  auto moments = [&](const std::vector<std::vector<double>>& v, std::vector<double>& m,
+                     std::vector<double>& s, std::vector<std::int64_t>& n) {
+    m.assign(G, 0.0);
+    s.assign(G, std::numeric_limits<double>::quiet_NaN());
+    n.assign(G, static_cast<std::int64_t>(v.size()));
+    for (std::size_t g = 0; g < G; ++g) {
+      std::vector<double> x;
+      for (const auto& curve : v) x.push_back(curve[g]);
+      m[g] = mean(x);
+      if (x.size() > 1) s[g] = sd(x);
+    }
+  };
+  moments(up, t.loading, t.loading_sd, t.loading_count);
+  moments(down, t.unloading, t.unloading_sd, t.unloading_count);
+  return t;
+}
+
 ObjectiveOptions ObjectiveOptions::from_config(const Config& c) {
   ObjectiveOptions o;
   const std::string p = "calibration.objective.";

@@ -51,6 +51,12 @@ struct Evaluation {
   bool ok() const { return status == "ok"; }
 };
 
+// A target made by simulation (twin experiments): the config's indentation on each seed,
+// normalized like measured curves ("per-curve", or "fixed-reference" with the mean maxima as
+// references), mean and SD on a grid of `grid_intervals`.
+MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>& seeds,
+                                int grid_intervals, const std::string& normalization);
+
 class Objective {
  public:
   Objective(Config base, ParameterSpace space, MeasuredTarget target, ObjectiveOptions o);

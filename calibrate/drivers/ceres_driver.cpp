@@ -14,7 +14,7 @@ namespace aggfit {
 
 bool residual_jacobian(const DriverContext& ctx, const std::vector<double>& u,
                        const std::vector<std::int64_t>& order, std::vector<double>* residuals,
-                       std::vector<double>* jacobian) {
+                       std::vector<double>* jacobian, BestSeen* best) {
   const std::size_t n = u.size();
   const double h = ctx.options.step;
   const ParameterSpace& space = ctx.objective.space();
@@ -45,6 +45,12 @@ bool residual_jacobian(const DriverContext& ctx, const std::vector<double>& u,
       ctx.evaluator.evaluate(batch, [&](std::size_t, const Candidate& c, const Evaluation& ev) {
         if (ctx.on_evaluated) ctx.on_evaluated(c, ev);
       });
+  if (best)
+    for (std::size_t b = 0; b < e.size(); ++b)
+      if (e[b].ok() && e[b].objective < best->objective) {
+        best->objective = e[b].objective;
+        best->u = space.to_unit(batch[b].x);
+      }
   for (const Evaluation& ev : e)
     if (!ev.ok()) return false;
   const std::size_t m = e[0].residuals.size();
@@ -85,7 +91,11 @@ class DemCost : public ceres::CostFunction {
     std::vector<double> r, j;
     if (jacobians != nullptr && jacobians[0] != nullptr) {
       evaluations_ += static_cast<int>(1 + n_ * (ctx_.options.central ? 2 : 1));
-      if (!residual_jacobian(ctx_, u, order, &r, &j)) return false;
+      BestSeen seen{best_u_, best_};
+      const bool ok = residual_jacobian(ctx_, u, order, &r, &j, &seen);
+      best_ = seen.objective;
+      best_u_ = seen.u;
+      if (!ok) return false;
       std::copy(j.begin(), j.end(), jacobians[0]);
     } else {
       ++evaluations_;
@@ -152,7 +162,14 @@ LocalRun run_ceres(const DriverContext& ctx, std::vector<double> u0, int budget,
   }
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
+  // Levenberg-Marquardt without Jacobi scaling and with a unit floor on the damping
+  // diagonal: a flat direction (a parameter the curve hardly sees) gets a step of order
+  // gradient / mu instead of being thrown to a bound, while well-determined directions
+  // (J^T J ~ 1e4..1e6 here) take Gauss-Newton steps.
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  o.jacobi_scaling = false;
+  o.min_lm_diagonal = 1.0;
+  o.initial_trust_region_radius = 1.0;
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = ctx.options.max_iterations;
   o.function_tolerance = 1e-4;  // relative change of the cost: DEM objectives are rough
@@ -184,7 +201,7 @@ bool covariance_at(const DriverContext& ctx, const std::vector<double>& u,
                    std::vector<double>* covariance, std::vector<double>* singular_values) {
   const std::size_t n = u.size();
   std::vector<double> r, j;
-  if (!residual_jacobian(ctx, u, {2, 0, 0, 0}, &r, &j)) return false;
+  if (!residual_jacobian(ctx, u, {2, 0, 0, 0}, &r, &j, nullptr)) return false;
   const std::size_t m = r.size();
   Eigen::MatrixXd J(static_cast<long>(m), static_cast<long>(n));
   for (std::size_t i = 0; i < m; ++i)

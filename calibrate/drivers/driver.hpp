@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,8 @@ struct DriverOptions {
   // ceres
   double step = 0.02;
   bool central = false;
-  int max_iterations = 15;
+  int max_iterations = 30;
+  int ceres_starts = 1;
   // global+local
   std::string design = "sobol";
   int design_points = 12, refine = 1;
@@ -56,12 +58,18 @@ struct DriverContext {
 
 DriverResult run_driver(const DriverContext& ctx);
 
+struct BestSeen {
+  std::vector<double> u;
+  double objective = std::numeric_limits<double>::infinity();
+};
+
 // Finite-difference Jacobian of the residuals at u in the unit box (forward, or central;
 // one-sided at a bound), its n+1 or 2n+1 simulations as one parallel batch. Row-major
-// m x n. Returns false if a simulation failed.
+// m x n. Returns false if a simulation failed. `best` (optional) is lowered to the best
+// stencil point: a stencil point can be the best candidate seen.
 bool residual_jacobian(const DriverContext& ctx, const std::vector<double>& u,
                        const std::vector<std::int64_t>& order, std::vector<double>* residuals,
-                       std::vector<double>* jacobian);
+                       std::vector<double>* jacobian, BestSeen* best);
 
 // Ceres's covariance (dense SVD, rank-deficient tolerated) of the unit-box parameters at u
 // for the cost 1/2 sum r^2; also the singular values of the Jacobian. False if it failed.

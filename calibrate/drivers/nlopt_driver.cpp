@@ -26,6 +26,7 @@ DriverOptions DriverOptions::from_config(const Config& c) {
   o.step = c.number("calibration.ceres.step");
   o.central = c.boolean("calibration.ceres.central");
   o.max_iterations = static_cast<int>(c.integer("calibration.ceres.max_iterations"));
+  o.ceres_starts = static_cast<int>(c.integer("calibration.ceres.starts"));
   o.design = c.text("calibration.global.design");
   o.design_points = static_cast<int>(c.integer("calibration.global.points"));
   o.refine = static_cast<int>(c.integer("calibration.global.refine"));
@@ -223,13 +224,10 @@ DriverResult run_driver(const DriverContext& ctx) {
     }
     return local;
   }
+  const int count = std::max(1, o.driver == "ceres" ? o.ceres_starts : o.starts);
   std::vector<std::vector<double>> starts{initial};
-  if (o.driver != "ceres" || o.starts > 1) {
-    const Design d =
-        sobol(std::max(0, o.starts - 1), static_cast<int>(n), 2);  // index 1 is the centre
-    for (const auto& p : d) starts.push_back(p);
-  }
-  starts.resize(static_cast<std::size_t>(std::max(1, o.starts)));
+  for (const auto& p : sobol(count - 1, static_cast<int>(n), 2))
+    starts.push_back(p);  // 1: the centre
   return multi_start(ctx, o.driver, starts, o.max_evaluations / static_cast<int>(starts.size()), 1,
                      0);
 }

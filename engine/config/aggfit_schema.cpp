@@ -270,8 +270,9 @@ SchemaNode synthetic_section() {
 
 SchemaNode calibration_section() {
   return section(
-      "calibration", "aggfit calibrate: fit config keys to measured curves, MODEL.md §12 "
-                     "(docs/calibration.md)",
+      "calibration",
+      "aggfit calibrate: fit config keys to measured curves, MODEL.md §12 "
+      "(docs/calibration.md)",
       {
           text("data", "",
                "data.h5 from aggfit import, or a directory / instrument file imported with the "
@@ -283,7 +284,8 @@ SchemaNode calibration_section() {
                 choice("scale", "log", {"log", "linear"}, "log: searched in log10"),
                 number("initial", dim::kNone, 0.0, Rule::any(),
                        "start (SI); 0 = the centre of the box in the search space")}),
-          text("driver", "global+local", "global+local, ceres, or nlopt:ALGORITHM (any NLopt name)"),
+          text("driver", "global+local",
+               "global+local, ceres, or nlopt:ALGORITHM (any NLopt name)"),
           integer("aggregate_seeds", 1, Rule::closed(1, 1000),
                   "aggregates per candidate (common random numbers: the same for all)"),
           integer("first_seed", 1, Rule::closed(0, 9.007199254740992e15),
@@ -323,15 +325,18 @@ SchemaNode calibration_section() {
                       number("initial_step", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
                              "first step of local algorithms, in the unit box"),
                   }),
-          section("ceres", "ceres driver, and the local stage of global+local",
-                  {
-                      number("step", dim::kNone, 0.02, Rule::open_closed(0.0, 0.5),
-                             "finite-difference step in the unit box (DEM curves are rough)"),
-                      boolean("central", false, "central differences (2n+1 runs) instead of "
-                                                "forward (n+1)"),
-                      integer("max_iterations", 15, Rule::closed(1, 10000),
-                              "trust-region iterations"),
-                  }),
+          section(
+              "ceres", "ceres driver, and the local stage of global+local",
+              {
+                  number("step", dim::kNone, 0.02, Rule::open_closed(0.0, 0.5),
+                         "finite-difference step in the unit box (DEM curves are rough)"),
+                  boolean("central", false,
+                          "central differences (2n+1 runs) instead of "
+                          "forward (n+1)"),
+                  integer("max_iterations", 30, Rule::closed(1, 10000), "trust-region iterations"),
+                  integer("starts", 1, Rule::closed(1, 1000),
+                          "ceres driver: runs from the start and a Sobol design, at once"),
+              }),
           section("global", "global+local driver",
                   {
                       choice("design", "sobol", {"sobol", "latin-hypercube"}, "global design"),

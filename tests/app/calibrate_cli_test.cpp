@@ -1,0 +1,161 @@
+// aggfit calibrate and aggfit report end to end: outputs and their keys, calibrated.yaml
+// accepted by aggfit indent, a calibration killed with SIGKILL resuming from its journal to
+// the same result, SIGTERM finishing cleanly with the best so far, bad configs.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "engine/io/hdf5_file.hpp"
+#include "tests/support/cli.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+CliRun aggfit(const std::string& args) { return run_aggfit(args, "aggfit_calibrate_"); }
+fs::path temp(const std::string& name) { return test_temp("aggfit_calibrate_", name); }
+
+// A 60-particle model (0.1 s a candidate) fitted to the shipped synthetic set.
+std::string config(const std::string& extra = "") {
+  const fs::path p = temp("cal.yaml");
+  std::ofstream(p) << "aggregate: {structure: random, particle_count: 60}\n"
+                      "indentation: {speed: 0.5 m/s, max_displacement: 50 nm}\n"
+                      "calibration:\n"
+                      "  data: "
+                   << AGGFIT_SOURCE_DIR
+                   << "/data/measured/synthetic-silica-300\n"
+                      "  parameters:\n"
+                      "    - {path: bond.strength_factor, lower: 3, upper: 300, scale: log}\n"
+                      "    - {path: bond.stiffness_factor, lower: 0.1, upper: 10, scale: log}\n"
+                      "  driver: nlopt:LN_SBPLX\n"
+                      "  nlopt: {starts: 1}\n"
+                      "  profile_points: 3\n"
+                      "  fresh_seeds: 1\n"
+                   << extra;
+  return p.string();
+}
+
+nlohmann::json summary(const fs::path& dir) {
+  return nlohmann::json::parse(read_all(dir / "summary.json"));
+}
+
+std::size_t journal_entries(const fs::path& dir) {
+  try {
+    Hdf5File f((dir / "journal.h5").string(), Hdf5File::Mode::kRead);
+    return f.read_integers("/key").size();
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+TEST(CalibrateCli, OutputsReportAndCalibratedSet) {
+  const fs::path out = temp("out");
+  const CliRun r = aggfit("calibrate " + config("  max_evaluations: 8\n") + " -o " + out.string() +
+                          " --no-progress");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
+  const auto j = summary(out);
+  for (const char* key : {"parameters", "objective", "evaluations", "cache_hits", "wall_seconds",
+                          "threads", "termination", "driver", "flags"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* p : {"bond.strength_factor", "bond.stiffness_factor"}) {
+    ASSERT_TRUE(j["parameters"].contains(p));
+    EXPECT_TRUE(j["parameters"][p].contains("value"));
+    EXPECT_TRUE(j["parameters"][p].contains("std_error"));
+    EXPECT_EQ(j["parameters"][p]["ci95"].size(), 2u);
+  }
+  EXPECT_EQ(j["evaluations"], 8);
+  const std::string html = read_all(out / "report.html");
+  EXPECT_NE(html.find("<h2>Parameters</h2>"), std::string::npos);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_NE(html.find("<svg"), std::string::npos);
+  }
+  // The calibrated set runs as it is.
+  const CliRun ind = aggfit("indent " + (out / "calibrated.yaml").string() + " -o " +
+                            temp("indent").string() + " --no-progress --json");
+  ASSERT_EQ(ind.code, 0) << ind.err;
+  // aggfit report regenerates the report from the journal.
+  fs::remove(out / "report.html");
+  ASSERT_EQ(aggfit("report " + out.string()).code, 0);
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+}
+
+TEST(CalibrateCli, KilledCalibrationResumesToTheSameResult) {
+  const std::string cfg = config("  max_evaluations: 14\n");
+  const fs::path whole = temp("whole"), killed = temp("killed");
+  fs::remove_all(whole);
+  fs::remove_all(killed);
+  ASSERT_EQ(aggfit("calibrate " + cfg + " -o " + whole.string() + " --no-progress").code, 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string o = killed.string();
+    execl(AGGFIT_BINARY, AGGFIT_BINARY, "calibrate", cfg.c_str(), "-o", o.c_str(), "--no-progress",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journal_entries(killed) < 5 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::size_t kept = journal_entries(killed);
+  ASSERT_GE(kept, 5u);
+  EXPECT_FALSE(fs::exists(killed / "summary.json"));
+  const CliRun again = aggfit("calibrate " + cfg + " -o " + killed.string() + " --no-progress");
+  ASSERT_EQ(again.code, 0) << again.err;
+  const auto a = summary(whole), b = summary(killed);
+  EXPECT_EQ(b["journal_entries_at_start"], kept);
+  EXPECT_EQ(b["simulated"].get<long>() + static_cast<long>(kept), a["simulated"].get<long>());
+  EXPECT_EQ(a["parameters"], b["parameters"]);
+  EXPECT_EQ(a["objective"], b["objective"]);
+}
+
+TEST(CalibrateCli, SigtermFinishesWithTheBestSoFar) {
+  const fs::path out = temp("term");
+  fs::remove_all(out);
+  const std::string cfg = config("  max_evaluations: 400\n");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string o = out.string();
+    execl(AGGFIT_BINARY, AGGFIT_BINARY, "calibrate", cfg.c_str(), "-o", o.c_str(), "--no-progress",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journal_entries(out) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto j = summary(out);
+  EXPECT_EQ(j["termination"], "stopped by signal: best so far");
+  EXPECT_LT(j["evaluations"].get<int>(), 400);
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "calibrated.yaml"));
+}
+
+TEST(CalibrateCli, BadConfigNamesTheKey) {
+  const CliRun r =
+      aggfit("calibrate " + config("  max_evaluations: 8\n") + " -o " + temp("bad").string() +
+             " --set calibration.parameters.0.path=bond.strenght");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("calibration.parameters.0.path"), std::string::npos) << r.err;
+  const CliRun d = aggfit("calibrate " + config("  max_evaluations: 8\n") + " -o " +
+                          temp("bad").string() + " --set calibration.data=/nonexistent");
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.err.find("calibration.data"), std::string::npos) << d.err;
+}
+
+}  // namespace
+}  // namespace aggfit::testing

@@ -1,0 +1,232 @@
+// Calibration on synthetic truth (STYLE.md, MercuryDPM's identity calibrations): data made by
+// aggfit at known N, Nsf and A_H on a small aggregate, recovered by every driver; the journal
+// as cache and resume; thread-count independence; failing candidates; config errors.
+#include "calibrate/core/calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "engine/config/config.hpp"
+#include "engine/core/errors.hpp"
+#include "tests/support/cli.hpp"
+#include "tests/support/close.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+// 200 particles pressed 80 nm, two aggregates per candidate (common random numbers): a
+// candidate takes ~0.8 s. Truth N = 8 (a sixth of the bonds break), Nsf = 0.5,
+// A_H = 6.5e-20 J. Smaller aggregates break in all-or-nothing cascades: their objective is
+// too rough for any local driver (docs/calibration.md).
+const char* kTwin = R"(
+aggregate: {structure: random, particle_count: 200}
+bond: {strength_factor: 8, stiffness_factor: 0.5}
+indentation: {speed: 0.5 m/s, max_displacement: 80 nm}
+calibration:
+  parameters:
+    - {path: bond.strength_factor, lower: 2, upper: 50, scale: log, initial: 7}
+    - {path: bond.stiffness_factor, lower: 0.1, upper: 2, scale: log, initial: 0.55}
+    - {path: vdw.hamaker, lower: 1e-20, upper: 4e-19, scale: log, initial: 1e-19}
+  aggregate_seeds: 2
+  profile_points: 0
+  fresh_seeds: 0
+)";
+
+Config twin(const std::string& extra = "") {
+  return Config::from_yaml(std::string(kTwin) + extra, "twin.yaml");
+}
+
+const MeasuredTarget& truth_target() {
+  static const MeasuredTarget t = simulated_target(twin(), {1, 2}, 50, "fixed-reference");
+  return t;
+}
+
+CalibrationResult calibrate(const Config& c, const std::string& journal = "", int threads = 2) {
+  Calibration cal(c, truth_target(), journal, threads);
+  return cal.run();
+}
+
+void expect_recovered(const CalibrationResult& r) {
+  ASSERT_TRUE(r.found);
+  ASSERT_EQ(r.parameters.size(), 3u);
+  EXPECT_TRUE(IsClose(r.parameters[0].value, 8.0, 0.02)) << r.parameters[0].value;
+  EXPECT_TRUE(IsClose(r.parameters[1].value, 0.5, 0.02)) << r.parameters[1].value;
+  // A_H barely changes a bonded aggregate's curve (vdW acts between unbonded pairs only):
+  // recovered, or reported as poorly identified.
+  bool flagged = false;
+  for (const auto& f : r.flags)
+    flagged |=
+        f.find("vdw.hamaker") != std::string::npos || f.find("flat direction") != std::string::npos;
+  EXPECT_TRUE(IsClose(r.parameters[2].value, 6.5e-20, 0.02) || flagged) << r.parameters[2].value;
+}
+
+TEST(Calibration, CeresRecoversTheTruth) {
+  // Each iteration costs 1 + n simulations; the narrow valley takes ~20 of them.
+  const CalibrationResult r = calibrate(twin("  driver: ceres\n  max_evaluations: 90\n"));
+  expect_recovered(r);
+  std::printf("ceres: %d evaluations, objective %.3g, N %.4g Nsf %.4g AH %.3g\n", r.evaluations,
+              r.objective, r.parameters[0].value, r.parameters[1].value, r.parameters[2].value);
+}
+
+TEST(Calibration, BobyqaRecoversTheTruth) {
+  const CalibrationResult r =
+      calibrate(twin("  driver: nlopt:LN_BOBYQA\n  max_evaluations: 40\n  nlopt: {starts: 2}\n"));
+  expect_recovered(r);
+  std::printf("bobyqa: %d evaluations, objective %.3g, N %.4g Nsf %.4g AH %.3g\n", r.evaluations,
+              r.objective, r.parameters[0].value, r.parameters[1].value, r.parameters[2].value);
+}
+
+TEST(Calibration, GlobalLocalRecoversTheTruth) {
+  // A tighter box (a factor 5 around the truth, not centred on it) so that 12 Sobol points
+  // land near the valley;
+  // the two best are refined by BOBYQA at the same time.
+  Config c = twin(
+      "  driver: global+local\n  max_evaluations: 60\n"
+      "  global: {points: 12, refine: 2, local: nlopt:LN_BOBYQA}\n");
+  for (const char* o : {"calibration.parameters.0.lower=3", "calibration.parameters.0.upper=15",
+                        "calibration.parameters.1.lower=0.2", "calibration.parameters.1.upper=0.9"})
+    c.apply_override(o);
+  const CalibrationResult r = calibrate(c);
+  expect_recovered(r);
+  std::printf("global+local: %d evaluations, objective %.3g, N %.4g Nsf %.4g AH %.3g\n",
+              r.evaluations, r.objective, r.parameters[0].value, r.parameters[1].value,
+              r.parameters[2].value);
+}
+
+TEST(Calibration, OtherSeedTruthInsideTheIntervalOrFlagged) {
+  // Data from aggregates 3 and 4, fitted on 1 and 2: the aggregates differ, so the truth
+  // need not be hit, but the report must not claim more than it knows.
+  static const MeasuredTarget other = simulated_target(twin(), {3, 4}, 50, "fixed-reference");
+  // Fresh aggregates show the scatter between realizations; the intervals must account for it.
+  Config c = twin("  driver: nlopt:LN_BOBYQA\n  max_evaluations: 24\n  nlopt: {starts: 1}\n");
+  c.apply_override("calibration.fresh_seeds=2");
+  Calibration cal(c, other, "", 2);
+  const CalibrationResult r = cal.run();
+  ASSERT_TRUE(r.found);
+  const double truth[] = {8.0, 0.5, 6.5e-20};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const ParameterEstimate& e = r.parameters[k];
+    bool flagged = false;
+    for (const auto& f : r.flags) flagged |= f.find(e.path) != std::string::npos;
+    EXPECT_TRUE((truth[k] >= e.ci_low && truth[k] <= e.ci_high) || flagged)
+        << e.path << " = " << e.value << " [" << e.ci_low << ", " << e.ci_high << "]";
+  }
+}
+
+// The small, fast problem for the mechanics (resume, threads, failures): 60 particles, one
+// aggregate, ~0.1 s a candidate.
+const char* kSmall = R"(
+aggregate: {structure: random, particle_count: 60}
+bond: {strength_factor: 8, stiffness_factor: 0.5}
+indentation: {speed: 0.5 m/s, max_displacement: 50 nm}
+calibration:
+  parameters:
+    - {path: bond.strength_factor, lower: 2, upper: 50, scale: log}
+    - {path: bond.stiffness_factor, lower: 0.1, upper: 2, scale: log}
+  aggregate_seeds: 1
+  profile_points: 3
+  fresh_seeds: 1
+)";
+
+const MeasuredTarget& small_target() {
+  static const MeasuredTarget t =
+      simulated_target(Config::from_yaml(kSmall, "small.yaml"), {1}, 40, "fixed-reference");
+  return t;
+}
+
+CalibrationResult small_run(const std::string& extra, int threads,
+                            const std::string& journal = "") {
+  Calibration cal(Config::from_yaml(std::string(kSmall) + extra, "small.yaml"), small_target(),
+                  journal, threads);
+  return cal.run();
+}
+
+TEST(Calibration, SameResultAtOneAndTwoThreads) {
+  const std::string c =
+      "  driver: global+local\n  max_evaluations: 16\n"
+      "  global: {points: 6, refine: 2, local: nlopt:LN_BOBYQA}\n";
+  const CalibrationResult a = small_run(c, 1), b = small_run(c, 2);
+  ASSERT_TRUE(a.found && b.found);
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(a.parameters[k].value, b.parameters[k].value) << k;
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.fresh_objective, b.fresh_objective);
+  EXPECT_EQ(a.profile_objective, b.profile_objective);
+}
+
+TEST(Calibration, JournalIsTheCache) {
+  const std::string path = test_temp("aggfit_calibration_", "journal.h5").string();
+  std::filesystem::remove(path);
+  const std::string c = "  driver: nlopt:LN_SBPLX\n  max_evaluations: 10\n  nlopt: {starts: 1}\n";
+  const CalibrationResult first = small_run(c, 2, path);
+  EXPECT_GT(first.simulated, 0);
+  const CalibrationResult again = small_run(c, 2, path);
+  EXPECT_EQ(again.simulated, 0);  // everything came from the journal
+  EXPECT_EQ(again.journal_loaded, static_cast<std::size_t>(first.simulated));
+  EXPECT_EQ(again.parameters[0].value, first.parameters[0].value);
+  EXPECT_EQ(again.objective, first.objective);
+  // A larger budget reuses the journal and runs only the new candidates.
+  const CalibrationResult more =
+      small_run("  driver: nlopt:LN_SBPLX\n  max_evaluations: 14\n  nlopt: {starts: 1}\n", 2, path);
+  // New: at most 4 driver candidates, and at the new optimum its stencil (1 + n), profiles
+  // (2 x 3) and fresh seed (1); the first 10 driver candidates come from the journal.
+  EXPECT_LE(more.simulated, 4 + 3 + 6 + 1);
+  EXPECT_GE(more.cache_hits, 10);
+  EXPECT_LE(more.objective, first.objective);
+}
+
+TEST(Calibration, FailingCandidatesAreRecordedAndTheSearchGoesOn) {
+  // Time steps beyond the stability limit diverge: those candidates fail, the rest succeed.
+  const std::string c = R"(  driver: global+local
+  max_evaluations: 10
+  global: {points: 6, local: nlopt:LN_BOBYQA}
+)";
+  Config cfg = Config::from_yaml(std::string(kSmall) + c, "small.yaml");
+  cfg.apply_override("calibration.parameters.1.path=time.step");
+  cfg.apply_override("calibration.parameters.1.lower=1e-11");
+  cfg.apply_override("calibration.parameters.1.upper=3e-9");
+  Calibration cal(cfg, small_target(), "", 2);
+  const CalibrationResult r = cal.run();
+  EXPECT_TRUE(r.found);
+  EXPECT_GT(r.failed, 0);
+  bool recorded = false;
+  for (const auto& e : cal.journal().entries())
+    recorded |= e.evaluation.status.rfind("failed: ", 0) == 0;
+  EXPECT_TRUE(recorded);
+}
+
+TEST(Calibration, BadConfigsNameTheKey) {
+  auto error = [](const std::string& extra,
+                  const std::vector<std::string>& sets = {}) -> std::string {
+    try {
+      Config c = Config::from_yaml(std::string(kSmall) + extra, "small.yaml");
+      for (const auto& s : sets) c.apply_override(s);
+      Calibration cal(c, small_target(), "", 1);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error("", {"calibration.parameters.0.path=bond.strenght_factor"})
+                .find("calibration.parameters.0.path"),
+            std::string::npos);
+  EXPECT_NE(
+      error("", {"calibration.parameters.1.upper=0.05"}).find("calibration.parameters.1.upper"),
+      std::string::npos);
+  EXPECT_NE(error("", {"calibration.parameters.1.lower=0"}).find("calibration.parameters.1.lower"),
+            std::string::npos);
+  EXPECT_NE(error("  driver: simplex\n").find("calibration.driver"), std::string::npos);
+  EXPECT_NE(error("  driver: nlopt:LN_NOPE\n").find("unknown NLopt algorithm 'LN_NOPE'"),
+            std::string::npos);
+  EXPECT_NE(error("  driver: nlopt:LD_LBFGS\n").find("needs gradients"), std::string::npos);
+  EXPECT_NE(
+      error("  max_evaluations: 10\n  global: {points: 10}\n").find("calibration.global.points"),
+      std::string::npos);
+  EXPECT_NE(error("", {"calibration.parameters.1.path=bond.strength_factor"}).find("listed twice"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace aggfit::testing
