@@ -125,8 +125,8 @@ Objective::Objective(Config base, ParameterSpace space, MeasuredTarget target, O
   const bool has_sd = target_.curves() >= 2;
   scaled_by_sd_ = o_.use_sd && has_sd;
   for (std::size_t g = 0; g < target_.grid.size(); ++g) {
-    if (o_.loading_weight > 0 && valid(target_.loading[g])) ++residual_count_;
-    if (o_.unloading_weight > 0 && valid(target_.unloading[g])) ++residual_count_;
+    if (o_.loading_weight > 0 && fitted(false, g)) ++residual_count_;
+    if (o_.unloading_weight > 0 && fitted(true, g)) ++residual_count_;
   }
   std::vector<double> ep, br;
   for (std::size_t k = 0; k < target_.curves(); ++k) {
@@ -140,6 +140,17 @@ Objective::Objective(Config base, ParameterSpace space, MeasuredTarget target, O
     if (w > 0) ++residual_count_;
   if (residual_count_ == 0)
     throw ConfigError("calibration.objective: no residuals (all weights 0 or no measured points)");
+}
+
+bool Objective::fitted(bool unloading, std::size_t g) const {
+  const double m = unloading ? target_.unloading[g] : target_.loading[g];
+  const double sd = unloading ? target_.unloading_sd[g] : target_.loading_sd[g];
+  const std::int64_t n = unloading ? target_.unloading_count[g] : target_.loading_count[g];
+  const auto curves = static_cast<std::int64_t>(std::max<std::size_t>(1, target_.curves()));
+  // A grid point reached by fewer than half of the curves (the end of a fixed-reference grid)
+  // says little about the mean; with SD scaling it needs an SD (two curves at least).
+  if (!valid(m) || 2 * n < curves) return false;
+  return !scaled_by_sd_ || (n >= 2 && valid(sd));
 }
 
 std::shared_ptr<const Aggregate> Objective::aggregate(const Config& c, std::int64_t seed) const {
@@ -214,8 +225,8 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
   const double mean_factor = std::sqrt(1.0 / M + 1.0 / K);
   std::size_t n_load = 0, n_unload = 0;
   for (std::size_t g = 0; g < G; ++g) {
-    n_load += valid(target_.loading[g]);
-    n_unload += valid(target_.unloading[g]);
+    n_load += fitted(false, g);
+    n_unload += fitted(true, g);
   }
   const double n_total = static_cast<double>(n_load + n_unload);
   auto branch_weight = [&](double w, std::size_t n) {
@@ -227,8 +238,9 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
   auto add_branch = [&](const std::vector<double>& mean_v, const std::vector<double>& sd_v,
                         const std::vector<std::int64_t>& count, std::size_t offset, double w) {
     if (w <= 0) return;
+    const bool unloading = offset > 0;
     for (std::size_t g = 0; g < G; ++g) {
-      if (!valid(mean_v[g])) continue;
+      if (!fitted(unloading, g)) continue;
       double scale = 1.0;
       if (scaled_by_sd_)
         scale =

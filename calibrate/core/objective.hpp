@@ -81,6 +81,8 @@ class Objective {
 
  private:
   std::shared_ptr<const Aggregate> aggregate(const Config& c, std::int64_t seed) const;
+  // Whether grid point g of a branch enters the residuals.
+  bool fitted(bool unloading, std::size_t g) const;
 
   Config base_;
   ParameterSpace space_;
