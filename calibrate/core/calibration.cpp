@@ -98,6 +98,10 @@ CalibrationResult Calibration::run(
   res.termination = d.termination;
   res.found = d.found;
   res.stopped = stop_ && stop_->load();
+  if (d.termination == "evaluation budget used" || d.termination == "nlopt MAXEVAL_REACHED")
+    res.flags.push_back(
+        "the local search used its whole evaluation budget: the optimum may not be "
+        "converged (raise calibration.max_evaluations)");
   if (!d.found) {
     res.flags.push_back("no candidate succeeded: see the journal's statuses");
   } else {
