@@ -39,5 +39,6 @@ int run_speed_study(const CommonOptions& options, const std::string& aggregate_f
 int run_import(const ImportCommandOptions& options);
 int run_synthesize(const CommonOptions& options);
 int run_calibrate(const CommonOptions& options);
+int run_sweep(const CommonOptions& options);
 
 }  // namespace aggfit::cli

@@ -82,6 +82,11 @@ int main(int argc, char** argv) {
       "calibrate",
       "fit config keys to measured curves: summary.json, calibrated.yaml, report.html");
   add_common(cal, calibrate);
+  aggfit::cli::CommonOptions sweep;
+  CLI::App* swp = app.add_subcommand(
+      "sweep",
+      "sensitivity study: one-at-a-time (Table 2), grid, LHS, Sobol, Morris, Sobol indices");
+  add_common(swp, sweep);
   std::string report_dir;
   CLI::App* rep =
       app.add_subcommand("report", "regenerate DIR/report.html from a calibration's journal");
@@ -103,6 +108,7 @@ int main(int argc, char** argv) {
     if (imp->parsed()) return aggfit::cli::run_import(import);
     if (syn->parsed()) return aggfit::cli::run_synthesize(synthesize);
     if (cal->parsed()) return aggfit::cli::run_calibrate(calibrate);
+    if (swp->parsed()) return aggfit::cli::run_sweep(sweep);
     if (rep->parsed()) return aggfit::cli::run_report(report_dir);
   } catch (const aggfit::ConfigError& e) {
     std::fprintf(stderr, "aggfit: config error: %s\n", e.what());

@@ -11,16 +11,16 @@
 #include <limits>
 #include <sstream>
 
+#include "app/html.hpp"
 #include "calibrate/core/journal.hpp"
 #include "calibrate/core/target.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/output_dir.hpp"
 
 namespace aggfit::cli {
-namespace {
+namespace html {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
 
 std::string escape(const std::string& s) {
   std::string o;
@@ -78,6 +78,12 @@ std::string block(const std::string& name, const std::vector<std::vector<double>
   return o.str();
 }
 
+}  // namespace html
+
+namespace {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using namespace html;
 }  // namespace
 
 std::string build_report(const std::string& dir, const json* summary_in) {

@@ -16,6 +16,8 @@ add_library(aggfit_calibrate STATIC
   drivers/nlopt_driver.cpp
   drivers/ceres_driver.cpp
   core/calibration.cpp
+  sweep/sensitivity.cpp
+  sweep/sweep.cpp
 )
 add_library(aggfit::calibrate ALIAS aggfit_calibrate)
 target_include_directories(aggfit_calibrate PUBLIC ${PROJECT_SOURCE_DIR})

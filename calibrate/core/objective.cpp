@@ -99,6 +99,21 @@ MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>
   return t;
 }
 
+MeasuredTarget no_data_target(double h_max, int grid_intervals) {
+  MeasuredTarget t;
+  t.source = "none";
+  t.normalization = "fixed-reference";
+  t.h_ref = h_max;
+  t.f_ref = 1.0;
+  t.grid = unit_grid(grid_intervals);
+  const std::size_t G = t.grid.size();
+  t.loading.assign(G, std::numeric_limits<double>::quiet_NaN());
+  t.loading_sd = t.unloading = t.unloading_sd = t.loading;
+  t.loading_count.assign(G, 0);
+  t.unloading_count.assign(G, 0);
+  return t;
+}
+
 ObjectiveOptions ObjectiveOptions::from_config(const Config& c) {
   ObjectiveOptions o;
   const std::string p = "calibration.objective.";
@@ -138,7 +153,7 @@ Objective::Objective(Config base, ParameterSpace space, MeasuredTarget target, O
   fmax_mean_ = mean(target_.f_max), fmax_sd_ = sd(target_.f_max);
   for (double w : {o_.ep_over_eel_weight, o_.breakage_weight, o_.fmax_weight})
     if (w > 0) ++residual_count_;
-  if (residual_count_ == 0)
+  if (residual_count_ == 0 && target_.source != "none")
     throw ConfigError("calibration.objective: no residuals (all weights 0 or no measured points)");
 }
 
@@ -177,7 +192,7 @@ Evaluation Objective::evaluate(const Candidate& cand) const {
   try {
     const Config c = space_.apply(base_, cand.x);
     const bool fixed = target_.normalization == "fixed-reference";
-    double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0;
+    double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0;
     for (std::int64_t seed : cand.seeds) {
       Config cs = c;
       cs.apply_override("aggregate.seed=" + std::to_string(seed));
@@ -197,6 +212,7 @@ Evaluation Objective::evaluate(const Candidate& cand) const {
       e_el += r.energies.elastic;
       e_pl += r.energies.plastic;
       br += r.breakage.found ? r.breakage.force / r.max_force : 1.0;
+      bf += r.breakage.found ? r.breakage.force : 0.0;
       intact += r.bonds_initial
                     ? static_cast<double>(r.intact_final) / static_cast<double>(r.bonds_initial)
                     : 1.0;
@@ -204,7 +220,8 @@ Evaluation Objective::evaluate(const Candidate& cand) const {
     const double n = static_cast<double>(cand.seeds.size());
     e.features = {f_max / n, e_el / n,
                   e_pl / n,  e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
-                  br / n,    intact / n};
+                  br / n,    intact / n,
+                  bf / n};
     score(e, cand.seeds.size());
     e.status = "ok";
   } catch (const std::exception& ex) {

@@ -37,8 +37,9 @@ struct Candidate {
 
 // Stable names of the feature slots of an Evaluation.
 inline constexpr const char* kFeatureNames[] = {
-    "F_max", "E_el", "E_pl", "Ep_over_Eel", "breakage_ratio", "intact_bond_fraction"};
-inline constexpr std::size_t kFeatureCount = 6;
+    "F_max",         "E_el", "E_pl", "Ep_over_Eel", "breakage_ratio", "intact_bond_fraction",
+    "breakage_force"};
+inline constexpr std::size_t kFeatureCount = 7;
 
 struct Evaluation {
   std::string status = "not run";  // "ok", "failed: <reason>", "cancelled"
@@ -56,6 +57,9 @@ struct Evaluation {
 // references), mean and SD on a grid of `grid_intervals`.
 MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>& seeds,
                                 int grid_intervals, const std::string& normalization);
+
+// No measured data (sweeps): the curve is recorded as F in newtons on h / h_max, no residuals.
+MeasuredTarget no_data_target(double h_max, int grid_intervals = 100);
 
 class Objective {
  public:

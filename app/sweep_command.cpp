@@ -1,0 +1,298 @@
+// aggfit sweep CONFIG -o DIR: a sensitivity study (MODEL.md §13). DIR/journal.h5 as runs finish
+// (resume, extend); then summary.json, sweep.h5, table.csv, table.md, report.html and
+// config.resolved.yaml at once.
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/config_loading.hpp"
+#include "app/html.hpp"
+#include "app/progress.hpp"
+#include "app/summary.hpp"
+#include "calibrate/sweep/sweep.hpp"
+#include "engine/io/hdf5_file.hpp"
+#include "engine/io/output_dir.hpp"
+
+namespace aggfit::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_sweep_signal(int) { g_stop.store(true); }
+
+nlohmann::ordered_json num(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+std::string f3(double v) {
+  if (std::isinf(v)) return v > 0 ? "∞" : "−∞";
+  if (!std::isfinite(v)) return "–";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+std::string table_md(const SweepResult& r) {
+  std::ostringstream o;
+  std::string current;
+  for (const Table2Row& row : r.table) {
+    if (row.path != current) {
+      current = row.path;
+      o << "\n### " << row.path << "\n\n| " << row.path
+        << " | Ep/Ep,ref | Eel/Eel,ref | Ep/Eel | Fbreakage/Fmax,ref | n/n0 "
+           "|\n|---|---|---|---|---|---|\n";
+    }
+    o << "| " << f3(row.value) << (row.reference ? " (ref)" : "") << " | " << f3(row.ep_ratio)
+      << " | " << f3(row.eel_ratio) << " | " << f3(row.ep_over_eel) << " | "
+      << (row.breakage ? f3(row.breakage_over_fmax_ref) : std::string("no breakage")) << " | "
+      << f3(row.intact) << " |\n";
+  }
+  return o.str();
+}
+
+std::string table_csv(const SweepResult& r) {
+  std::ostringstream o;
+  o.precision(10);
+  for (const auto& p : r.parameters) o << p.path << ",";
+  for (std::size_t k = 0; k < kFeatureCount; ++k) o << kFeatureNames[k] << ",";
+  o << "status\n";
+  for (const SweepRun& run : r.runs) {
+    for (double x : run.candidate.x) o << x << ",";
+    for (std::size_t k = 0; k < kFeatureCount; ++k) {
+      const double v = run.evaluation.ok() ? run.evaluation.features[k] : std::nan("");
+      if (std::isfinite(v)) o << v;
+      o << ",";
+    }
+    o << "\"" << run.evaluation.status << "\"\n";
+  }
+  return o.str();
+}
+
+std::string report(const SweepResult& r, const std::string& md) {
+  using namespace html;
+  std::ostringstream h;
+  h << "<!doctype html><html><head><meta charset='utf-8'><title>aggfit sweep</title><style>"
+       "body{font-family:sans-serif;max-width:980px;margin:2em auto;color:#222}"
+       "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px "
+       "7px;text-align:right}"
+       "pre{background:#f6f6f6;padding:1em}</style></head><body><h1>aggfit sweep: "
+    << escape(r.design) << "</h1><p>" << r.runs.size() << " runs (" << r.simulated << " simulated, "
+    << r.cache_hits << " from the journal), " << g(r.wall_seconds) << " s on " << r.threads
+    << " threads.</p>";
+  if (!md.empty()) h << "<h2>Table 2 layout</h2><pre>" << escape(md) << "</pre>";
+  const bool gp = have_gnuplot();
+  if (!gp) h << "<p>Plots need gnuplot (apt install gnuplot-nox); the tables are complete.</p>";
+  const std::filesystem::path work =
+      std::filesystem::temp_directory_path() / ("aggfit_sweep_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(work);
+  int plot_id = 0;
+  if (gp) {
+    for (std::size_t k = 0; k < r.parameters.size(); ++k) {
+      const SweepParameter& p = r.parameters[k];
+      for (const std::string& o : r.outputs) {
+        std::vector<double> x, y;
+        for (const SweepRun& run : r.runs) {
+          if (r.design == "one-at-a-time" && run.parameter != static_cast<int>(k)) continue;
+          x.push_back(run.candidate.x[k]);
+          y.push_back(output_value(run.evaluation, o));
+        }
+        double lo = 1e300, hi = 0;
+        for (double v : x) lo = std::min(lo, v), hi = std::max(hi, v);
+        const bool logx = lo > 0 && hi / lo > 20;
+        const std::string s = block("D", {x, y}) + (logx ? "set logscale x\n" : "") +
+                              "set xlabel '" + p.path + "'\nset ylabel '" + o +
+                              "'\nplot $D u 1:2 w p pt 7 notitle";
+        h << "<h3>" << escape(o) << " against " << escape(p.path) << "</h3>"
+          << plot(work, "p" + std::to_string(plot_id++), s);
+      }
+    }
+    if (r.design == "one-at-a-time" && !r.runs.empty()) {
+      const std::size_t G = r.runs[0].evaluation.curve.size() / 2;
+      for (std::size_t k = 0; k < r.parameters.size(); ++k) {
+        std::ostringstream s;
+        std::string cmd = "plot ";
+        int c = 0;
+        for (const SweepRun& run : r.runs) {
+          if (run.parameter != static_cast<int>(k) || !run.evaluation.ok()) continue;
+          std::vector<double> hh, ff;
+          for (std::size_t i = 0; i < G; ++i)
+            hh.push_back(static_cast<double>(i) / static_cast<double>(G - 1)),
+                ff.push_back(run.evaluation.curve[i] * 1e6);
+          for (std::size_t i = G; i-- > 0;)
+            hh.push_back(static_cast<double>(i) / static_cast<double>(G - 1)),
+                ff.push_back(run.evaluation.curve[G + i] * 1e6);
+          s << block("C" + std::to_string(c), {hh, ff});
+          cmd += std::string(c ? ", " : "") + "$C" + std::to_string(c) + " u 1:2 w l lw 2 t '" +
+                 f3(run.candidate.x[k]) + "'";
+          ++c;
+        }
+        if (c == 0) continue;
+        s << "set xlabel 'h / h_max'\nset ylabel 'F / uN'\nset key outside right\n" << cmd;
+        h << "<h3>Force–displacement curves, " << escape(r.parameters[k].path) << " swept</h3>"
+          << plot(work, "c" + std::to_string(k), s.str());
+      }
+    }
+    for (std::size_t o = 0; o < r.morris.size(); ++o) {
+      std::ostringstream s;
+      std::string cmd = "plot ";
+      for (std::size_t k = 0; k < r.parameters.size(); ++k) {
+        s << block("M" + std::to_string(k), {{r.morris[o].mu_star[k]}, {r.morris[o].sigma[k]}});
+        cmd += std::string(k ? ", " : "") + "$M" + std::to_string(k) +
+               " u 1:2 w p pt 7 ps 1.5 t '" + r.parameters[k].path + "'";
+      }
+      s << "set xlabel 'mu*'\nset ylabel 'sigma'\nset key outside right\n" << cmd;
+      h << "<h3>Morris: " << escape(r.outputs[o]) << "</h3>"
+        << plot(work, "m" + std::to_string(o), s.str());
+    }
+    for (std::size_t o = 0; o < r.sobol.size(); ++o) {
+      const SobolIndices& si = r.sobol[o];
+      std::vector<double> idx, f, fl, fh, t, tl, th;
+      for (std::size_t k = 0; k < r.parameters.size(); ++k) {
+        idx.push_back(static_cast<double>(k));
+        f.push_back(si.first[k]), fl.push_back(si.first_low[k]), fh.push_back(si.first_high[k]);
+        t.push_back(si.total[k]), tl.push_back(si.total_low[k]), th.push_back(si.total_high[k]);
+      }
+      std::string xt = "set xtics (";
+      for (std::size_t k = 0; k < r.parameters.size(); ++k)
+        xt += std::string(k ? ", " : "") + "'" + r.parameters[k].path + "' " + std::to_string(k);
+      xt += ")\n";
+      const std::string s =
+          block("S", {idx, f, fl, fh, t, tl, th}) + xt +
+          "set style fill solid 0.6\nset boxwidth 0.35\nset yrange [-0.1:1.1]\nset ylabel 'index'\n"
+          "plot $S u ($1-0.2):2 w boxes t 'first order', $S u ($1-0.2):2:3:4 w yerrorbars lc rgb "
+          "'black' notitle, "
+          "$S u ($1+0.2):5 w boxes t 'total', $S u ($1+0.2):5:6:7 w yerrorbars lc rgb 'black' "
+          "notitle";
+      h << "<h3>Sobol indices: " << escape(r.outputs[o]) << "</h3>"
+        << plot(work, "s" + std::to_string(o), s);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(work, ec);
+  h << "</body></html>\n";
+  return h.str();
+}
+
+}  // namespace
+
+int run_sweep(const CommonOptions& o) {
+  const Config config = load_config(o);
+  OutputDir out(o.output);
+  const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(config.integer("sweep.threads"));
+  Sweep sweep(config, journal, threads, &g_stop);
+  std::fprintf(stderr, "aggfit sweep: %s design, %zu runs\n", config.text("sweep.design").c_str(),
+               sweep.run_count());
+  g_stop.store(false);
+  auto old_int = std::signal(SIGINT, on_sweep_signal);
+  auto old_term = std::signal(SIGTERM, on_sweep_signal);
+  Progress progress("sweep", static_cast<double>(sweep.run_count()), "runs", o.progress);
+  const SweepResult r =
+      sweep.run([&](long done, std::size_t) { progress.update(static_cast<double>(done)); });
+  progress.finish();
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+
+  const std::string md = table_md(r);
+  {
+    Hdf5File h5(out.stage("sweep.h5"), Hdf5File::Mode::kCreate);
+    h5.write_attribute("/", "design", r.design);
+    std::string paths, feats;
+    for (const auto& p : r.parameters) paths += p.path + "\n";
+    for (const char* f : kFeatureNames) feats += std::string(f) + "\n";
+    h5.write_attribute("/", "parameters", paths);
+    h5.write_attribute("/", "outputs", feats);
+    std::vector<double> x, y, curves;
+    std::vector<std::int64_t> ok;
+    for (const SweepRun& run : r.runs) {
+      x.insert(x.end(), run.candidate.x.begin(), run.candidate.x.end());
+      for (std::size_t k = 0; k < kFeatureCount; ++k)
+        y.push_back(run.evaluation.ok() ? run.evaluation.features[k] : std::nan(""));
+      curves.insert(curves.end(), run.evaluation.curve.begin(), run.evaluation.curve.end());
+      ok.push_back(run.evaluation.ok());
+    }
+    h5.write("/x", x, r.parameters.size());
+    h5.write("/outputs", y, kFeatureCount);
+    if (!r.runs.empty())
+      h5.write("/curves", curves, r.runs[0].evaluation.curve.size(),
+               "N (loading then unloading on h/h_max)");
+    h5.write("/ok", ok);
+  }
+  out.write_text("table.csv", table_csv(r));
+  out.write_text("table.md",
+                 md.empty() ? "(no one-at-a-time table for design " + r.design + ")\n" : md);
+  out.write_text("config.resolved.yaml", config.to_yaml());
+  out.write_text("report.html", report(r, md));
+
+  nlohmann::ordered_json j;
+  j["command"] = "sweep";
+  j["design"] = r.design;
+  j["runs"] = r.runs.size();
+  j["simulated"] = r.simulated;
+  j["cache_hits"] = r.cache_hits;
+  j["failed"] = r.failed;
+  j["wall_seconds"] = r.wall_seconds;
+  j["threads"] = r.threads;
+  j["stopped"] = r.stopped;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const SweepRun& run : r.runs) {
+    nlohmann::ordered_json x = nlohmann::ordered_json::object(),
+                           f = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < r.parameters.size(); ++k)
+      x[r.parameters[k].path] = run.candidate.x[k];
+    for (std::size_t k = 0; k < kFeatureCount; ++k)
+      f[kFeatureNames[k]] = num(run.evaluation.ok() ? run.evaluation.features[k] : std::nan(""));
+    runs.push_back({{"parameters", x}, {"outputs", f}, {"status", run.evaluation.status}});
+  }
+  j["results"] = runs;
+  if (!r.table.empty()) {
+    nlohmann::ordered_json t = nlohmann::ordered_json::array();
+    for (const Table2Row& row : r.table)
+      t.push_back(
+          {{"parameter", row.path},
+           {"value", row.value},
+           {"reference", row.reference},
+           {"Ep_over_Ep_ref", num(row.ep_ratio)},
+           {"Eel_over_Eel_ref", num(row.eel_ratio)},
+           {"Ep_over_Eel", num(row.ep_over_eel)},
+           {"Fbreakage_over_Fmax_ref",
+            row.breakage ? num(row.breakage_over_fmax_ref) : nlohmann::ordered_json("no breakage")},
+           {"n_over_n0", num(row.intact)}});
+    j["table2"] = t;
+  }
+  auto indices = [&](const std::vector<double>& v) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < r.parameters.size(); ++k) a[r.parameters[k].path] = num(v[k]);
+    return a;
+  };
+  for (std::size_t q = 0; q < r.morris.size(); ++q)
+    j["morris"][r.outputs[q]] = {{"mu_star", indices(r.morris[q].mu_star)},
+                                 {"sigma", indices(r.morris[q].sigma)}};
+  for (std::size_t q = 0; q < r.sobol.size(); ++q)
+    j["sobol"][r.outputs[q]] = {{"first", indices(r.sobol[q].first)},
+                                {"first_low", indices(r.sobol[q].first_low)},
+                                {"first_high", indices(r.sobol[q].first_high)},
+                                {"total", indices(r.sobol[q].total)},
+                                {"total_low", indices(r.sobol[q].total_low)},
+                                {"total_high", indices(r.sobol[q].total_high)}};
+  j["outputs"] = {"summary.json", "sweep.h5", "table.csv", "table.md", "report.html", "journal.h5"};
+  if (commit_with_summary(out, j, "summary.json", o.json)) {
+    std::printf(
+        "aggfit sweep: %s, %zu runs (%ld simulated, %ld from the journal, %ld failed), %.3g s on "
+        "%d threads\n",
+        r.design.c_str(), r.runs.size(), r.simulated, r.cache_hits, r.failed, r.wall_seconds,
+        r.threads);
+    if (!md.empty()) std::printf("%s\n", md.c_str());
+    std::printf("  wrote %s/{summary.json, sweep.h5, table.csv, table.md, report.html}\n",
+                o.output.c_str());
+  }
+  return r.stopped ? 130 : 0;
+}
+
+}  // namespace aggfit::cli

@@ -1,0 +1,10 @@
+# The paper's Table 2: the bond strength proportionality N over the eleven Table 2 values on
+# the paper aggregate (3300 silica spheres, configs/paper.yaml defaults, seed 1: the same
+# aggregate as data/aggregates/paper-random-3300.h5), normalized to N = 1. docs/table2.md.
+#   aggfit sweep configs/table2-sweep.yaml -o out/table2
+sweep:
+  design: one-at-a-time
+  parameters:
+    - path: bond.strength_factor
+      values: "1, 0.5, 0.1, 0.05, 0.01, 0.005, 0.003, 0.002, 0.001, 0.0005, 0.0001"
+      reference: 1
