@@ -49,9 +49,10 @@ bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") =
 // Runs a gnuplot script whose data blocks are inline; returns the SVG (empty on failure).
 std::string plot(const fs::path& work, const std::string& name, const std::string& script) {
   const fs::path gp = work / (name + ".gp"), svg = work / (name + ".svg");
-  std::ofstream(gp) << "set terminal svg size 720,420 dynamic font 'sans,11'\nset output '"
-                    << svg.string() << "'\n"
-                    << script << "\n";
+  std::ofstream(gp)
+      << "set terminal svg size 720,420 dynamic noenhanced font 'sans,11'\nset output '"
+      << svg.string() << "'\n"
+      << script << "\n";
   const std::string cmd =
       "gnuplot '" + gp.string() + "' 2>'" + (work / (name + ".err")).string() + "'";
   if (std::system(cmd.c_str()) != 0) return "";
@@ -182,7 +183,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     }
     const std::string s =
         block("M", {t.grid, t.loading, lo, hi, t.unloading, ulo, uhi, sim_l, sim_u}) +
-        "set xlabel 'h / h_{ref}'\nset ylabel 'F / F_{ref}'\nset key top left\n"
+        "set xlabel 'h / h_ref'\nset ylabel 'F / F_ref'\nset key top left\n"
         "plot $M u 1:3:4 w filledcurves lc rgb '#c6dbef' t 'measured loading ± SD', "
         "$M u 1:6:7 w filledcurves lc rgb '#fdd0a2' t 'measured unloading ± SD', "
         "$M u 1:2 w l lw 2 lc rgb '#08519c' t 'measured mean', "

@@ -105,9 +105,13 @@ std::string report(const SweepResult& r, const std::string& md) {
         double lo = 1e300, hi = 0;
         for (double v : x) lo = std::min(lo, v), hi = std::max(hi, v);
         const bool logx = lo > 0 && hi / lo > 20;
+        double ylo = 1e300, yhi = 0;
+        for (double v : y)
+          if (std::isfinite(v)) ylo = std::min(ylo, v), yhi = std::max(yhi, v);
+        const bool logy = ylo > 0 && yhi / ylo > 100;
         const std::string s = block("D", {x, y}) + (logx ? "set logscale x\n" : "") +
-                              "set xlabel '" + p.path + "'\nset ylabel '" + o +
-                              "'\nplot $D u 1:2 w p pt 7 notitle";
+                              (logy ? "set logscale y\n" : "") + "set xlabel '" + p.path +
+                              "'\nset ylabel '" + o + "'\nplot $D u 1:2 w p pt 7 notitle";
         h << "<h3>" << escape(o) << " against " << escape(p.path) << "</h3>"
           << plot(work, "p" + std::to_string(plot_id++), s);
       }
@@ -118,6 +122,7 @@ std::string report(const SweepResult& r, const std::string& md) {
         std::ostringstream s;
         std::string cmd = "plot ";
         int c = 0;
+        double fmax = 0;
         for (const SweepRun& run : r.runs) {
           if (run.parameter != static_cast<int>(k) || !run.evaluation.ok()) continue;
           std::vector<double> hh, ff;
@@ -128,12 +133,23 @@ std::string report(const SweepResult& r, const std::string& md) {
             hh.push_back(static_cast<double>(i) / static_cast<double>(G - 1)),
                 ff.push_back(run.evaluation.curve[G + i] * 1e6);
           s << block("C" + std::to_string(c), {hh, ff});
-          cmd += std::string(c ? ", " : "") + "$C" + std::to_string(c) + " u 1:2 w l lw 2 t '" +
+          cmd += std::string(c ? ", " : "") + "$C" + std::to_string(c) +
+                 " u 1:2 w l lw 2 lc palette frac " + std::to_string(c) + "/NCURVES t '" +
                  f3(run.candidate.x[k]) + "'";
+          for (double v : ff)
+            if (v > 0) fmax = std::max(fmax, v);
           ++c;
         }
         if (c == 0) continue;
-        s << "set xlabel 'h / h_max'\nset ylabel 'F / uN'\nset key outside right\n" << cmd;
+        // Forces of strong and weak bonds differ by decades: a log axis shows both.
+        std::string text = cmd;
+        const std::string den = "/NCURVES";
+        for (std::size_t at = text.find(den); at != std::string::npos; at = text.find(den, at))
+          text.replace(at, den.size(), "/" + std::to_string(std::max(1, c - 1)) + ".0");
+        s << "set xlabel 'h / h_max'\nset ylabel 'F / uN'\nset key outside right\nunset colorbox\n"
+          << "set palette defined (0 '#08306b', 0.5 '#41ab5d', 1 '#e6550d')\n"
+          << "set logscale y\nset yrange [" << fmax * 1e-4 << ":" << fmax * 2 << "]\n"
+          << text;
         h << "<h3>Force–displacement curves, " << escape(r.parameters[k].path) << " swept</h3>"
           << plot(work, "c" + std::to_string(k), s.str());
       }
