@@ -95,7 +95,11 @@ Journal::Journal(std::string path, std::uint64_t config_hash, std::vector<std::s
     throw DataFormatError(path_ + ": cannot read the journal (" + e.what() +
                           "); move it away to start afresh");
   }
-  if (hash != config_hash_ || stored != paths_) return;  // another study: nothing to reuse
+  // Another study's journal: refuse rather than overwrite what it holds.
+  if (hash != config_hash_ || stored != paths_)
+    throw ConfigError(path_ +
+                      " belongs to another study (its model config or parameters differ); "
+                      "write to another output directory or move the journal away");
   for (auto& e : entries) by_key_.emplace(e.key, std::move(e));
   loaded_ = by_key_.size();
 }

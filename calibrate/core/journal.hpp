@@ -25,8 +25,9 @@ struct JournalEntry {
 
 class Journal {
  public:
-  // Opens `path` (read if it exists; entries whose config hash differs are ignored) for a
-  // study over `parameter_paths`. `path` empty: in memory only.
+  // Opens `path` (read if it exists) for a study over `parameter_paths`. A journal of another
+  // study (different model config hash or parameters) is a ConfigError: it is never
+  // overwritten. `path` empty: in memory only.
   Journal(std::string path, std::uint64_t config_hash, std::vector<std::string> parameter_paths,
           std::string code_version);
 

@@ -145,6 +145,21 @@ TEST(CalibrateCli, SigtermFinishesWithTheBestSoFar) {
   EXPECT_TRUE(fs::exists(out / "calibrated.yaml"));
 }
 
+TEST(CalibrateCli, AnotherStudysJournalIsNotOverwritten) {
+  const fs::path out = temp("other");
+  fs::remove_all(out);
+  ASSERT_EQ(aggfit("calibrate " + config("  max_evaluations: 3\n") + " -o " + out.string() +
+                   " --no-progress --set calibration.profile_points=0")
+                .code,
+            0);
+  const std::string before = read_all(out / "journal.h5");
+  const CliRun r = aggfit("calibrate " + config("  max_evaluations: 3\n") + " -o " + out.string() +
+                          " --no-progress --set bond.radius=10nm");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("belongs to another study"), std::string::npos) << r.err;
+  EXPECT_EQ(read_all(out / "journal.h5"), before);
+}
+
 TEST(CalibrateCli, BadConfigNamesTheKey) {
   const CliRun r =
       aggfit("calibrate " + config("  max_evaluations: 8\n") + " -o " + temp("bad").string() +
