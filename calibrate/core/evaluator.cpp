@@ -2,7 +2,9 @@
 
 #include <omp.h>
 
+#include <map>
 #include <mutex>
+#include <utility>
 
 namespace aggfit {
 
@@ -14,9 +16,18 @@ std::vector<Evaluation> OpenMpEvaluator::evaluate(const std::vector<Candidate>& 
                                                   const OnEvaluated& on_evaluated) {
   std::vector<Evaluation> out(batch.size());
   std::vector<std::size_t> todo;
+  std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (index, first index of its key)
+  std::map<std::uint64_t, std::size_t> first_of;
   std::mutex report;
   for (std::size_t i = 0; i < batch.size(); ++i) {
-    if (auto hit = journal_.find(objective_.key(batch[i]))) {
+    const std::uint64_t key = objective_.key(batch[i]);
+    const auto seen = first_of.find(key);
+    if (seen != first_of.end()) {  // the same candidate twice in a batch runs once
+      repeats.push_back({i, seen->second});
+      continue;
+    }
+    first_of.emplace(key, i);
+    if (auto hit = journal_.find(key)) {
       out[i] = *hit;
       out[i].cached = true;
       if (out[i].ok()) objective_.score(out[i], batch[i].seeds.size());  // weights may differ
@@ -49,6 +60,12 @@ std::vector<Evaluation> OpenMpEvaluator::evaluate(const std::vector<Candidate>& 
       std::lock_guard<std::mutex> lock(report);
       on_evaluated(i, batch[i], out[i]);
     }
+  }
+  for (const auto& [i, first] : repeats) {
+    out[i] = out[first];
+    out[i].cached = true;
+    ++stats_.cache_hits;
+    if (on_evaluated) on_evaluated(i, batch[i], out[i]);
   }
   return out;
 }

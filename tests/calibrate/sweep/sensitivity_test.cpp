@@ -148,6 +148,8 @@ TEST(Sweep, OneAtATimeGivesTheTable2Layout) {
   Sweep s(c, "", 2);
   const SweepResult r = s.run();
   ASSERT_EQ(r.table.size(), 5u);
+  EXPECT_EQ(r.simulated, 5);  // the row at the reference value is the reference run itself
+  EXPECT_EQ(r.cache_hits, 1);
   const Table2Row* ref = nullptr;
   for (const auto& row : r.table)
     if (row.reference) ref = &row;
