@@ -6,6 +6,7 @@
 
 #include "calibrate/core/hash.hpp"
 #include "calibrate/experiment/import.hpp"
+#include "calibrate/experiment/text_file.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -54,47 +55,7 @@ MeasuredTarget load_target(const std::string& path, const std::string& relative_
   fs::path p(path);
   if (p.is_relative() && !relative_to.empty()) p = fs::path(relative_to) / p;
   if (!fs::exists(p)) throw ConfigError("calibration.data: " + p.string() + " does not exist");
-  if (p.extension() == ".h5") {
-    MeasuredTarget t;
-    t.source = p.string();
-    try {
-      Hdf5File f(p.string(), Hdf5File::Mode::kRead);
-      if (!f.exists("/mean/loading"))
-        throw DataFormatError(p.string() + ": not a data.h5 of aggfit import (no /mean/loading)");
-      t.normalization = f.read_string_attribute("/", "normalization");
-      t.h_ref = f.read_double_attribute("/", "h_ref");
-      t.f_ref = f.read_double_attribute("/", "F_ref");
-      t.grid = f.read_doubles("/grid");
-      t.loading = f.read_doubles("/mean/loading");
-      t.loading_sd = f.read_doubles("/mean/loading_sd");
-      t.unloading = f.read_doubles("/mean/unloading");
-      t.unloading_sd = f.read_doubles("/mean/unloading_sd");
-      t.loading_count = f.read_integers("/mean/loading_count");
-      t.unloading_count = f.read_integers("/mean/unloading_count");
-      std::string names = f.read_string_attribute("/mean", "curves");
-      std::size_t start = 0;
-      while (start <= names.size()) {
-        const std::size_t end = std::min(names.find(',', start), names.size());
-        const std::string name = names.substr(start, end - start);
-        if (!name.empty()) {
-          const std::string g = "/curves/" + name + "/clean";
-          t.names.push_back(name);
-          const double fm = f.read_double_attribute(g, "F_max");
-          t.f_max.push_back(fm);
-          t.e_el.push_back(f.read_double_attribute(g, "E_el"));
-          t.e_pl.push_back(f.read_double_attribute(g, "E_pl"));
-          t.breakage_ratio.push_back(
-              breakage_ratio(f.read_double_attribute(g, "breakage_force"), fm));
-        }
-        start = end + 1;
-      }
-    } catch (const DataFormatError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      throw DataFormatError(e.what());
-    }
-    return t;
-  }
+  if (p.extension() == ".h5") return read_target_file(p.string());
   std::vector<std::string> files;
   if (fs::is_directory(p)) {
     for (const auto& e : fs::directory_iterator(p)) {
@@ -113,6 +74,9 @@ MeasuredTarget load_target(const std::string& path, const std::string& relative_
   return target_from_import(r, p.string());
 }
 
+// Both data.h5 (aggfit import) and a calibration's target.h5 hold the fitted target in one
+// layout: root attributes, /grid, /mean/* and per averaged curve /curves/NAME/clean
+// attributes (docs/file-formats.md). target.h5 is that subset, so one reader serves both.
 void write_target_file(const std::string& path, const MeasuredTarget& t) {
   const std::string tmp = path + ".tmp";
   {
@@ -123,52 +87,62 @@ void write_target_file(const std::string& path, const MeasuredTarget& t) {
     f.write_attribute("/", "h_ref", t.h_ref);
     f.write_attribute("/", "F_ref", t.f_ref);
     f.write("/grid", t.grid);
-    f.write("/loading", t.loading);
-    f.write("/loading_sd", t.loading_sd);
-    f.write("/unloading", t.unloading);
-    f.write("/unloading_sd", t.unloading_sd);
-    f.write("/loading_count", t.loading_count);
-    f.write("/unloading_count", t.unloading_count);
-    f.write("/F_max", t.f_max, 1, "N");
-    f.write("/E_el", t.e_el, 1, "J");
-    f.write("/E_pl", t.e_pl, 1, "J");
-    f.write("/breakage_ratio", t.breakage_ratio);
+    f.create_group("/mean");
+    f.write("/mean/loading", t.loading);
+    f.write("/mean/loading_sd", t.loading_sd);
+    f.write("/mean/loading_count", t.loading_count);
+    f.write("/mean/unloading", t.unloading);
+    f.write("/mean/unloading_sd", t.unloading_sd);
+    f.write("/mean/unloading_count", t.unloading_count);
     std::string names;
-    for (const auto& n : t.names) names += n + "\n";
-    f.write_attribute("/", "curves", names);
+    for (std::size_t k = 0; k < t.curves(); ++k) {
+      names += (k ? "," : "") + t.names[k];
+      const std::string g = "/curves/" + t.names[k] + "/clean";
+      f.create_group(g);
+      f.write_attribute(g, "F_max", t.f_max[k]);
+      f.write_attribute(g, "E_el", t.e_el[k]);
+      f.write_attribute(g, "E_pl", t.e_pl[k]);
+      // Ratio 1 stands for "no breakage"; 0 is what data.h5 writes then: both read back as 1.
+      f.write_attribute(g, "breakage_force", t.breakage_ratio[k] * t.f_max[k]);
+    }
+    f.write_attribute("/mean", "curves", names);
   }
   std::filesystem::rename(tmp, path);
 }
 
 MeasuredTarget read_target_file(const std::string& path) {
   MeasuredTarget t;
+  t.source = path;
   try {
     Hdf5File f(path, Hdf5File::Mode::kRead);
-    t.source = f.read_string_attribute("/", "source");
+    if (!f.exists("/mean/loading"))
+      throw DataFormatError(path + ": not a data.h5 of aggfit import (no /mean/loading)");
+    if (f.has_attribute("/", "source")) t.source = f.read_string_attribute("/", "source");
     t.normalization = f.read_string_attribute("/", "normalization");
     t.h_ref = f.read_double_attribute("/", "h_ref");
     t.f_ref = f.read_double_attribute("/", "F_ref");
     t.grid = f.read_doubles("/grid");
-    t.loading = f.read_doubles("/loading");
-    t.loading_sd = f.read_doubles("/loading_sd");
-    t.unloading = f.read_doubles("/unloading");
-    t.unloading_sd = f.read_doubles("/unloading_sd");
-    t.loading_count = f.read_integers("/loading_count");
-    t.unloading_count = f.read_integers("/unloading_count");
-    t.f_max = f.read_doubles("/F_max");
-    t.e_el = f.read_doubles("/E_el");
-    t.e_pl = f.read_doubles("/E_pl");
-    t.breakage_ratio = f.read_doubles("/breakage_ratio");
-    const std::string names = f.read_string_attribute("/", "curves");
-    std::size_t start = 0;
-    while (start < names.size()) {
-      const std::size_t end = names.find('\n', start);
-      t.names.push_back(names.substr(start, end - start));
-      if (end == std::string::npos) break;
-      start = end + 1;
+    t.loading = f.read_doubles("/mean/loading");
+    t.loading_sd = f.read_doubles("/mean/loading_sd");
+    t.unloading = f.read_doubles("/mean/unloading");
+    t.unloading_sd = f.read_doubles("/mean/unloading_sd");
+    t.loading_count = f.read_integers("/mean/loading_count");
+    t.unloading_count = f.read_integers("/mean/unloading_count");
+    const std::string names = f.read_string_attribute("/mean", "curves");
+    for (std::string_view name : split_fields(names, ',')) {
+      if (name.empty()) continue;
+      const std::string g = "/curves/" + std::string(name) + "/clean";
+      t.names.emplace_back(name);
+      const double fm = f.read_double_attribute(g, "F_max");
+      t.f_max.push_back(fm);
+      t.e_el.push_back(f.read_double_attribute(g, "E_el"));
+      t.e_pl.push_back(f.read_double_attribute(g, "E_pl"));
+      t.breakage_ratio.push_back(breakage_ratio(f.read_double_attribute(g, "breakage_force"), fm));
     }
+  } catch (const DataFormatError&) {
+    throw;
   } catch (const std::runtime_error& e) {
-    throw DataFormatError(std::string(e.what()));
+    throw DataFormatError(e.what());
   }
   return t;
 }

@@ -33,7 +33,8 @@ MeasuredTarget target_from_import(const ImportResult& r, const std::string& sour
 MeasuredTarget load_target(const std::string& path, const std::string& relative_to,
                            const Config& config);
 
-// The target as fitted, for reports (DIR/target.h5): written at the start of a calibration.
+// The target as fitted, for reports (DIR/target.h5, written at the start of a calibration),
+// in the data.h5 layout; read_target_file reads either.
 void write_target_file(const std::string& path, const MeasuredTarget& t);
 MeasuredTarget read_target_file(const std::string& path);
 

@@ -5,8 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
+#include "calibrate/experiment/text_file.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 
@@ -17,18 +17,16 @@
 namespace aggfit {
 namespace {
 
+// "1, 0.5, 1e-3": the SI values of a listed design.
 std::vector<double> parse_values(const std::string& text, const std::string& key) {
   std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-    if (b == std::string::npos) continue;
-    const std::string s = item.substr(b, e - b + 1);
-    char* end = nullptr;
-    const double x = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0' || !std::isfinite(x))
-      throw ConfigError(key + ": '" + s + "' is not a number (SI values, comma-separated)");
+  for (std::string_view field : split_fields(text, ',')) {
+    if (field.empty()) continue;
+    double x = 0;
+    bool non_finite = false;
+    if (!parse_number(field, false, &x, &non_finite))
+      throw ConfigError(key + ": '" + std::string(field) +
+                        "' is not a number (SI values, comma-separated)");
     v.push_back(x);
   }
   return v;
@@ -55,16 +53,9 @@ Sweep::Sweep(const Config& config, const std::string& journal_path, int threads,
   samples_ = static_cast<int>(config.integer("sweep.samples"));
   bootstrap_ = static_cast<int>(config.integer("sweep.bootstrap"));
   seed_ = static_cast<std::uint64_t>(config.integer("sweep.seed"));
-  for (const std::string& o : [&] {
-         std::vector<std::string> v;
-         std::stringstream in(config.text("sweep.outputs"));
-         std::string item;
-         while (std::getline(in, item, ',')) {
-           const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-           if (b != std::string::npos) v.push_back(item.substr(b, e - b + 1));
-         }
-         return v;
-       }()) {
+  for (std::string_view field : split_fields(config.text("sweep.outputs"), ',')) {
+    if (field.empty()) continue;
+    const std::string o(field);
     bool known = false;
     for (const char* f : kFeatureNames) known |= o == f;
     if (!known)

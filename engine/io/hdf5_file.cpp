@@ -129,6 +129,11 @@ std::string Hdf5File::read_string_attribute(const std::string& object,
   return v;
 }
 
+bool Hdf5File::has_attribute(const std::string& object, const std::string& name) const {
+  return H5Aexists_by_name(static_cast<hid_t>(file_), object.c_str(), name.c_str(), H5P_DEFAULT) >
+         0;
+}
+
 bool Hdf5File::exists(const std::string& path) const {
   return H5Lexists(static_cast<hid_t>(file_), path.c_str(), H5P_DEFAULT) > 0;
 }

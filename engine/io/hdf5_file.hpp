@@ -35,6 +35,7 @@ class Hdf5File {
   std::vector<std::int64_t> read_integers(const std::string& path) const;
   double read_double_attribute(const std::string& object, const std::string& name) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
+  bool has_attribute(const std::string& object, const std::string& name) const;
   bool exists(const std::string& path) const;
 
  private:

@@ -1,5 +1,7 @@
 // The aggfit command as a user meets it: exit codes, one-line errors naming the key, complete
 // outputs or none, --json, --set, and bitwise-identical results at 1 and 2 threads.
+#include "tests/support/cli.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -20,34 +22,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-// Per-test temporary paths: ctest runs tests in parallel processes.
-fs::path temp(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / ("aggfit_cli_" + std::string(info->name()));
-  fs::create_directories(dir);
-  return dir / name;
-}
-
-CliRun aggfit(const std::string& args) {
-  const fs::path err_file = temp("stderr.txt");
-  const std::string cmd = std::string(AGGFIT_BINARY) + " " + args + " 2>" + err_file.string();
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  return r;
-}
+// Per-test temporary paths (ctest runs tests in parallel processes) and the binary, as in
+// tests/support/cli.hpp.
+fs::path temp(const std::string& name) { return test_temp("aggfit_cli_", name); }
+CliRun aggfit(const std::string& args) { return run_aggfit(args, "aggfit_cli_"); }
 
 std::string write(const std::string& name, const std::string& text) {
   const fs::path p = temp(name);
