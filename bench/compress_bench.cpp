@@ -14,48 +14,12 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "engine/packing/random_packing.hpp"
+#include "bench/compress_scene.hpp"
 #include "engine/system/system.hpp"
 
 using namespace aggfit;
 using aggfit::bench::cpu_model;
 using aggfit::bench::seconds_since;
-
-namespace {
-
-std::unique_ptr<System> make_packing(int threads) {
-  SystemOptions o;  // MODEL.md §1 silica: e = 0.85, mu_s = 0.4, mu_r = 0.01
-  o.threads = threads;
-  o.vdw.hamaker = 0.0;  // Hertz–Mindlin only
-  const Material silica{2.0 * 3.1e10 * 1.17, 0.17, 2200.0}, glass{6.3e10, 0.22, 2500.0},
-      steel{2.1e11, 0.30, 7800.0};
-  auto s = std::make_unique<System>(o, std::vector<Material>{silica, glass, steel});
-  const double side = 7.2e-6, height = 9e-6;
-  PackingOptions p;
-  p.count = 3300;
-  p.diameter_min = p.diameter_max = 400e-9;
-  p.box_max = {side, side, height};
-  p.seed = 2014;
-  for (const auto& sp : random_packing(p))
-    s->particles().add(static_cast<ParticleId>(s->particles().size()), sp.position, sp.radius,
-                       silica.density);
-  auto wall = [&](Vec3 point, Vec3 normal, std::uint16_t mat) {
-    PlaneWall w;
-    w.point = point;
-    w.normal = normal;
-    w.material = mat;
-    return s->add_wall(w);
-  };
-  wall({0, 0, 0}, {0, 0, 1}, 1);
-  wall({0, 0, 0}, {1, 0, 0}, 1);
-  wall({side, 0, 0}, {-1, 0, 0}, 1);
-  wall({0, 0, 0}, {0, 1, 0}, 1);
-  wall({0, side, 0}, {0, -1, 0}, 1);
-  wall({0, 0, height}, {0, 0, -1}, 2);  // the lid: last wall, velocity set by main()
-  return s;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const long timed_steps = argc > 1 ? std::atol(argv[1]) : 20000;
@@ -67,7 +31,8 @@ int main(int argc, char** argv) {
   // the coordination number reaches 5, so the timed phase is a quasi-static compression.
   // Prepared on one thread: a single-thread measurement right after an OpenMP team of two ran
   // is ~15 % slower on this VM (measured; cause not pinned down), so one thread comes first.
-  auto s = make_packing(1);
+  auto s = bench::make_compress_system({});
+  bench::add_random_packing(*s);
   PlaneWall& lid = s->walls().back();
   // BENCH_STATE=file caches the prepared packing (positions, velocities, spins, lid) for quick
   // profiling runs; contact histories are not cached, so the first steps differ slightly.
@@ -89,19 +54,7 @@ int main(int argc, char** argv) {
     lid.velocity = {0, 0, -0.05};
     s->run(2000);
   } else {
-    auto squeeze = [&](double speed, double until_z, long max_steps) {
-      lid.velocity = {0, 0, -speed};
-      for (long k = 0; k < max_steps && s->coordination_number() < until_z; k += 500) {
-        s->run(500);
-        if (verbose)
-          std::printf("  step %llu lid %.3f um Z %.2f overlap %.3g KE %.3g J\n",
-                      static_cast<unsigned long long>(s->step_count()), lid.point.z * 1e6,
-                      s->coordination_number(), s->max_overlap_ratio(), s->kinetic_energy());
-      }
-    };
-    squeeze(4.0, 0.5, 1000000);
-    squeeze(1.0, 4.9, 1000000);
-    squeeze(0.05, 100.0, 5000);  // settle at a slow, steady rate
+    bench::squeeze_to_coordination_5(*s, verbose);
     if (cache) {
       if (FILE* f = std::fopen(cache, "wb")) {
         const Particles& p = s->particles();
