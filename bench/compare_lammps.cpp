@@ -153,11 +153,11 @@ int run(const std::string& dir) {
   s->initialize();
   std::ofstream out(dir + "/aggfit-force.txt");
   out.precision(12);
-  out << 0 << ' '<< lid.force.z << '\n';
+  out << 0 << ' ' << lid.force.z << '\n';
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; k += kReportEvery) {
     s->run(static_cast<std::uint64_t>(std::min<long>(kReportEvery, steps - k)));
-    out << s->step_count() << ' '<< lid.force.z << '\n';
+    out << s->step_count() << ' ' << lid.force.z << '\n';
   }
   const double seconds = bench::seconds_since(t0);
   std::printf("aggfit_loop_seconds %.6f\naggfit_particles %zu\naggfit_coordination %.3f\n", seconds,

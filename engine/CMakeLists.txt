@@ -8,6 +8,7 @@ add_library(aggfit_engine STATIC
   config/system_from_config.cpp
   particles/particles.cpp
   contact/material.cpp
+  contact/contact_batch.cpp
   contact/hertz_mindlin.cpp
   neighbor/cell_list.cpp
   neighbor/neighbor_list.cpp
@@ -36,6 +37,8 @@ target_link_libraries(aggfit_engine
   PUBLIC OpenMP::OpenMP_CXX
   PRIVATE HDF5::HDF5
   PRIVATE yaml-cpp aggfit_warnings)
-# The 4-lane bond update (bond_math.hpp) is inline-only; GCC's ABI note does not apply.
-set_source_files_properties(bonds/solid_bond.cpp bonds/bond_batch.cpp PROPERTIES COMPILE_OPTIONS
-                                                                       -Wno-psabi)
+# The 4-lane kernels (engine/core/lanes.hpp) are inline-only; GCC's ABI note does not apply.
+# sqrt never sets errno there, so the lanes' square roots become one vector instruction.
+set_source_files_properties(
+  bonds/solid_bond.cpp bonds/bond_batch.cpp contact/hertz_mindlin.cpp contact/contact_batch.cpp
+  PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")

@@ -10,47 +10,13 @@
 #include <cmath>
 
 #include "engine/bonds/solid_bond.hpp"
+#include "engine/core/lanes.hpp"
 
 namespace aggfit::bond_math {
 
-typedef double Lanes __attribute__((vector_size(32)));  // four doubles
-
-template <class T>
-struct V3 {
-  T x, y, z;
-};
-
-template <class T>
-[[gnu::always_inline]] inline V3<T> operator+(const V3<T>& a, const V3<T>& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class T>
-[[gnu::always_inline]] inline V3<T> operator-(const V3<T>& a, const V3<T>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-template <class T>
-[[gnu::always_inline]] inline V3<T> operator-(const V3<T>& a) {
-  return {-a.x, -a.y, -a.z};
-}
-template <class T>
-[[gnu::always_inline]] inline V3<T> operator*(const T& s, const V3<T>& a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-template <class T>
-[[gnu::always_inline]] inline T dot(const V3<T>& a, const V3<T>& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-template <class T>
-[[gnu::always_inline]] inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-[[gnu::always_inline]] inline double root(double x) { return std::sqrt(x); }
-[[gnu::always_inline]] inline Lanes root(Lanes x) {
-  Lanes r;
-  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(x[l]);
-  return r;
-}
+using simd::Lanes;
+using simd::root;
+using simd::V3;
 
 using Constants = BondConstants;
 

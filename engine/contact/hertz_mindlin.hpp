@@ -2,9 +2,10 @@
 // constant directional rolling torque: MODEL.md §2, paper Eq. 2–7.
 //
 // The law is composed from slots (LAMMPS GRANULAR): a normal spring, its damping, a tangential
-// spring with history and a rolling-resistance torque, each a small const evaluator whose
-// derived constants are computed once in its constructor. The engine owns the history; the law
-// only reads and writes the one Vec3 it is handed. No allocation, no virtual call.
+// spring, each a small const evaluator whose derived constants are computed once in its
+// constructor (used by the energy and analysis computes). The step itself (evaluate) is written
+// once in contact_math.hpp for one contact and for the engine's batches of four, so both give
+// the same bits. The engine owns the history; the law only reads and writes what it is handed.
 #pragma once
 
 #include <algorithm>
@@ -71,52 +72,6 @@ struct MindlinTangential {
     return stiffness_from_root(std::sqrt(r_eff * delta));
   }
   double stiffness_from_root(double root) const { return 8.0 * g_star * root; }
-
-  // Advances `history` (j's tangential displacement relative to i) and returns the tangential
-  // force on i. `normal_force_magnitude` is |F_n| of the Hertz law (spring + damping).
-  // Budget (MODEL.md §6): the energy the tangential force takes from the relative motion in this
-  // step, (F_prev + F)/2 . v_t dt (the trapezoid velocity Verlet applies), minus the change of
-  // the spring energy S_t |h|^2 / 2 since the last step is dissipated: by the damper while
-  // sticking (`damping_loss`; it also takes the small energy change of the incremental Mindlin
-  // spring as S_t varies with the overlap), by friction while sliding (`slip_loss`; the damper is
-  // then part of the capped force). `memory` holds the last step's force and spring energy.
-  Vec3 force(const PairKinematics& k, const Vec3& v_t, double s_t, double c_t,
-             double normal_force_magnitude, Vec3& history, const ContactMemory& memory,
-             double& damping_loss, double& slip_loss) const {
-    // Keep the stored displacement in the current tangent plane at its old length.
-    const double old_len2 = norm2(history);
-    if (old_len2 > 0.0) {
-      history -= dot(history, k.n) * k.n;
-      const double new_len2 = norm2(history);
-      if (new_len2 > 0.0) history *= std::sqrt(old_len2 / new_len2);
-    }
-    history += v_t * k.dt;
-    Vec3 f = s_t * history + c_t * v_t;
-    const double cap = friction * normal_force_magnitude;
-    const double f2 = norm2(f);
-    const bool sliding = f2 > cap * cap;
-    if (sliding) {
-      f = f2 > 0.0 ? f * (cap / std::sqrt(f2)) : Vec3{};
-      history = (f - c_t * v_t) * (1.0 / s_t);  // sliding stores no energy
-    }
-    const double loss = 0.5 * dot(memory.tangential_force + f, v_t) * k.dt -
-                        (0.5 * s_t * norm2(history) - memory.spring_energy);
-    (sliding ? slip_loss : damping_loss) = loss;
-    return f;
-  }
-};
-
-// EDEM constant directional torque: tau_k = -mu_r F_n^c R_k' omega_k/|omega_k|, limited so that
-// one step never reverses omega_k: |tau_k| <= I_k |omega_k| / dt.
-struct ConstantRollingTorque {
-  double rolling_friction;  // mu_r >= 0
-
-  Vec3 torque(const Vec3& omega, double inertia, double arm, double f_elastic, double dt) const {
-    const double w = norm(omega);
-    if (w == 0.0 || inertia == 0.0 || rolling_friction == 0.0) return {};
-    const double magnitude = std::min(rolling_friction * f_elastic * arm, inertia * w / dt);
-    return omega * (-magnitude / w);
-  }
 };
 
 // The composed law. Params come from physical inputs; slots hold derived constants.
@@ -136,61 +91,36 @@ class HertzMindlin {
         normal_{p.e_star},
         damping_(p.restitution),
         tangential_{p.g_star, p.friction},
-        rolling_{p.rolling_friction},
-        tangential_damping_ratio_(std::sqrt(4.0 * p.g_star / p.e_star)) {}
+        constants_{p.e_star,   damping_.factor,    p.g_star,
+                   p.friction, p.rolling_friction, std::sqrt(4.0 * p.g_star / p.e_star)} {}
 
   const Params& params() const { return params_; }
   const HertzNormal& normal() const { return normal_; }
   const MindlinTangential& tangential() const { return tangential_; }
 
+  // Derived constants of the law, for the batched pair kernel (contact_batch.cpp).
+  struct Constants {
+    double e_star, damping_factor, g_star, friction, rolling, damping_ratio;
+  };
+  const Constants& constants() const { return constants_; }
+
   // Evaluates an overlapping pair (k.overlap > 0); `history` is its tangential displacement and
-  // `memory` what the budget keeps of its last step (updated here). Always inlined: the pair
-  // loop then keeps the kinematics in registers.
+  // `memory` what the budget keeps of its last step (updated here). The same arithmetic as the
+  // batched pair kernel (contact_math.hpp), so both give bitwise the same loads.
+  //   - normal: F = 4/3 E* sqrt(R*) delta^1.5 minus c_n v_n, c_n = 2 sqrt(5/6) |beta|
+  //     sqrt(S_n m*), S_n = 2 E* sqrt(R* delta);
+  //   - tangential: Mindlin spring S_t = 8 G* sqrt(R* delta) on a history kept in the tangent
+  //     plane at its old length, damper c_t = c_n sqrt(4 G*/E*), Coulomb cap mu_s |F_n| with a
+  //     consistent history reset while sliding;
+  //   - rolling: EDEM's constant directional torque -mu_r F_n^c R' w/|w|, limited to I |w| / dt;
+  //   - budget (MODEL.md §6): each force's mean over the step times the step's displacement
+  //     (velocity Verlet's trapezoid), the spring-energy change taken out of the tangential
+  //     share, booked as damping while sticking and as friction while sliding.
   PairLoad evaluate(const PairKinematics& k, Vec3& history) const {
     ContactMemory memory;
     return evaluate(k, history, memory);
   }
-  [[gnu::always_inline]] inline PairLoad evaluate(const PairKinematics& k, Vec3& history,
-                                                  ContactMemory& memory) const {
-    PairLoad out;
-    const double delta = k.overlap;
-    const double root = std::sqrt(k.r_eff * delta);
-    const double fe = normal_.force_from_root(root, delta);
-    const double s_n = normal_.stiffness_from_root(root);
-    const double c_n = damping_.coefficient(s_n, k.m_eff);
-    const double v_n = dot(k.v_rel, k.n);
-    const Vec3 f_n = (c_n * v_n - fe) * k.n;  // spring pushes i away from j; damper drags
-    const Vec3 v_t = k.v_rel - v_n * k.n;
-    const double s_t = tangential_.stiffness_from_root(root);
-    // c_t = factor sqrt(S_t m*) = c_n sqrt(S_t / S_n) = c_n sqrt(4 G* / E*): no second sqrt.
-    const double c_t = c_n * tangential_damping_ratio_;
-    double tangential_damping = 0.0;
-    const Vec3 f_t = tangential_.force(k, v_t, s_t, c_t, std::fabs(c_n * v_n - fe), history, memory,
-                                       tangential_damping, out.friction_loss);
-    memory.tangential_force = f_t;
-    memory.spring_energy = 0.5 * s_t * norm2(history);
-    out.force_i = f_n + f_t;
-    const Vec3 n_x_ft = cross(k.n, f_t);
-    const Vec3 roll_i = rolling_.torque(k.omega_i, k.inertia_i, k.arm_i, fe, k.dt);
-    const Vec3 roll_j = rolling_.torque(k.omega_j, k.inertia_j, k.arm_j, fe, k.dt);
-    out.torque_i = k.arm_i * n_x_ft + roll_i;
-    out.torque_j = k.arm_j * n_x_ft + roll_j;
-    out.normal_elastic = fe;
-    // Budget (MODEL.md §6): the normal damper's mean force times the step's approach, the
-    // tangential share from above and the rolling torques' mean -tau . omega dt (a torque
-    // capped at I |omega| / dt would be booked twice over by -tau . omega dt alone).
-    const double normal_damping = c_n * v_n;
-    out.damping_loss =
-        0.5 * (memory.normal_damping + normal_damping) * v_n * k.dt + tangential_damping;
-    memory.normal_damping = normal_damping;
-    out.rolling_loss =
-        -0.5 *
-        (dot(memory.rolling_i + roll_i, k.omega_i) + dot(memory.rolling_j + roll_j, k.omega_j)) *
-        k.dt;
-    memory.rolling_i = roll_i;
-    memory.rolling_j = roll_j;
-    return out;
-  }
+  PairLoad evaluate(const PairKinematics& k, Vec3& history, ContactMemory& memory) const;
 
   // Strain energy stored in the contact: Hertz normal plus the tangential spring 1/2 S_t |dt|^2.
   double energy(const PairKinematics& k, const Vec3& history) const {
@@ -203,8 +133,7 @@ class HertzMindlin {
   HertzNormal normal_;
   RestitutionDamping damping_;
   MindlinTangential tangential_;
-  ConstantRollingTorque rolling_;
-  double tangential_damping_ratio_;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
+  Constants constants_;
 };
 
 }  // namespace aggfit

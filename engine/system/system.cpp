@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "engine/bonds/bond_batch.hpp"
+#include "engine/contact/contact_batch.hpp"
 #include "engine/contact/kinematics.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/format.hpp"
@@ -277,9 +278,11 @@ void System::sort_spatially() {
   id_order_ = p.id_order();
 }
 
-[[gnu::always_inline]] inline bool System::evaluate_pair(std::size_t q, PairLoad& load,
-                                                         double& max_ratio) {
+[[gnu::always_inline]] inline bool System::classify_pair(std::size_t q, ContactLane& lane,
+                                                         PairLoad& load) {
   // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), vdW only when unbonded.
+  // Overlapping pairs are handed back as a lane for the batched kernel; a separated pair is
+  // evaluated here (its history released, vdW) and is true when it exerts a load.
   const Particles& p = particles_;
   const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
   const Vec3 dx = p.position[j] - p.position[i];
@@ -289,33 +292,46 @@ void System::sort_spatially() {
     const std::int32_t bond = pair_bond_[q];
     return bond < 0 || !bonds_.intact[bond];
   };
-  if (!(d2 < reach * reach)) {
-    double released = 0.0;
-    if (pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
-      released = pair_memory_[q].spring_energy;
-      pair_active_[q] = 0;
-      pair_history_[q] = Vec3{};
-      pair_memory_[q] = ContactMemory{};
-    }
-    const double vdw_reach = reach + options_.vdw.cutoff;
-    const bool vdw = options_.vdw.active() && d2 < vdw_reach * vdw_reach && unbonded();
-    if (!vdw && released == 0.0) return false;
-    load = PairLoad{};
-    load.friction_loss = released;  // the tangential spring's energy is lost with the history
-    if (vdw) {
-      const double d = std::sqrt(d2);
-      load.force_i = (options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
-    }
+  if (d2 < reach * reach) {
+    lane.pair = static_cast<std::uint32_t>(q);
+    lane.i = i;
+    lane.j = j;
+    lane.vdw = options_.vdw.active() && unbonded();
+    pair_active_[q] = 1;
     return true;
   }
-  const double d = std::sqrt(d2);
-  const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
-  load = law(p.material[i], p.material[j]).evaluate(k, pair_history_[q], pair_memory_[q]);
-  pair_active_[q] = 1;
-  max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
-  if (options_.vdw.active() && unbonded())  // attraction through overlap, a' = z
-    load.force_i += options_.vdw.force(k.r_eff, -k.overlap) * k.n;
+  lane.pair = kSeparated;
+  double released = 0.0;
+  if (pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
+    released = pair_memory_[q].spring_energy;
+    pair_active_[q] = 0;
+    pair_history_[q] = Vec3{};
+    pair_memory_[q] = ContactMemory{};
+  }
+  const double vdw_reach = reach + options_.vdw.cutoff;
+  const bool vdw = options_.vdw.active() && d2 < vdw_reach * vdw_reach && unbonded();
+  if (!vdw && released == 0.0) return false;
+  load = PairLoad{};
+  load.friction_loss = released;  // the tangential spring's energy is lost with the history
+  if (vdw) {
+    const double d = std::sqrt(d2);
+    load.force_i = (options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
+  }
   return true;
+}
+
+ContactBatchContext System::contact_context() {
+  ContactBatchContext c;
+  c.particles = &particles_;
+  c.laws = laws_.data();
+  c.materials = materials_.size();
+  c.history = pair_history_.data();
+  c.memory = pair_memory_.data();
+  c.dt = dt_;
+  c.hamaker = options_.vdw.active() ? options_.vdw.hamaker : 0.0;
+  c.six_z2 = 6.0 * options_.vdw.min_separation * options_.vdw.min_separation;
+  c.rolling = options_.interaction.rolling_friction > 0.0;
+  return c;
 }
 
 void System::break_bond(std::size_t b, const BondResult& r) {
@@ -410,18 +426,39 @@ void System::compute_forces() {
       p.force[a] = body_force(a);
       p.torque[a] = Vec3{};
     }
-    PairLoad l;
-    for (std::size_t a : id_order_) {
-      for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) {
-        if (!evaluate_pair(q, l, max_ratio)) continue;
-        const std::uint32_t j = neighbors_.second(q);
-        losses_[a].add_contact(l);
-        p.force[a] += l.force_i;
-        p.torque[a] += l.torque_i;
+    // Overlapping pairs go to the batched kernel four at a time; loads are added in visiting
+    // order once their batch is done (separated pairs wait in the same queue).
+    const ContactBatchContext context = contact_context();
+    constexpr int kQueue = 32;
+    std::uint32_t queued[kQueue];  // pair of each queued load
+    std::int8_t lane_of[kQueue];   // its batch lane, or -1: separated, in `separated`
+    PairLoad separated[kQueue];
+    ContactLane contacts[4];
+    PairLoad batch_load[4];
+    int queue = 0, lanes = 0;
+    auto drain = [&] {
+      if (lanes > 0) evaluate_contact_batch(context, contacts, lanes, batch_load, max_ratio);
+      for (int k = 0; k < queue; ++k) {
+        const PairLoad& l = lane_of[k] >= 0 ? batch_load[lane_of[k]] : separated[k];
+        const std::uint32_t i = neighbors_.first(queued[k]), j = neighbors_.second(queued[k]);
+        losses_[i].add_contact(l);
+        p.force[i] += l.force_i;
+        p.torque[i] += l.torque_i;
         p.force[j] -= l.force_i;
         p.torque[j] += l.torque_j;
       }
+      queue = lanes = 0;
+    };
+    for (std::size_t a : id_order_) {
+      for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) {
+        if (!classify_pair(q, contacts[lanes], separated[queue])) continue;
+        queued[queue] = static_cast<std::uint32_t>(q);
+        lane_of[queue++] =
+            contacts[lanes].pair == kSeparated ? -1 : static_cast<std::int8_t>(lanes++);
+        if (lanes == 4 || queue == kQueue) drain();
+      }
     }
+    drain();
     // Bonds in table order = (id_i, id_j) order, four at a time.
     std::uint32_t batch[4];
     BondResult results[4];
@@ -454,9 +491,26 @@ void System::compute_forces() {
   } else {
     // Several threads: pass 1 writes every pair into its own slot, pass 2 gathers per particle.
     const std::size_t pairs = neighbors_.pair_count();
+    const ContactBatchContext context = contact_context();
+    constexpr std::size_t kChunk = 256;
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-    for (std::size_t q = 0; q < pairs; ++q)
-      pair_loaded_[q] = evaluate_pair(q, pair_load_[q], max_ratio) ? 1 : 0;
+    for (std::size_t begin = 0; begin < pairs; begin += kChunk) {
+      ContactLane batch[4];
+      PairLoad batch_load[4];
+      int lanes = 0;
+      auto flush = [&] {
+        if (lanes == 0) return;
+        evaluate_contact_batch(context, batch, lanes, batch_load, max_ratio);
+        for (int l = 0; l < lanes; ++l) pair_load_[batch[l].pair] = batch_load[l];
+        lanes = 0;
+      };
+      for (std::size_t q = begin; q < std::min(pairs, begin + kChunk); ++q) {
+        const bool loaded = classify_pair(q, batch[lanes], pair_load_[q]);
+        pair_loaded_[q] = loaded ? 1 : 0;
+        if (loaded && batch[lanes].pair != kSeparated && ++lanes == 4) flush();
+      }
+      flush();
+    }
     const std::size_t nb = bonds_.size();
     bond_load_.resize(nb);
     bond_flag_.resize(nb);

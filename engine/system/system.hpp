@@ -12,6 +12,7 @@
 
 #include "engine/bonds/bond_table.hpp"
 #include "engine/bonds/solid_bond.hpp"
+#include "engine/contact/contact_batch.hpp"
 #include "engine/contact/hertz_mindlin.hpp"
 #include "engine/contact/material.hpp"
 #include "engine/contact/van_der_waals.hpp"
@@ -155,8 +156,12 @@ class System {
 
  private:
   void compute_forces();
-  // Evaluates listed pair q (Hertz–Mindlin and vdW) into `load`; false when it exerts none.
-  bool evaluate_pair(std::size_t q, PairLoad& load, double& max_ratio);
+  // Listed pair q: overlapping pairs fill `lane` for the batched contact kernel; separated ones
+  // (lane.pair = kSeparated) are evaluated into `load` (vdW, released history). False when the
+  // pair exerts nothing.
+  static constexpr std::uint32_t kSeparated = 0xffffffffu;
+  bool classify_pair(std::size_t q, ContactLane& lane, PairLoad& load);
+  ContactBatchContext contact_context();
   void break_bond(std::size_t b, const BondResult& r);
   // Adds particle a's wall contacts (recording each wall's share) and global damping.
   void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);

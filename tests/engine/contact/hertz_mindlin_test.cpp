@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
+#include "engine/contact/contact_batch.hpp"
+#include "engine/contact/contact_math.hpp"
 #include "engine/contact/kinematics.hpp"
 #include "engine/core/random.hpp"
 #include "tests/support/close.hpp"
@@ -151,14 +154,18 @@ TEST(RollingTorque, OpposesEachSpinWithMuRTimesHertzForceTimesArm) {
 }
 
 TEST(RollingTorque, NeverReversesTheSpinWithinOneStep) {
-  const ConstantRollingTorque rolling{0.5};
-  const Vec3 omega{0, 0, 10.0};
+  using contact_math::V3;
+  const V3<double> omega{0, 0, 10.0};
   const double inertia = 1e-20, dt = 1e-9;
-  const Vec3 t = rolling.torque(omega, inertia, 1e-7, 1.0, dt);  // unlimited: 5e-8 N m
+  auto torque = [&](const V3<double>& w) {  // mu_r 0.5, arm 1e-7 m, F 1 N: unlimited 5e-8 N m
+    const V3<double> t = contact_math::rolling_torque(w, inertia, 1e-7, 1.0, 0.5, dt);
+    return Vec3{t.x, t.y, t.z};
+  };
+  const Vec3 t = torque(omega);
   EXPECT_TRUE(IsClose(norm(t), inertia * 10.0 / dt, 1e-15)) << "limited to I |w| / dt";
-  const Vec3 after = omega + (dt / inertia) * t;
+  const Vec3 after = Vec3{0, 0, 10.0} + (dt / inertia) * t;
   EXPECT_TRUE(IsClose(norm(after), 0.0, 0.0, 1e-12)) << "stops, does not reverse";
-  EXPECT_EQ(norm(rolling.torque({}, inertia, 1e-7, 1.0, dt)), 0.0) << "no spin, no torque";
+  EXPECT_EQ(norm(torque({0, 0, 0})), 0.0) << "no spin, no torque";
 }
 
 TEST(HertzMindlinLaw, WallContactTakesNoTorqueOnTheWall) {
@@ -175,6 +182,67 @@ TEST(HertzMindlinLaw, WallContactTakesNoTorqueOnTheWall) {
   EXPECT_EQ(norm(l.torque_j), 0.0) << "arm_j = 0 and no rolling torque on a wall";
   // The contact point slides at v_x - w_y R' = 0.8 m/s: friction on the particle points -x.
   EXPECT_LT(l.force_i.x, 0.0);
+}
+
+TEST(HertzMindlinLaw, BatchedEngineLoopIsBitwiseTheScalarLaw) {
+  // The engine evaluates overlapping pairs four at a time (AVX2 where available); every lane
+  // must give exactly what HertzMindlin::evaluate gives for that contact alone (plus vdW through
+  // the overlap), with and without rolling friction, for sticking and sliding contacts, fresh
+  // and rotated histories and a partial batch.
+  for (double mu_r : {0.0, 0.01}) {
+    const HertzMindlin law = silica_law(0.85, 0.4, mu_r);
+    Random rng(23);
+    Particles p;
+    for (int a = 0; a < 8; ++a) {
+      auto rv = [&](double s) {
+        return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)};
+      };
+      p.add(a, Vec3{a * 399e-9, 0, 0} + rv(0.3e-9), 200e-9 + rng.uniform(0, 1e-9), 2200, 0, rv(0.5),
+            a == 3 ? Vec3{} : rv(1e6));
+    }
+    std::vector<Vec3> history(7), scalar_history(7);
+    std::vector<ContactMemory> memory(7), scalar_memory(7);
+    for (std::size_t q = 0; q < 7; ++q) {  // a stuck spring, a long one (slides), a fresh one
+      history[q] = q == 2 ? Vec3{} : Vec3{0, 1e-12 * (q + 1), (q == 5 ? 1e-9 : 3e-13)};
+      memory[q].tangential_force = {0, 1e-9 * q, 0};
+      memory[q].spring_energy = 1e-22 * q;
+      memory[q].rolling_i = {1e-18 * q, 0, 0};
+    }
+    scalar_history = history;
+    scalar_memory = memory;
+    ContactBatchContext c;
+    c.particles = &p;
+    c.laws = &law;
+    c.history = history.data();
+    c.memory = memory.data();
+    c.dt = 1e-11;
+    c.hamaker = 6.5e-20;
+    c.six_z2 = 6.0 * 0.4e-9 * 0.4e-9;
+    c.rolling = mu_r > 0.0;
+    ContactLane lanes[7];
+    for (std::uint32_t q = 0; q < 7; ++q) lanes[q] = {q, q, q + 1, q % 3 != 0};
+    PairLoad batched[7];
+    double ratio = 0.0;
+    evaluate_contact_batch(c, lanes, 4, batched, ratio);
+    evaluate_contact_batch(c, lanes + 4, 3, batched + 4, ratio);
+    int sliding = 0;
+    double largest = 0.0;
+    for (std::size_t q = 0; q < 7; ++q) {
+      const Vec3 dx = p.position[q + 1] - p.position[q];
+      const double d = std::sqrt(norm2(dx));
+      const PairKinematics k = particle_pair_kinematics(p, q, q + 1, dx * (1.0 / d), d, c.dt);
+      PairLoad l = law.evaluate(k, scalar_history[q], scalar_memory[q]);
+      if (lanes[q].vdw) l.force_i += (c.hamaker * k.r_eff / c.six_z2) * k.n;
+      sliding += l.friction_loss != 0.0;
+      largest = std::max(largest, k.overlap / k.r_eff);
+      EXPECT_EQ(0, std::memcmp(&l, &batched[q], sizeof(PairLoad))) << q;
+      EXPECT_EQ(0, std::memcmp(&scalar_history[q], &history[q], sizeof(Vec3))) << q;
+      EXPECT_EQ(0, std::memcmp(&scalar_memory[q], &memory[q], sizeof(ContactMemory))) << q;
+    }
+    EXPECT_GT(sliding, 0) << "the comparison covers a sliding contact";
+    EXPECT_LT(sliding, 7) << "and sticking ones";
+    EXPECT_EQ(ratio, largest);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,112 @@
+#include "engine/contact/contact_batch.hpp"
+
+#include <cassert>
+
+#include "engine/contact/contact_math.hpp"
+
+namespace aggfit {
+namespace {
+
+using simd::Lanes;
+using simd::V3;
+
+// Lanes from four scalars (see bond_batch.cpp: everything that handles lanes by value is
+// always_inline, lambdas included).
+#define AGGFIT_INLINE __attribute__((always_inline))
+template <typename F>
+[[gnu::always_inline]] inline Lanes lanes(F&& f) {
+  return Lanes{f(0), f(1), f(2), f(3)};
+}
+template <typename F>
+[[gnu::always_inline]] inline V3<Lanes> lanes3(F&& f) {
+  return {lanes([&](int l) AGGFIT_INLINE { return f(l).x; }),
+          lanes([&](int l) AGGFIT_INLINE { return f(l).y; }),
+          lanes([&](int l) AGGFIT_INLINE { return f(l).z; })};
+}
+[[gnu::always_inline]] inline Vec3 get(const V3<Lanes>& v, int l) {
+  return {v.x[l], v.y[l], v.z[l]};
+}
+
+}  // namespace
+
+__attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
+    const ContactBatchContext& c, const ContactLane* list, int count, PairLoad* out,
+    double& max_ratio) {
+  assert(count >= 1 && count <= 4);
+  const Particles& p = *c.particles;
+  std::uint32_t q[4], i[4], j[4];
+  const HertzMindlin::Constants* law[4];
+  for (int l = 0; l < 4; ++l) {  // spare lanes repeat the last contact
+    const ContactLane& lane = list[l < count ? l : count - 1];
+    q[l] = lane.pair;
+    i[l] = lane.i;
+    j[l] = lane.j;
+    law[l] = &c.laws[p.material[i[l]] * c.materials + p.material[j[l]]].constants();
+  }
+  const V3<Lanes> dx =
+      lanes3([&](int l) AGGFIT_INLINE { return p.position[j[l]] - p.position[i[l]]; });
+  const V3<Lanes> dv =
+      lanes3([&](int l) AGGFIT_INLINE { return p.velocity[j[l]] - p.velocity[i[l]]; });
+  const Lanes r_i = lanes([&](int l) AGGFIT_INLINE { return p.radius[i[l]]; });
+  const Lanes r_j = lanes([&](int l) AGGFIT_INLINE { return p.radius[j[l]]; });
+  const Lanes m_i = lanes([&](int l) AGGFIT_INLINE { return p.mass[i[l]]; });
+  const Lanes m_j = lanes([&](int l) AGGFIT_INLINE { return p.mass[j[l]]; });
+
+  // Kinematics as particle_pair_kinematics builds them.
+  contact_math::Kinematics<Lanes> k;
+  const Lanes d = simd::root(dot(dx, dx));
+  k.n = (1.0 / d) * dx;
+  k.overlap = r_i + r_j - d;
+  k.arm_i = r_i - 0.5 * k.overlap;
+  k.arm_j = r_j - 0.5 * k.overlap;
+  k.w_i = lanes3([&](int l) AGGFIT_INLINE { return p.omega[i[l]]; });
+  k.w_j = lanes3([&](int l) AGGFIT_INLINE { return p.omega[j[l]]; });
+  k.v_rel = dv - cross(k.arm_j * k.w_j + k.arm_i * k.w_i, k.n);
+  k.r_eff = r_i * r_j / (r_i + r_j);
+  k.m_eff = m_i * m_j / (m_i + m_j);
+  k.inertia_i = lanes([&](int l) AGGFIT_INLINE { return p.inertia[i[l]]; });
+  k.inertia_j = lanes([&](int l) AGGFIT_INLINE { return p.inertia[j[l]]; });
+
+  const contact_math::Law<Lanes> w{
+      lanes([&](int l) AGGFIT_INLINE { return law[l]->e_star; }),
+      lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_factor; }),
+      lanes([&](int l) AGGFIT_INLINE { return law[l]->g_star; }),
+      lanes([&](int l) AGGFIT_INLINE { return law[l]->friction; }),
+      lanes([&](int l) AGGFIT_INLINE { return law[l]->rolling; }),
+      lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_ratio; })};
+  V3<Lanes> h = lanes3([&](int l) AGGFIT_INLINE { return c.history[q[l]]; });
+  const ContactMemory* mem[4] = {&c.memory[q[0]], &c.memory[q[1]], &c.memory[q[2]],
+                                 &c.memory[q[3]]};
+  contact_math::Memory<Lanes> m{
+      lanes3([&](int l) AGGFIT_INLINE { return mem[l]->tangential_force; }),
+      lanes([&](int l) AGGFIT_INLINE { return mem[l]->normal_damping; }),
+      lanes([&](int l) AGGFIT_INLINE { return mem[l]->spring_energy; }),
+      lanes3([&](int l) AGGFIT_INLINE { return mem[l]->rolling_i; }),
+      lanes3([&](int l) AGGFIT_INLINE { return mem[l]->rolling_j; })};
+  contact_math::Out<Lanes> o;
+  contact_math::evaluate(w, k, c.dt, c.rolling, h, m, o);
+  if (c.hamaker > 0.0) {
+    const simd::Mask on = lanes([&](int l) AGGFIT_INLINE {
+                            return list[l < count ? l : count - 1].vdw ? 1.0 : 0.0;
+                          }) > 0.5;
+    const Lanes f = simd::select(on, c.hamaker * k.r_eff / c.six_z2, Lanes{});
+    o.force_i = o.force_i + f * k.n;  // attraction: towards j
+  }
+  const Lanes ratio = k.overlap / k.r_eff;
+  for (int l = 0; l < count; ++l) {
+    c.history[q[l]] = get(h, l);
+    c.memory[q[l]] = {get(m.tangential_force, l), m.normal_damping[l], m.spring_energy[l],
+                      get(m.rolling_i, l), get(m.rolling_j, l)};
+    PairLoad& load = out[l];
+    load.force_i = get(o.force_i, l);
+    load.torque_i = get(o.torque_i, l);
+    load.torque_j = get(o.torque_j, l);
+    load.normal_elastic = o.normal_elastic[l];
+    load.damping_loss = o.damping_loss[l];
+    load.friction_loss = o.friction_loss[l];
+    load.rolling_loss = o.rolling_loss[l];
+    if (ratio[l] > max_ratio) max_ratio = ratio[l];
+  }
+}
+
+}  // namespace aggfit

@@ -1,0 +1,68 @@
+// Four doubles as one GCC vector, and the little algebra the batched kernels (bonds, contacts)
+// are written in once for `double` and for `Lanes`: every lane then does exactly the operations
+// the scalar code does, in the same order, so a batch gives bitwise the scalar results. Include
+// it only in kernels: the 32-byte type needs -Wno-psabi, and everything here is always_inline so
+// that lanes never cross a call between an AVX2 clone and default-target code (their ABIs
+// differ).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace aggfit::simd {
+
+typedef double Lanes __attribute__((vector_size(32)));       // four doubles
+typedef std::int64_t Mask __attribute__((vector_size(32)));  // a comparison of two Lanes
+
+template <class T>
+struct V3 {
+  T x, y, z;
+};
+
+template <class T>
+[[gnu::always_inline]] inline V3<T> operator+(const V3<T>& a, const V3<T>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> operator-(const V3<T>& a, const V3<T>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> operator-(const V3<T>& a) {
+  return {-a.x, -a.y, -a.z};
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> operator*(const T& s, const V3<T>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class T>
+[[gnu::always_inline]] inline T dot(const V3<T>& a, const V3<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+[[gnu::always_inline]] inline double root(double x) { return std::sqrt(x); }
+[[gnu::always_inline]] inline Lanes root(Lanes x) {
+  Lanes r;
+  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(x[l]);
+  return r;
+}
+
+// Branch-free choice: `m ? a : b` per lane. Comparisons of doubles give bool, of Lanes a Mask.
+[[gnu::always_inline]] inline double select(bool m, double a, double b) { return m ? a : b; }
+[[gnu::always_inline]] inline Lanes select(Mask m, Lanes a, Lanes b) { return m ? a : b; }
+template <class M, class T>
+[[gnu::always_inline]] inline V3<T> select(const M& m, const V3<T>& a, const V3<T>& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
+[[gnu::always_inline]] inline bool both(bool a, bool b) { return a && b; }
+[[gnu::always_inline]] inline Mask both(Mask a, Mask b) { return a & b; }
+[[gnu::always_inline]] inline double min(double a, double b) { return a < b ? a : b; }
+[[gnu::always_inline]] inline Lanes min(Lanes a, Lanes b) { return a < b ? a : b; }
+[[gnu::always_inline]] inline double abs(double a) { return a < 0.0 ? -a : a; }
+[[gnu::always_inline]] inline Lanes abs(Lanes a) { return a < 0.0 ? -a : a; }
+
+}  // namespace aggfit::simd
