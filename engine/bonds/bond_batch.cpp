@@ -28,6 +28,9 @@ template <typename F>
 [[gnu::always_inline]] inline Vec3 get(const V3<Lanes>& v, int l) {
   return {v.x[l], v.y[l], v.z[l]};
 }
+[[gnu::always_inline]] inline void store_lane(double* dst, const V3<Lanes>& v, int l) {
+  simd::store3(dst, v.x[l], v.y[l], v.z[l]);
+}
 
 }  // namespace
 
@@ -73,19 +76,27 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_bond_batch(
     BondState& st = table.state[bond[l]];
     st.normal_force = s.normal_force[l];
     st.twist_moment = s.twist[l];
-    st.shear_force = get(s.shear, l);
-    st.bend_moment = get(s.bend, l);
-    st.normal_prev = get(s.normal_prev, l);
-    PairLoad load{get(o.force_i, l), get(o.torque_i, l), get(o.torque_j, l)};
-    load.damping_loss = o.damping_loss[l];
+    store_lane(&st.shear_force.x, s.shear, l);
+    store_lane(&st.bend_moment.x, s.bend, l);
+    store_lane(&st.normal_prev.x, s.normal_prev, l);
+    // The loads go straight into out[l] in pairs (see simd::store3): a local PairLoad copied
+    // afterwards stalled on store-to-load forwarding.
+    PairLoad& load = out[l].load;
+    store_lane(&load.force_i.x, o.force_i, l);
+    store_lane(&load.torque_i.x, o.torque_i, l);
+    store_lane(&load.torque_j.x, o.torque_j, l);
+    load.normal_elastic = 0.0;
+    simd::store2(&load.damping_loss, o.damping_loss[l], 0.0);
+    load.rolling_loss = 0.0;
     const double room = o.room[l];
     if (law.clearly_intact(room, o.m2[l], o.t2w2[l])) {
       out[l].broken = BondBreakMode::kIntact;  // far from breaking: the common case
-      out[l].load = load;
+      out[l].released_energy = 0.0;
       continue;
     }
+    const PairLoad copy = load;
     out[l] = law.finish(st, room, o.m2[l], o.t2w2[l], o.v_n[l], get(o.v_t, l), o.w_n[l],
-                        get(o.w_rel, l), dt, load);
+                        get(o.w_rel, l), dt, copy);
   }
 }
 

@@ -23,8 +23,8 @@ template <typename F>
           lanes([&](int l) AGGFIT_INLINE { return f(l).y; }),
           lanes([&](int l) AGGFIT_INLINE { return f(l).z; })};
 }
-[[gnu::always_inline]] inline Vec3 get(const V3<Lanes>& v, int l) {
-  return {v.x[l], v.y[l], v.z[l]};
+[[gnu::always_inline]] inline void store_lane(double* dst, const V3<Lanes>& v, int l) {
+  simd::store3(dst, v.x[l], v.y[l], v.z[l]);
 }
 
 }  // namespace
@@ -94,16 +94,18 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
   }
   const Lanes ratio = k.overlap / k.r_eff;
   for (int l = 0; l < count; ++l) {
-    c.history[q[l]] = get(h, l);
-    c.memory[q[l]] = {get(m.tangential_force, l), m.normal_damping[l], m.spring_energy[l],
-                      get(m.rolling_i, l), get(m.rolling_j, l)};
+    store_lane(&c.history[q[l]].x, h, l);
+    ContactMemory& mem_l = c.memory[q[l]];
+    store_lane(&mem_l.tangential_force.x, m.tangential_force, l);
+    simd::store2(&mem_l.normal_damping, m.normal_damping[l], m.spring_energy[l]);
+    store_lane(&mem_l.rolling_i.x, m.rolling_i, l);
+    store_lane(&mem_l.rolling_j.x, m.rolling_j, l);
     PairLoad& load = out[l];
-    load.force_i = get(o.force_i, l);
-    load.torque_i = get(o.torque_i, l);
-    load.torque_j = get(o.torque_j, l);
+    store_lane(&load.force_i.x, o.force_i, l);
+    store_lane(&load.torque_i.x, o.torque_i, l);
+    store_lane(&load.torque_j.x, o.torque_j, l);
     load.normal_elastic = o.normal_elastic[l];
-    load.damping_loss = o.damping_loss[l];
-    load.friction_loss = o.friction_loss[l];
+    simd::store2(&load.damping_loss, o.damping_loss[l], o.friction_loss[l]);
     load.rolling_loss = o.rolling_loss[l];
     if (ratio[l] > max_ratio) max_ratio = ratio[l];
   }

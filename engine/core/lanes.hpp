@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace aggfit::simd {
 
@@ -64,5 +65,20 @@ template <class M, class T>
 [[gnu::always_inline]] inline Lanes min(Lanes a, Lanes b) { return a < b ? a : b; }
 [[gnu::always_inline]] inline double abs(double a) { return a < 0.0 ? -a : a; }
 [[gnu::always_inline]] inline Lanes abs(Lanes a) { return a < 0.0 ? -a : a; }
+
+// Stores lane l of (x, y, z) at dst[0..2] as one 16-byte store of (x, y) and one of z. The code
+// that reads the results back soon after (the force sums) loads (x, y) as one 16-byte pair;
+// three 8-byte stores would defeat the CPU's store-to-load forwarding and stall each such load
+// (measured: 17 % of the bond kernel's time was one such stall).
+typedef double Pair __attribute__((vector_size(16)));
+[[gnu::always_inline]] inline void store3(double* dst, double x, double y, double z) {
+  const Pair xy{x, y};
+  std::memcpy(dst, &xy, sizeof xy);
+  dst[2] = z;
+}
+[[gnu::always_inline]] inline void store2(double* dst, double x, double y) {
+  const Pair xy{x, y};
+  std::memcpy(dst, &xy, sizeof xy);
+}
 
 }  // namespace aggfit::simd
