@@ -64,16 +64,26 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
   k.v_rel = dv - cross(k.arm_j * k.w_j + k.arm_i * k.w_i, k.n);
   k.r_eff = r_i * r_j / (r_i + r_j);
   k.m_eff = m_i * m_j / (m_i + m_j);
-  k.inertia_i = lanes([&](int l) AGGFIT_INLINE { return p.inertia[i[l]]; });
-  k.inertia_j = lanes([&](int l) AGGFIT_INLINE { return p.inertia[j[l]]; });
+  k.inertia_i = k.inertia_j = Lanes{};  // read by the rolling torque only
+  if (c.rolling) {
+    k.inertia_i = lanes([&](int l) AGGFIT_INLINE { return p.inertia[i[l]]; });
+    k.inertia_j = lanes([&](int l) AGGFIT_INLINE { return p.inertia[j[l]]; });
+  }
 
-  const contact_math::Law<Lanes> w{
-      lanes([&](int l) AGGFIT_INLINE { return law[l]->e_star; }),
-      lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_factor; }),
-      lanes([&](int l) AGGFIT_INLINE { return law[l]->g_star; }),
-      lanes([&](int l) AGGFIT_INLINE { return law[l]->friction; }),
-      lanes([&](int l) AGGFIT_INLINE { return law[l]->rolling; }),
-      lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_ratio; })};
+  // One material pair in all four lanes (the common case) needs no gathers.
+  contact_math::Law<Lanes> w;
+  if (law[0] == law[1] && law[0] == law[2] && law[0] == law[3]) {
+    const HertzMindlin::Constants& one = *law[0];
+    w = {Lanes{} + one.e_star,   Lanes{} + one.damping_factor, Lanes{} + one.g_star,
+         Lanes{} + one.friction, Lanes{} + one.rolling,        Lanes{} + one.damping_ratio};
+  } else {
+    w = {lanes([&](int l) AGGFIT_INLINE { return law[l]->e_star; }),
+         lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_factor; }),
+         lanes([&](int l) AGGFIT_INLINE { return law[l]->g_star; }),
+         lanes([&](int l) AGGFIT_INLINE { return law[l]->friction; }),
+         lanes([&](int l) AGGFIT_INLINE { return law[l]->rolling; }),
+         lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_ratio; })};
+  }
   V3<Lanes> h = lanes3([&](int l) AGGFIT_INLINE { return c.history[q[l]]; });
   const ContactMemory* mem[4] = {&c.memory[q[0]], &c.memory[q[1]], &c.memory[q[2]],
                                  &c.memory[q[3]]};
