@@ -51,11 +51,17 @@ std::unique_ptr<System> make_ball(long target, int threads) {
   // FCC fills 0.74 of space and 2/3 of the sites stay: N = 0.74 (2/3) (R_ball / r)^3.
   l.ball_radius = 0.5 * l.diameter * std::cbrt(static_cast<double>(target) / (0.74 * 2.0 / 3.0));
   Random rng(8);
-  for (const Vec3& x : lattice_ball(l)) {
-    if (rng.uniform() < 1.0 / 3.0) continue;
+  std::vector<Vec3> sites;
+  for (const Vec3& x : lattice_ball(l))
+    if (rng.uniform() >= 1.0 / 3.0) sites.push_back(x);
+  // IDs in random order, as an aggregate's come: the engine must not rely on their locality.
+  std::vector<ParticleId> ids(sites.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<ParticleId>(k);
+  for (std::size_t k = ids.size(); k > 1; --k)
+    std::swap(ids[k - 1], ids[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k))]);
+  for (std::size_t k = 0; k < sites.size(); ++k) {
     const Vec3 v{rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)};
-    s->particles().add(static_cast<ParticleId>(s->particles().size()), x, 0.5 * l.diameter,
-                       silica.density, 0, v);
+    s->particles().add(ids[k], sites[k], 0.5 * l.diameter, silica.density, 0, v);
   }
   s->create_bonds(2e-9);
   s->initialize();
@@ -101,8 +107,9 @@ int one_size(long target, int threads) {
       "N %7zu on %d threads: %.1f ns/particle-step against %.1f on one: speed-up %.2f, "
       "efficiency %.0f %%; states after %ld steps bitwise identical: %s\n",
       n, threads, 1e9 * b.median_seconds / (static_cast<double>(n) * steps),
-      1e9 * a.median_seconds / (static_cast<double>(n) * steps), a.median_seconds / b.median_seconds,
-      100.0 * a.median_seconds / b.median_seconds / threads, steps + 20, same ? "yes" : "NO");
+      1e9 * a.median_seconds / (static_cast<double>(n) * steps),
+      a.median_seconds / b.median_seconds, 100.0 * a.median_seconds / b.median_seconds / threads,
+      steps + 20, same ? "yes" : "NO");
   return same ? 0 : 1;
 }
 

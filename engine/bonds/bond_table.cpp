@@ -49,6 +49,17 @@ void BondTable::finish(const Particles& p) {
   std::sort(order.begin(), order.end(), [&](std::size_t u, std::size_t v) {
     return id_i[u] != id_i[v] ? id_i[u] < id_i[v] : id_j[u] < id_j[v];
   });
+  reorder(order);
+  remap(p);
+}
+
+void BondTable::sort_by_rank(const Particles& p) {
+  remap(p);  // order_ by the current ranks
+  reorder(std::vector<std::size_t>(order_.begin(), order_.end()));
+  remap(p);  // order_ is now 0, 1, 2, ...
+}
+
+void BondTable::reorder(const std::vector<std::size_t>& order) {
   auto apply = [&](auto& column) {
     std::remove_reference_t<decltype(column)> out;
     out.reserve(column.size());
@@ -63,7 +74,6 @@ void BondTable::finish(const Particles& p) {
   apply(broken_step);
   apply(mode);
   apply(broken_at);
-  remap(p);
 }
 
 void BondTable::remap(const Particles& p) {
@@ -78,8 +88,18 @@ void BondTable::remap(const Particles& p) {
     index_j[b] = index[id_j[b]];
     assert(index_i[b] != UINT32_MAX && index_j[b] != UINT32_MAX);
   }
-  // Incidence sorted by partner ID: rows are sorted by (id_i, id_j), so bonds where a particle
-  // is j come (in id_i order) before those where it is i (in id_j order).
+  // The summation order: bonds by (lower rank, higher rank) of their ends. Incidence sorted by
+  // partner rank: walking that order, a particle meets first the bonds where it is the higher
+  // end (partners by rank), then those where it is the lower end (partners by rank).
+  order_.resize(size());
+  std::vector<std::uint64_t> key(size());
+  for (std::size_t b = 0; b < size(); ++b) {
+    const std::uint64_t u = p.rank[index_i[b]], v = p.rank[index_j[b]];
+    key[b] = u < v ? (u << 32) | v : (v << 32) | u;
+    order_[b] = static_cast<std::uint32_t>(b);
+  }
+  std::sort(order_.begin(), order_.end(),
+            [&](std::uint32_t u, std::uint32_t v) { return key[u] < key[v]; });
   incidence_offsets_.assign(p.size() + 1, 0);
   for (std::size_t b = 0; b < size(); ++b) {
     ++incidence_offsets_[index_i[b] + 1];
@@ -88,12 +108,14 @@ void BondTable::remap(const Particles& p) {
   for (std::size_t a = 0; a < p.size(); ++a) incidence_offsets_[a + 1] += incidence_offsets_[a];
   incidence_.resize(2 * size());
   std::vector<std::size_t> fill(incidence_offsets_.begin(), incidence_offsets_.end() - 1);
-  for (std::size_t b = 0; b < size(); ++b) {
-    incidence_[fill[index_j[b]]++] = static_cast<std::uint32_t>(b);
-  }
-  for (std::size_t b = 0; b < size(); ++b) {
-    incidence_[fill[index_i[b]]++] = static_cast<std::uint32_t>(b);
-  }
+  auto higher_end = [&](std::uint32_t b) {
+    return p.rank[index_i[b]] > p.rank[index_j[b]] ? index_i[b] : index_j[b];
+  };
+  auto lower_end = [&](std::uint32_t b) {
+    return p.rank[index_i[b]] > p.rank[index_j[b]] ? index_j[b] : index_i[b];
+  };
+  for (std::uint32_t b : order_) incidence_[fill[higher_end(b)]++] = b;
+  for (std::uint32_t b : order_) incidence_[fill[lower_end(b)]++] = b;
 }
 
 void BondTable::mark_broken(std::size_t b, BondBreakMode m, std::uint64_t step, const Vec3& where) {

@@ -24,12 +24,18 @@ class BondTable {
   void add(const Particles& p, std::size_t a, std::size_t b, std::uint64_t step);
   // Sorts rows by IDs and rebuilds the storage-index maps and the per-particle incidence.
   void finish(const Particles& p);
+  // Reorders rows into the summation order (by the ranks of their ends, Particles::rank), so the
+  // force pass reads bond states in sequence; then remaps. System::initialize calls it.
+  void sort_by_rank(const Particles& p);
   // Refreshes storage indices after particles were re-sorted.
   void remap(const Particles& p);
 
   void mark_broken(std::size_t b, BondBreakMode mode, std::uint64_t step, const Vec3& where);
 
-  // Incidence of particle (storage index) a: bond indices sorted by partner ID.
+  // Incidence of particle (storage index) a: bond indices sorted by partner rank.
+  // Every bond (intact or not) in the summation order: by the ranks of its ends (see
+  // Particles::rank). Refreshed by remap().
+  const std::vector<std::uint32_t>& order() const { return order_; }
   const std::uint32_t* incidence_begin(std::size_t a) const {
     return incidence_.data() + incidence_offsets_[a];
   }
@@ -50,9 +56,11 @@ class BondTable {
   std::vector<Vec3> broken_at;             // contact point when it broke, m
 
  private:
+  void reorder(const std::vector<std::size_t>& order);  // row k becomes old row order[k]
   std::size_t intact_ = 0;
   std::vector<std::size_t> incidence_offsets_;
   std::vector<std::uint32_t> incidence_;
+  std::vector<std::uint32_t> order_;
 };
 
 }  // namespace aggfit

@@ -14,14 +14,14 @@ void for_each_candidate(const Particles& p, const CellList& cells, std::size_t a
   cells.coords_of(p.position[a], cx, cy, cz);
   const Vec3 xa = p.position[a];
   const double ra = p.radius[a];
-  const ParticleId ida = p.id[a];
+  const std::uint32_t rank_a = p.rank[a];
   for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, cells.cells_z() - 1); ++z) {
     for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, cells.cells_y() - 1); ++y) {
       for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, cells.cells_x() - 1); ++x) {
         const std::size_t c = cells.index(x, y, z);
         for (const std::uint32_t* it = cells.begin(c); it != cells.end(c); ++it) {
           const std::uint32_t b = *it;
-          if (p.id[b] <= ida) continue;
+          if (p.rank[b] <= rank_a) continue;
           const double range = ra + p.radius[b] + reach;
           if (norm2(p.position[b] - xa) < range * range) visit(b);
         }
@@ -39,7 +39,7 @@ void NeighborList::build(const Particles& p, const Options& options) {
   const double reach = options.extra_gap + options.skin;
   cells_.build(p.position, 2.0 * p.max_radius() + reach);
 
-  // Pass 1: row lengths. Pass 2: fill rows, sorted by partner ID.
+  // Pass 1: row lengths. Pass 2: fill rows, sorted by partner rank.
   offsets_.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(options.threads)
   for (std::size_t a = 0; a < n; ++a) {
@@ -59,10 +59,10 @@ void NeighborList::build(const Particles& p, const Options& options) {
       second_[k++] = b;
     });
     std::sort(second_.begin() + offsets_[a], second_.begin() + offsets_[a + 1],
-              [&](std::uint32_t u, std::uint32_t v) { return p.id[u] < p.id[v]; });
+              [&](std::uint32_t u, std::uint32_t v) { return p.rank[u] < p.rank[v]; });
   }
 
-  // Incidence: each particle's pairs, sorted by partner ID.
+  // Incidence: each particle's pairs, sorted by partner rank.
   incidence_offsets_.assign(n + 1, 0);
   for (std::size_t q = 0; q < pairs; ++q) {
     ++incidence_offsets_[first_[q] + 1];
@@ -77,7 +77,7 @@ void NeighborList::build(const Particles& p, const Options& options) {
   }
   auto partner = [&](std::uint32_t e) {
     const std::size_t q = e >> 1;
-    return p.id[(e & 1u) ? first_[q] : second_[q]];
+    return p.rank[(e & 1u) ? first_[q] : second_[q]];
   };
 #pragma omp parallel for schedule(dynamic, 64) num_threads(options.threads)
   for (std::size_t a = 0; a < n; ++a) {

@@ -21,6 +21,7 @@ std::size_t Particles::add(ParticleId pid, const Vec3& x, double r, double densi
   inertia.push_back(0.4 * m * r * r);
   material.push_back(mat);
   fixed.push_back(0);
+  rank.push_back(static_cast<std::uint32_t>(rank.size()));
   return id.size() - 1;
 }
 
@@ -29,6 +30,12 @@ std::vector<std::size_t> Particles::id_order() const {
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  return order;
+}
+
+std::vector<std::size_t> Particles::rank_order() const {
+  std::vector<std::size_t> order(size());
+  for (std::size_t a = 0; a < size(); ++a) order[rank[a]] = a;
   return order;
 }
 
@@ -54,6 +61,7 @@ void Particles::permute(const std::vector<std::size_t>& order) {
   apply(inertia, order);
   apply(material, order);
   apply(fixed, order);
+  apply(rank, order);
 }
 
 std::size_t Particles::index_of(ParticleId pid) const {

@@ -24,6 +24,11 @@ struct Particles {
   std::vector<double> inertia;          // kg m^2, solid sphere 2/5 m R^2
   std::vector<std::uint16_t> material;  // index into the system's material table
   std::vector<std::uint8_t> fixed;  // 1: kinematic, keeps its velocity and spin (clamps, drives)
+  // The engine's summation order, 0 .. size-1: pairs, bonds and force sums run in rank order, so
+  // results do not depend on storage order or threads. add() ranks in insertion order;
+  // System::initialize() re-ranks in spatial order (a particle's neighbors get nearby ranks,
+  // so the one-thread force pass walks memory locally whatever the IDs).
+  std::vector<std::uint32_t> rank;
 
   std::size_t size() const { return id.size(); }
 
@@ -33,6 +38,8 @@ struct Particles {
 
   // Storage indices sorted by ID: the fixed order of every global reduction.
   std::vector<std::size_t> id_order() const;
+  // Storage indices sorted by rank.
+  std::vector<std::size_t> rank_order() const;
   // Reorders storage: new index k holds what old index order[k] held.
   void permute(const std::vector<std::size_t>& order);
   // Storage index of a particle ID (linear search: for tests and setup, not for loops).

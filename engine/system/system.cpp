@@ -18,7 +18,9 @@
 namespace aggfit {
 namespace {
 
+// A pair's identity: its two IDs, the smaller first (pairs and bonds are oriented by rank).
 std::uint64_t pair_key(ParticleId a, ParticleId b) {
+  if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
 }
 
@@ -141,7 +143,13 @@ std::size_t System::create_bonds(double create_gap) {
 }
 
 void System::initialize() {
-  bonds_.remap(particles_);  // bond_time() reads storage indices
+  // Ranks (the summation order) in spatial order, ties by ID: neighbors get nearby ranks.
+  {
+    const std::vector<std::size_t> order = spatial_order();
+    for (std::size_t k = 0; k < order.size(); ++k)
+      particles_.rank[order[k]] = static_cast<std::uint32_t>(k);
+  }
+  bonds_.sort_by_rank(particles_);  // also remaps: bond_time() reads storage indices
   if (options_.time_step > 0.0) {
     dt_ = options_.time_step;
     dt_source_ = "user";
@@ -155,6 +163,7 @@ void System::initialize() {
     }
   }
   id_order_ = particles_.id_order();
+  rank_order_ = particles_.rank_order();
   const std::size_t n = particles_.size();
   losses_.resize(n);  // tallies survive re-initialization (walls or bonds added later)
   wall_history_.assign(n * walls_.size(), Vec3{});
@@ -232,13 +241,13 @@ void System::rebuild_neighbors() {
   }
 }
 
-void System::sort_spatially() {
-  // Order storage by cell of a grid about one interaction range wide (z, then y, then x), ties
-  // by ID, so neighbors sit close in memory and each thread's block of particles is a compact
-  // region. Every result is summed in ID order, so this changes speed, never values.
-  Particles& p = particles_;
+std::vector<std::size_t> System::spatial_order() const {
+  // By cell of a grid about one interaction range wide (z, then y, then x), ties by ID.
+  const Particles& p = particles_;
   const std::size_t n = p.size();
-  if (n < 2) return;
+  std::vector<std::size_t> order(n);
+  for (std::size_t a = 0; a < n; ++a) order[a] = a;
+  if (n < 2) return order;
   Vec3 lo = p.position[0];
   for (const Vec3& x : p.position)
     lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
@@ -251,11 +260,20 @@ void System::sort_spatially() {
     };
     key[a] = (c(r.z) << 40) | (c(r.y) << 20) | c(r.x);
   }
-  std::vector<std::size_t> order(n);
-  for (std::size_t a = 0; a < n; ++a) order[a] = a;
   std::sort(order.begin(), order.end(), [&](std::size_t u, std::size_t v) {
     return key[u] != key[v] ? key[u] < key[v] : p.id[u] < p.id[v];
   });
+  return order;
+}
+
+void System::sort_spatially() {
+  // Storage in spatial order, so neighbors sit close in memory and each thread's block of
+  // particles is a compact region. Every result is summed in rank order, so this changes speed,
+  // never values.
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  if (n < 2) return;
+  const std::vector<std::size_t> order = spatial_order();
   p.permute(order);
   {
     std::vector<Losses> out(n);
@@ -276,6 +294,7 @@ void System::sort_spatially() {
     permute_slots(wall_force_);
   }
   id_order_ = p.id_order();
+  rank_order_ = p.rank_order();
 }
 
 [[gnu::always_inline]] inline bool System::classify_pair(std::size_t q, ContactLane& lane,
@@ -411,17 +430,18 @@ Vec3 System::body_force(std::size_t a) const {
 }
 
 void System::compute_forces() {
-  // Every particle sums its loads in one fixed order: gravity, then its pairs by partner ID,
-  // then walls by index, then global damping. Both paths below keep that order exactly, so
-  // their results are bitwise identical (the determinism tests compare them).
+  // Every particle sums its loads in one fixed order: gravity, then its pairs by partner rank,
+  // then its bonds by partner rank, then walls by index, then global damping. Both paths below keep
+  // that order exactly, so their results are bitwise identical (the determinism tests compare
+  // them).
   Particles& p = particles_;
   const std::size_t n = p.size();
   double max_ratio = 0.0;
 
   if (options_.threads <= 1) {
     // One thread: accumulate each pair straight into both particles, no per-pair storage.
-    // Rows visited in ID order, each sorted by partner ID, deliver every particle's pairs in
-    // partner-ID order: first those with smaller IDs (as second), then its own row.
+    // Rows visited in rank order, each sorted by partner rank, deliver every particle's pairs
+    // in partner-rank order: first those with smaller ranks (as second), then its own row.
     for (std::size_t a = 0; a < n; ++a) {
       p.force[a] = body_force(a);
       p.torque[a] = Vec3{};
@@ -449,7 +469,7 @@ void System::compute_forces() {
       }
       queue = lanes = 0;
     };
-    for (std::size_t a : id_order_) {
+    for (std::size_t a : rank_order_) {
       for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) {
         if (!classify_pair(q, contacts[lanes], separated[queue])) continue;
         queued[queue] = static_cast<std::uint32_t>(q);
@@ -459,7 +479,7 @@ void System::compute_forces() {
       }
     }
     drain();
-    // Bonds in table order = (id_i, id_j) order, four at a time.
+    // Bonds in summation order (by the ranks of their ends), four at a time.
     std::uint32_t batch[4];
     BondResult results[4];
     int filled = 0;
@@ -481,9 +501,9 @@ void System::compute_forces() {
       }
       filled = 0;
     };
-    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    for (const std::uint32_t b : bonds_.order()) {
       if (!bonds_.intact[b]) continue;
-      batch[filled++] = static_cast<std::uint32_t>(b);
+      batch[filled++] = b;
       if (filled == 4) flush();
     }
     flush();
@@ -516,9 +536,9 @@ void System::compute_forces() {
     bond_flag_.resize(nb);
     bond_broken_.resize(nb);
     intact_list_.clear();
-    for (std::size_t b = 0; b < nb; ++b) {
+    for (const std::uint32_t b : bonds_.order()) {
       bond_flag_[b] = 0;
-      if (bonds_.intact[b]) intact_list_.push_back(static_cast<std::uint32_t>(b));
+      if (bonds_.intact[b]) intact_list_.push_back(b);
     }
     const std::size_t batches = (intact_list_.size() + 3) / 4;
 #pragma omp parallel for schedule(static) num_threads(options_.threads)
@@ -534,7 +554,7 @@ void System::compute_forces() {
         if (bond_flag_[b] == 2) bond_broken_[b] = results[l];
       }
     }
-    for (std::size_t b = 0; b < nb; ++b)  // breakage recorded in table order
+    for (const std::uint32_t b : bonds_.order())  // breakage recorded in summation order
       if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);
 
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)

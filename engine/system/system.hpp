@@ -167,6 +167,9 @@ class System {
   void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);
   void rebuild_neighbors();
   void sort_spatially();
+  // Storage indices in spatial order: by cell of a grid one interaction range wide (z, y, x),
+  // ties by ID.
+  std::vector<std::size_t> spatial_order() const;
   void check_finite() const;
   // Gravity plus the centripetal pull on particle a: the first term of its force sum.
   Vec3 body_force(std::size_t a) const;
@@ -178,7 +181,8 @@ class System {
   std::vector<PlaneWall> walls_;
   std::vector<WallMotion> motions_;
   NeighborList neighbors_;
-  std::vector<std::size_t> id_order_;
+  std::vector<std::size_t> id_order_;    // storage indices by ID (outputs, energy sums)
+  std::vector<std::size_t> rank_order_;  // storage indices by rank (the force pass)
 
   // Per-pair slots (indexed like the neighbor list): loads and tangential history.
   std::vector<PairLoad> pair_load_;

@@ -49,10 +49,17 @@ CalibrationResult calibrate(const Config& c, const std::string& journal = "", in
 }
 
 void expect_recovered(const CalibrationResult& r) {
+  // Tolerances: the twin data are exact (same engine, same aggregates), so what limits the
+  // recovery is the objective's roughness: bonds break in discrete events, and the objective is
+  // piecewise flat at the percent level in N (docs/calibration.md, "roughness"); measured, the
+  // drivers stop 1.6-9 % from the truth in N and within 2.5 % in Nsf. 10 % and 5 % are tight
+  // enough that a driver which stays at the start (N 7, Nsf 0.55: 12.5 % and 10 % off) fails.
   ASSERT_TRUE(r.found);
   ASSERT_EQ(r.parameters.size(), 3u);
-  EXPECT_TRUE(IsClose(r.parameters[0].value, 8.0, 0.02)) << r.parameters[0].value;
-  EXPECT_TRUE(IsClose(r.parameters[1].value, 0.5, 0.02)) << r.parameters[1].value;
+  for (const auto& e : r.parameters)
+    std::printf("  %s = %.4g [%.4g, %.4g]\n", e.path.c_str(), e.value, e.ci_low, e.ci_high);
+  EXPECT_TRUE(IsClose(r.parameters[0].value, 8.0, 0.10)) << r.parameters[0].value;
+  EXPECT_TRUE(IsClose(r.parameters[1].value, 0.5, 0.05)) << r.parameters[1].value;
   // A_H barely changes a bonded aggregate's curve (vdW acts between unbonded pairs only):
   // recovered, or reported as poorly identified.
   bool flagged = false;

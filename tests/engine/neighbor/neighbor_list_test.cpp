@@ -24,6 +24,8 @@ Particles random_particles(std::size_t n, double side, std::uint64_t seed) {
     p.add(id, {rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side)},
           rng.uniform(100e-9, 300e-9), 2200);
   }
+  // Ranks (the list's orientation and sort key) in yet another order: reversed storage.
+  for (std::size_t k = 0; k < n; ++k) p.rank[k] = static_cast<std::uint32_t>(n - 1 - k);
   return p;
 }
 
@@ -31,7 +33,7 @@ PairSet brute_force(const Particles& p, double reach) {
   PairSet out;
   for (std::size_t a = 0; a < p.size(); ++a)
     for (std::size_t b = 0; b < p.size(); ++b) {
-      if (p.id[a] >= p.id[b]) continue;
+      if (p.rank[a] >= p.rank[b]) continue;
       const double r = p.radius[a] + p.radius[b] + reach;
       if (norm2(p.position[b] - p.position[a]) < r * r) out.insert({p.id[a], p.id[b]});
     }
@@ -41,7 +43,7 @@ PairSet brute_force(const Particles& p, double reach) {
 PairSet listed(const NeighborList& nl, const Particles& p) {
   PairSet out;
   for (std::size_t q = 0; q < nl.pair_count(); ++q) {
-    EXPECT_LT(p.id[nl.first(q)], p.id[nl.second(q)]) << "half list ordered by ID";
+    EXPECT_LT(p.rank[nl.first(q)], p.rank[nl.second(q)]) << "half list ordered by rank";
     out.insert({p.id[nl.first(q)], p.id[nl.second(q)]});
   }
   EXPECT_EQ(out.size(), nl.pair_count()) << "no duplicates";
@@ -88,7 +90,7 @@ TEST_P(NeighborListVsBruteForce, StaysCompleteWithinHalfSkinAndAsksForRebuildPas
   EXPECT_EQ(listed(nl, p), brute_force(p, o.skin + o.extra_gap));
 }
 
-TEST_P(NeighborListVsBruteForce, IncidenceListsEveryPairOnceForEachSideSortedByPartnerId) {
+TEST_P(NeighborListVsBruteForce, IncidenceListsEveryPairOnceForEachSideSortedByPartnerRank) {
   Particles p = random_particles(500, 4e-6, 5);
   NeighborList nl;
   NeighborList::Options o;
@@ -96,13 +98,13 @@ TEST_P(NeighborListVsBruteForce, IncidenceListsEveryPairOnceForEachSideSortedByP
   nl.build(p, o);
   std::vector<int> seen(nl.pair_count(), 0);
   for (std::size_t a = 0; a < p.size(); ++a) {
-    ParticleId last = 0;
+    std::uint32_t last = 0;
     bool first = true;
     for (const std::uint32_t* e = nl.incidence_begin(a); e != nl.incidence_end(a); ++e) {
       const std::size_t q = *e >> 1;
       const bool is_second = *e & 1u;
       EXPECT_EQ(is_second ? nl.second(q) : nl.first(q), a);
-      const ParticleId partner = p.id[is_second ? nl.first(q) : nl.second(q)];
+      const std::uint32_t partner = p.rank[is_second ? nl.first(q) : nl.second(q)];
       if (!first) {
         EXPECT_LT(last, partner);
       }
