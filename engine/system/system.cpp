@@ -145,7 +145,9 @@ std::size_t System::create_bonds(double create_gap) {
 void System::initialize() {
   // Ranks (the summation order) in spatial order, ties by ID: neighbors get nearby ranks.
   {
-    const std::vector<std::size_t> order = spatial_order();
+    // The cell is the particle diameter, not the interaction range: ranks, and so every bit
+    // of the results, do not depend on the neighbor skin (a speed setting).
+    const std::vector<std::size_t> order = spatial_order(2.0 * particles_.max_radius());
     for (std::size_t k = 0; k < order.size(); ++k)
       particles_.rank[order[k]] = static_cast<std::uint32_t>(k);
   }
@@ -241,8 +243,8 @@ void System::rebuild_neighbors() {
   }
 }
 
-std::vector<std::size_t> System::spatial_order() const {
-  // By cell of a grid about one interaction range wide (z, then y, then x), ties by ID.
+std::vector<std::size_t> System::spatial_order(double cell) const {
+  // By cell of a grid `cell` wide (z, then y, then x), ties by ID.
   const Particles& p = particles_;
   const std::size_t n = p.size();
   std::vector<std::size_t> order(n);
@@ -251,7 +253,6 @@ std::vector<std::size_t> System::spatial_order() const {
   Vec3 lo = p.position[0];
   for (const Vec3& x : p.position)
     lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-  const double cell = 2.0 * p.max_radius() + options_.skin;
   std::vector<std::uint64_t> key(n);
   for (std::size_t a = 0; a < n; ++a) {
     const Vec3 r = (p.position[a] - lo) * (1.0 / cell);
@@ -273,7 +274,7 @@ void System::sort_spatially() {
   Particles& p = particles_;
   const std::size_t n = p.size();
   if (n < 2) return;
-  const std::vector<std::size_t> order = spatial_order();
+  const std::vector<std::size_t> order = spatial_order(2.0 * p.max_radius() + options_.skin);
   p.permute(order);
   {
     std::vector<Losses> out(n);

@@ -167,9 +167,9 @@ class System {
   void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);
   void rebuild_neighbors();
   void sort_spatially();
-  // Storage indices in spatial order: by cell of a grid one interaction range wide (z, y, x),
-  // ties by ID.
-  std::vector<std::size_t> spatial_order() const;
+  // Storage indices in spatial order: by cell of a grid of the given width (z, y, x), ties by
+  // ID.
+  std::vector<std::size_t> spatial_order(double cell) const;
   void check_finite() const;
   // Gravity plus the centripetal pull on particle a: the first term of its force sum.
   Vec3 body_force(std::size_t a) const;

@@ -21,10 +21,12 @@ struct Snapshot {
 
 // A compression: dense-ish gas squeezed by a moving lid, with friction, rolling and damping,
 // long enough for many neighbor rebuilds and contact-history carries.
-Snapshot run_compression(int threads, const std::vector<std::size_t>& order, bool sort = true) {
+Snapshot run_compression(int threads, const std::vector<std::size_t>& order, bool sort = true,
+                         double skin = 40e-9) {
   SystemOptions o = options_with(0.85, 0.4, 0.01);
   o.threads = threads;
   o.sort_particles = sort;
+  o.skin = skin;
   auto ref = make_gas_in_box(o, 600, 5e-6, 1.0, 3);
   // Rebuild the same particles in the given storage order.
   auto s = make_system(o);
@@ -86,6 +88,13 @@ TEST(Determinism, SameTrajectoryWhateverTheStorageOrder) {
   expect_identical(a, run_compression(1, shuffled, false));
   expect_identical(a, run_compression(2, shuffled, false));
   expect_identical(a, run_compression(2, shuffled, true));
+}
+
+TEST(Determinism, SameTrajectoryWhateverTheNeighborSkin) {
+  // The skin changes when lists are rebuilt and storage re-sorted, never a bit of the results
+  // (the summation order, Particles::rank, is fixed by positions and IDs alone).
+  const auto order = identity(600);
+  expect_identical(run_compression(1, order), run_compression(1, order, true, 15e-9));
 }
 
 TEST(Determinism, TheComparisonCanFail) {
