@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   if (argc > 1) return one_size(std::atol(argv[1]), argc > 2 ? std::atoi(argv[2]) : 1);
   std::printf("machine: %s, %u hardware threads\n", bench::cpu_model().c_str(),
               std::thread::hardware_concurrency());
+  std::fflush(stdout);  // before the children's lines
   int status = 0;
   for (long n : {1000L, 3300L, 10000L, 30000L, 100000L}) {
     const std::string command = std::string(argv[0]) + " " + std::to_string(n);
