@@ -10,26 +10,12 @@ namespace {
 using bond_math::Lanes;
 using bond_math::V3;
 
-// Builds lanes from four scalars at once (the compiler then assembles them in registers).
-// Everything that takes or returns lanes by value, lambdas included, is always_inline: the
-// kernel's AVX2 clone and default-target helpers would disagree on how a 32-byte vector is
-// returned (GCC's -Wpsabi note), which breaks unoptimized builds (the asan preset).
-#define AGGFIT_INLINE __attribute__((always_inline))
-template <typename F>
-[[gnu::always_inline]] inline Lanes lanes(F&& f) {
-  return Lanes{f(0), f(1), f(2), f(3)};
-}
-template <typename F>
-[[gnu::always_inline]] inline V3<Lanes> lanes3(F&& f) {
-  return {lanes([&](int l) AGGFIT_INLINE { return f(l).x; }),
-          lanes([&](int l) AGGFIT_INLINE { return f(l).y; }),
-          lanes([&](int l) AGGFIT_INLINE { return f(l).z; })};
-}
+using simd::lanes;
+using simd::lanes3;
+using simd::store_lane;
+
 [[gnu::always_inline]] inline Vec3 get(const V3<Lanes>& v, int l) {
   return {v.x[l], v.y[l], v.z[l]};
-}
-[[gnu::always_inline]] inline void store_lane(double* dst, const V3<Lanes>& v, int l) {
-  simd::store3(dst, v.x[l], v.y[l], v.z[l]);
 }
 
 }  // namespace

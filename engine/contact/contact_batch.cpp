@@ -10,22 +10,9 @@ namespace {
 using simd::Lanes;
 using simd::V3;
 
-// Lanes from four scalars (see bond_batch.cpp: everything that handles lanes by value is
-// always_inline, lambdas included).
-#define AGGFIT_INLINE __attribute__((always_inline))
-template <typename F>
-[[gnu::always_inline]] inline Lanes lanes(F&& f) {
-  return Lanes{f(0), f(1), f(2), f(3)};
-}
-template <typename F>
-[[gnu::always_inline]] inline V3<Lanes> lanes3(F&& f) {
-  return {lanes([&](int l) AGGFIT_INLINE { return f(l).x; }),
-          lanes([&](int l) AGGFIT_INLINE { return f(l).y; }),
-          lanes([&](int l) AGGFIT_INLINE { return f(l).z; })};
-}
-[[gnu::always_inline]] inline void store_lane(double* dst, const V3<Lanes>& v, int l) {
-  simd::store3(dst, v.x[l], v.y[l], v.z[l]);
-}
+using simd::lanes;
+using simd::lanes3;
+using simd::store_lane;
 
 }  // namespace
 

@@ -81,4 +81,24 @@ typedef double Pair __attribute__((vector_size(16)));
   std::memcpy(dst, &xy, sizeof xy);
 }
 
+// Gathers and scatters of the kernels: lanes from four scalars (the compiler assembles them in
+// registers), and lane l back out. Everything that takes or returns lanes by value, lambdas
+// included (AGGFIT_INLINE), is always_inline: a kernel's AVX2 clone and default-target helpers
+// would disagree on how a 32-byte vector is returned (GCC's -Wpsabi note), which breaks
+// unoptimized builds (the asan preset).
+#define AGGFIT_INLINE __attribute__((always_inline))
+template <typename F>
+[[gnu::always_inline]] inline Lanes lanes(F&& f) {
+  return Lanes{f(0), f(1), f(2), f(3)};
+}
+template <typename F>
+[[gnu::always_inline]] inline V3<Lanes> lanes3(F&& f) {
+  return {lanes([&](int l) AGGFIT_INLINE { return f(l).x; }),
+          lanes([&](int l) AGGFIT_INLINE { return f(l).y; }),
+          lanes([&](int l) AGGFIT_INLINE { return f(l).z; })};
+}
+[[gnu::always_inline]] inline void store_lane(double* dst, const V3<Lanes>& v, int l) {
+  store3(dst, v.x[l], v.y[l], v.z[l]);
+}
+
 }  // namespace aggfit::simd
