@@ -11,7 +11,6 @@ using bond_math::Lanes;
 using bond_math::V3;
 
 using simd::lanes;
-using simd::lanes3;
 using simd::store_lane;
 
 [[gnu::always_inline]] inline Vec3 get(const V3<Lanes>& v, int l) {
@@ -30,12 +29,16 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_bond_batch(
     i[l] = table.index_i[bond[l]];
     j[l] = table.index_j[bond[l]];
   }
-  const V3<Lanes> dx =
-      lanes3([&](int l) AGGFIT_INLINE { return p.position[j[l]] - p.position[i[l]]; });
-  const V3<Lanes> dv =
-      lanes3([&](int l) AGGFIT_INLINE { return p.velocity[j[l]] - p.velocity[i[l]]; });
-  const V3<Lanes> w_i = lanes3([&](int l) AGGFIT_INLINE { return p.omega[i[l]]; });
-  const V3<Lanes> w_j = lanes3([&](int l) AGGFIT_INLINE { return p.omega[j[l]]; });
+  auto at_i = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
+    return simd::load3([&](int l) AGGFIT_INLINE { return &v[i[l]].x; });
+  };
+  auto at_j = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
+    return simd::load3([&](int l) AGGFIT_INLINE { return &v[j[l]].x; });
+  };
+  const V3<Lanes> dx = at_j(p.position) - at_i(p.position);
+  const V3<Lanes> dv = at_j(p.velocity) - at_i(p.velocity);
+  const V3<Lanes> w_i = at_i(p.omega);
+  const V3<Lanes> w_j = at_j(p.omega);
   const Lanes r_i = lanes([&](int l) AGGFIT_INLINE { return p.radius[i[l]]; });
   const Lanes r_j = lanes([&](int l) AGGFIT_INLINE { return p.radius[j[l]]; });
   bond_math::State<Lanes> s;
@@ -45,9 +48,9 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_bond_batch(
   s.inv_length0 = lanes([&](int l) AGGFIT_INLINE { return in[l]->inv_length0; });
   s.normal_force = lanes([&](int l) AGGFIT_INLINE { return in[l]->normal_force; });
   s.twist = lanes([&](int l) AGGFIT_INLINE { return in[l]->twist_moment; });
-  s.shear = lanes3([&](int l) AGGFIT_INLINE { return in[l]->shear_force; });
-  s.bend = lanes3([&](int l) AGGFIT_INLINE { return in[l]->bend_moment; });
-  s.normal_prev = lanes3([&](int l) AGGFIT_INLINE { return in[l]->normal_prev; });
+  s.shear = simd::load3([&](int l) AGGFIT_INLINE { return &in[l]->shear_force.x; });
+  s.bend = simd::load3([&](int l) AGGFIT_INLINE { return &in[l]->bend_moment.x; });
+  s.normal_prev = simd::load3([&](int l) AGGFIT_INLINE { return &in[l]->normal_prev.x; });
   bond_math::Kinematics<Lanes> k;
   bond_math::kinematics(dx, dv, w_i, w_j, r_i, r_j, k);
   k.m_eff = Lanes{0, 0, 0, 0};

@@ -11,7 +11,6 @@ using simd::Lanes;
 using simd::V3;
 
 using simd::lanes;
-using simd::lanes3;
 using simd::store_lane;
 
 }  // namespace
@@ -30,10 +29,14 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
     j[l] = lane.j;
     law[l] = &c.laws[p.material[i[l]] * c.materials + p.material[j[l]]].constants();
   }
-  const V3<Lanes> dx =
-      lanes3([&](int l) AGGFIT_INLINE { return p.position[j[l]] - p.position[i[l]]; });
-  const V3<Lanes> dv =
-      lanes3([&](int l) AGGFIT_INLINE { return p.velocity[j[l]] - p.velocity[i[l]]; });
+  auto at_i = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
+    return simd::load3([&](int l) AGGFIT_INLINE { return &v[i[l]].x; });
+  };
+  auto at_j = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
+    return simd::load3([&](int l) AGGFIT_INLINE { return &v[j[l]].x; });
+  };
+  const V3<Lanes> dx = at_j(p.position) - at_i(p.position);
+  const V3<Lanes> dv = at_j(p.velocity) - at_i(p.velocity);
   const Lanes r_i = lanes([&](int l) AGGFIT_INLINE { return p.radius[i[l]]; });
   const Lanes r_j = lanes([&](int l) AGGFIT_INLINE { return p.radius[j[l]]; });
   const Lanes m_i = lanes([&](int l) AGGFIT_INLINE { return p.mass[i[l]]; });
@@ -46,8 +49,8 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
   k.overlap = r_i + r_j - d;
   k.arm_i = r_i - 0.5 * k.overlap;
   k.arm_j = r_j - 0.5 * k.overlap;
-  k.w_i = lanes3([&](int l) AGGFIT_INLINE { return p.omega[i[l]]; });
-  k.w_j = lanes3([&](int l) AGGFIT_INLINE { return p.omega[j[l]]; });
+  k.w_i = at_i(p.omega);
+  k.w_j = at_j(p.omega);
   k.v_rel = dv - cross(k.arm_j * k.w_j + k.arm_i * k.w_i, k.n);
   k.r_eff = r_i * r_j / (r_i + r_j);
   k.m_eff = m_i * m_j / (m_i + m_j);
@@ -71,15 +74,15 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
          lanes([&](int l) AGGFIT_INLINE { return law[l]->rolling; }),
          lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_ratio; })};
   }
-  V3<Lanes> h = lanes3([&](int l) AGGFIT_INLINE { return c.history[q[l]]; });
+  V3<Lanes> h = simd::load3([&](int l) AGGFIT_INLINE { return &c.history[q[l]].x; });
   const ContactMemory* mem[4] = {&c.memory[q[0]], &c.memory[q[1]], &c.memory[q[2]],
                                  &c.memory[q[3]]};
   contact_math::Memory<Lanes> m{
-      lanes3([&](int l) AGGFIT_INLINE { return mem[l]->tangential_force; }),
+      simd::load3([&](int l) AGGFIT_INLINE { return &mem[l]->tangential_force.x; }),
       lanes([&](int l) AGGFIT_INLINE { return mem[l]->normal_damping; }),
       lanes([&](int l) AGGFIT_INLINE { return mem[l]->spring_energy; }),
-      lanes3([&](int l) AGGFIT_INLINE { return mem[l]->rolling_i; }),
-      lanes3([&](int l) AGGFIT_INLINE { return mem[l]->rolling_j; })};
+      simd::load3([&](int l) AGGFIT_INLINE { return &mem[l]->rolling_i.x; }),
+      simd::load3([&](int l) AGGFIT_INLINE { return &mem[l]->rolling_j.x; })};
   contact_math::Out<Lanes> o;
   contact_math::evaluate(w, k, c.dt, c.rolling, h, m, o);
   if (c.hamaker > 0.0) {

@@ -82,20 +82,32 @@ typedef double Pair __attribute__((vector_size(16)));
 }
 
 // Gathers and scatters of the kernels: lanes from four scalars (the compiler assembles them in
-// registers), and lane l back out. Everything that takes or returns lanes by value, lambdas
-// included (AGGFIT_INLINE), is always_inline: a kernel's AVX2 clone and default-target helpers
-// would disagree on how a 32-byte vector is returned (GCC's -Wpsabi note), which breaks
-// unoptimized builds (the asan preset).
+// registers), vectors from four stored Vec3s (load3), and lane l back out. Everything that takes or
+// returns lanes by value, lambdas included (AGGFIT_INLINE), is always_inline: a kernel's AVX2 clone
+// and default-target helpers would disagree on how a 32-byte vector is returned (GCC's -Wpsabi
+// note), which breaks unoptimized builds (the asan preset).
 #define AGGFIT_INLINE __attribute__((always_inline))
 template <typename F>
 [[gnu::always_inline]] inline Lanes lanes(F&& f) {
   return Lanes{f(0), f(1), f(2), f(3)};
 }
-template <typename F>
-[[gnu::always_inline]] inline V3<Lanes> lanes3(F&& f) {
-  return {lanes([&](int l) AGGFIT_INLINE { return f(l).x; }),
-          lanes([&](int l) AGGFIT_INLINE { return f(l).y; }),
-          lanes([&](int l) AGGFIT_INLINE { return f(l).z; })};
+// Four stored vectors (x, y, z contiguous at each pointer) as lanes: (x, y) pairs loaded 16
+// bytes at a time and transposed, z gathered: fewer instructions than four scalars per axis.
+[[gnu::always_inline]] inline V3<Lanes> load3(const double* a, const double* b, const double* c,
+                                              const double* d) {
+  Pair pa, pb, pc, pd;
+  std::memcpy(&pa, a, sizeof pa);
+  std::memcpy(&pb, b, sizeof pb);
+  std::memcpy(&pc, c, sizeof pc);
+  std::memcpy(&pd, d, sizeof pd);
+  const Lanes ab = __builtin_shufflevector(pa, pb, 0, 1, 2, 3);  // ax ay bx by
+  const Lanes cd = __builtin_shufflevector(pc, pd, 0, 1, 2, 3);  // cx cy dx dy
+  return {__builtin_shufflevector(ab, cd, 0, 2, 4, 6), __builtin_shufflevector(ab, cd, 1, 3, 5, 7),
+          Lanes{a[2], b[2], c[2], d[2]}};
+}
+template <typename F>  // f(l) -> pointer to the x of lane l's vector
+[[gnu::always_inline]] inline V3<Lanes> load3(F&& f) {
+  return load3(f(0), f(1), f(2), f(3));
 }
 [[gnu::always_inline]] inline void store_lane(double* dst, const V3<Lanes>& v, int l) {
   store3(dst, v.x[l], v.y[l], v.z[l]);
