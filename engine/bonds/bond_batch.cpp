@@ -29,16 +29,10 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_bond_batch(
     i[l] = table.index_i[bond[l]];
     j[l] = table.index_j[bond[l]];
   }
-  auto at_i = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
-    return simd::load3([&](int l) AGGFIT_INLINE { return &v[i[l]].x; });
-  };
-  auto at_j = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
-    return simd::load3([&](int l) AGGFIT_INLINE { return &v[j[l]].x; });
-  };
-  const V3<Lanes> dx = at_j(p.position) - at_i(p.position);
-  const V3<Lanes> dv = at_j(p.velocity) - at_i(p.velocity);
-  const V3<Lanes> w_i = at_i(p.omega);
-  const V3<Lanes> w_j = at_j(p.omega);
+  const V3<Lanes> dx = simd::load3(p.position, j) - simd::load3(p.position, i);
+  const V3<Lanes> dv = simd::load3(p.velocity, j) - simd::load3(p.velocity, i);
+  const V3<Lanes> w_i = simd::load3(p.omega, i);
+  const V3<Lanes> w_j = simd::load3(p.omega, j);
   const Lanes r_i = lanes([&](int l) AGGFIT_INLINE { return p.radius[i[l]]; });
   const Lanes r_j = lanes([&](int l) AGGFIT_INLINE { return p.radius[j[l]]; });
   bond_math::State<Lanes> s;

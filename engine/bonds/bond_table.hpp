@@ -1,7 +1,7 @@
 // The bond table: every solid bond ever made, keyed by the stable IDs of its two particles
 // (MUSEN), separate from contact history. Intact bonds carry their state; broken bonds keep
-// when, how and where they broke for analysis. Rows are sorted by (id_i, id_j) with
-// id_i < id_j, which is also the order loads are summed in.
+// when, how and where they broke for analysis. Each row has id_i < id_j. finish() sorts rows by
+// (id_i, id_j); System::initialize re-sorts them into the summation order (sort_by_rank).
 #pragma once
 
 #include <cstdint>
@@ -22,7 +22,8 @@ class BondTable {
   std::size_t create(const Particles& p, double create_gap, std::uint64_t step);
   // Adds one bond (tests, tables); call finish() after the last one.
   void add(const Particles& p, std::size_t a, std::size_t b, std::uint64_t step);
-  // Sorts rows by IDs and rebuilds the storage-index maps and the per-particle incidence.
+  // Sorts rows by IDs and rebuilds the storage-index maps, the summation order and the
+  // per-particle incidence.
   void finish(const Particles& p);
   // Reorders rows into the summation order (by the ranks of their ends, Particles::rank), so the
   // force pass reads bond states in sequence; then remaps. System::initialize calls it.
@@ -32,10 +33,10 @@ class BondTable {
 
   void mark_broken(std::size_t b, BondBreakMode mode, std::uint64_t step, const Vec3& where);
 
-  // Incidence of particle (storage index) a: bond indices sorted by partner rank.
   // Every bond (intact or not) in the summation order: by the ranks of its ends (see
   // Particles::rank). Refreshed by remap().
   const std::vector<std::uint32_t>& order() const { return order_; }
+  // Incidence of particle (storage index) a: bond indices sorted by partner rank.
   const std::uint32_t* incidence_begin(std::size_t a) const {
     return incidence_.data() + incidence_offsets_[a];
   }

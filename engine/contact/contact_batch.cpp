@@ -29,14 +29,8 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
     j[l] = lane.j;
     law[l] = &c.laws[p.material[i[l]] * c.materials + p.material[j[l]]].constants();
   }
-  auto at_i = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
-    return simd::load3([&](int l) AGGFIT_INLINE { return &v[i[l]].x; });
-  };
-  auto at_j = [&](const std::vector<Vec3>& v) AGGFIT_INLINE {
-    return simd::load3([&](int l) AGGFIT_INLINE { return &v[j[l]].x; });
-  };
-  const V3<Lanes> dx = at_j(p.position) - at_i(p.position);
-  const V3<Lanes> dv = at_j(p.velocity) - at_i(p.velocity);
+  const V3<Lanes> dx = simd::load3(p.position, j) - simd::load3(p.position, i);
+  const V3<Lanes> dv = simd::load3(p.velocity, j) - simd::load3(p.velocity, i);
   const Lanes r_i = lanes([&](int l) AGGFIT_INLINE { return p.radius[i[l]]; });
   const Lanes r_j = lanes([&](int l) AGGFIT_INLINE { return p.radius[j[l]]; });
   const Lanes m_i = lanes([&](int l) AGGFIT_INLINE { return p.mass[i[l]]; });
@@ -49,8 +43,8 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
   k.overlap = r_i + r_j - d;
   k.arm_i = r_i - 0.5 * k.overlap;
   k.arm_j = r_j - 0.5 * k.overlap;
-  k.w_i = at_i(p.omega);
-  k.w_j = at_j(p.omega);
+  k.w_i = simd::load3(p.omega, i);
+  k.w_j = simd::load3(p.omega, j);
   k.v_rel = dv - cross(k.arm_j * k.w_j + k.arm_i * k.w_i, k.n);
   k.r_eff = r_i * r_j / (r_i + r_j);
   k.m_eff = m_i * m_j / (m_i + m_j);
@@ -74,7 +68,7 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
          lanes([&](int l) AGGFIT_INLINE { return law[l]->rolling; }),
          lanes([&](int l) AGGFIT_INLINE { return law[l]->damping_ratio; })};
   }
-  V3<Lanes> h = simd::load3([&](int l) AGGFIT_INLINE { return &c.history[q[l]].x; });
+  V3<Lanes> h = simd::load3(c.history, q);
   const ContactMemory* mem[4] = {&c.memory[q[0]], &c.memory[q[1]], &c.memory[q[2]],
                                  &c.memory[q[3]]};
   contact_math::Memory<Lanes> m{

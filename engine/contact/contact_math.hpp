@@ -75,6 +75,7 @@ template <class T>
   const T normal = c_n * v_n - fe;  // spring pushes i away from j; damper drags
   const V3<T> v_t = k.v_rel - v_n * k.n;
   const T s_t = 8.0 * law.g_star * root;
+  // c_t = factor sqrt(S_t m*) = c_n sqrt(S_t / S_n) = c_n sqrt(4 G* / E*): no second sqrt.
   const T c_t = c_n * law.damping_ratio;
 
   // Tangential spring: keep the history in the tangent plane at its old length, add v_t dt,
@@ -92,8 +93,11 @@ template <class T>
   f_t = simd::select(sliding, cap / simd::root(f2), T{} + 1.0) * f_t;
   h = simd::select(sliding, (1.0 / s_t) * (f_t - c_t * v_t), h);  // sliding stores no energy
   const T spring = 0.5 * s_t * dot(h, h);
-  // Budget: the mean tangential force times the step's displacement, minus the change of the
-  // spring energy, is dissipated by the damper while sticking, by friction while sliding.
+  // Budget (MODEL.md §6): the mean tangential force times the step's displacement (the
+  // trapezoid velocity Verlet applies), minus the change of the spring energy, is dissipated by
+  // the damper while sticking (which also takes the small energy change of the incremental
+  // Mindlin spring as S_t varies with the overlap), by friction while sliding (the damper is
+  // then part of the capped force).
   const T loss = 0.5 * dt * dot(m.tangential_force + f_t, v_t) - (spring - m.spring_energy);
   o.friction_loss = simd::select(sliding, loss, T{});
   const T tangential_damping = simd::select(sliding, T{}, loss);
@@ -108,6 +112,8 @@ template <class T>
   const T normal_damping = c_n * v_n;
   o.damping_loss = 0.5 * dt * (m.normal_damping + normal_damping) * v_n + tangential_damping;
   m.normal_damping = normal_damping;
+  // The rolling torques' budget is their mean -tau . omega dt: a torque capped at I |omega| / dt
+  // would be booked twice over by -tau . omega dt alone.
   o.rolling_loss = T{};
   if (with_rolling) {
     const V3<T> roll_i = rolling_torque(k.w_i, k.inertia_i, k.arm_i, fe, law.rolling, dt);

@@ -20,19 +20,14 @@ double damping_ratio_from_restitution(double restitution);
 
 // Normal spring: F_n^c = 4/3 E* sqrt(R*) delta^(3/2), S_n = 2 E* sqrt(R* delta),
 // U = 8/15 E* sqrt(R*) delta^(5/2).
-// The pair loop passes root = sqrt(R* delta), computed once per contact.
 struct HertzNormal {
   double e_star;  // effective Young's modulus E*, Pa
   double force(double r_eff, double delta) const {
-    return force_from_root(std::sqrt(r_eff * delta), delta);
+    return 4.0 / 3.0 * e_star * std::sqrt(r_eff * delta) * delta;
   }
   double stiffness(double r_eff, double delta) const {
-    return stiffness_from_root(std::sqrt(r_eff * delta));
+    return 2.0 * e_star * std::sqrt(r_eff * delta);
   }
-  double force_from_root(double root, double delta) const {
-    return 4.0 / 3.0 * e_star * root * delta;
-  }
-  double stiffness_from_root(double root) const { return 2.0 * e_star * root; }
   double energy(double r_eff, double delta) const {
     return 8.0 / 15.0 * e_star * std::sqrt(r_eff * delta) * delta * delta;
   }
@@ -57,9 +52,6 @@ struct RestitutionDamping {
   explicit RestitutionDamping(double restitution)
       : factor(2.0 * std::sqrt(5.0 / 6.0) *
                std::fabs(damping_ratio_from_restitution(restitution))) {}
-  double coefficient(double stiffness, double m_eff) const {
-    return factor * std::sqrt(stiffness * m_eff);
-  }
 };
 
 // Mindlin tangential spring S_t = 8 G* sqrt(R* delta) with history delta_t kept in the tangent
@@ -69,9 +61,8 @@ struct MindlinTangential {
   double friction;  // mu_s >= 0
 
   double stiffness(double r_eff, double delta) const {
-    return stiffness_from_root(std::sqrt(r_eff * delta));
+    return 8.0 * g_star * std::sqrt(r_eff * delta);
   }
-  double stiffness_from_root(double root) const { return 8.0 * g_star * root; }
 };
 
 // The composed law. Params come from physical inputs; slots hold derived constants.

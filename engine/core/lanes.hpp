@@ -109,6 +109,11 @@ template <typename F>  // f(l) -> pointer to the x of lane l's vector
 [[gnu::always_inline]] inline V3<Lanes> load3(F&& f) {
   return load3(f(0), f(1), f(2), f(3));
 }
+// Elements index[0..3] of an array of vectors (a std::vector<Vec3> of particle data, a Vec3*).
+template <class Vectors>
+[[gnu::always_inline]] inline V3<Lanes> load3(const Vectors& v, const std::uint32_t* index) {
+  return load3(&v[index[0]].x, &v[index[1]].x, &v[index[2]].x, &v[index[3]].x);
+}
 [[gnu::always_inline]] inline void store_lane(double* dst, const V3<Lanes>& v, int l) {
   store3(dst, v.x[l], v.y[l], v.z[l]);
 }
