@@ -26,6 +26,15 @@ find_package(GTest REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# The MPI backend of calibrations and sweeps (docs/cluster.md): on when MPI is found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(AGGFIT_WITH_MPI "Build the MPI backend (mpirun -n K aggfit calibrate|sweep)" ${MPI_CXX_FOUND})
+if(AGGFIT_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  message(STATUS "aggfit: MPI backend on (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "aggfit: MPI backend off")
+endif()
 
 add_library(aggfit_warnings INTERFACE)
 target_compile_options(aggfit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -16,6 +16,7 @@
 #include "app/report.hpp"
 #include "app/summary.hpp"
 #include "calibrate/core/calibration.hpp"
+#include "calibrate/mpi/cluster.hpp"
 #include "engine/io/output_dir.hpp"
 
 namespace aggfit::cli {
@@ -41,13 +42,21 @@ std::string short_params(const ParameterSpace& s, const std::vector<double>& x) 
 }  // namespace
 
 int run_calibrate(const CommonOptions& o) {
-  const Config config = load_config(o);
   const std::string config_dir = std::filesystem::path(o.config).parent_path().string();
+  auto threads_of = [&](const Config& c) {
+    return o.threads > 0 ? o.threads : static_cast<int>(c.integer("calibration.threads"));
+  };
+  if (mpi::is_worker())  // the same study, candidates from rank 0, nothing written
+    return mpi::serve([&] {
+      const Config c = load_config(o);
+      auto cal = std::make_shared<const Calibration>(c, config_dir, "", threads_of(c));
+      return mpi::WorkerStudy{cal, &cal->objective(), cal->threads()};
+    });
+  const Config config = load_config(o);
   OutputDir out(o.output);
   const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
-  const int threads =
-      o.threads > 0 ? o.threads : static_cast<int>(config.integer("calibration.threads"));
-  Calibration cal(config, config_dir, journal, threads, &g_stop);
+  Calibration cal(config, config_dir, journal, threads_of(config), &g_stop,
+                  mpi::backend({o.worker_timeout}));
   write_target_file((std::filesystem::path(o.output) / "target.h5").string(),
                     cal.objective().target());
 
@@ -92,6 +101,11 @@ int run_calibrate(const CommonOptions& o) {
   j["journal_entries_at_start"] = r.journal_loaded;
   j["wall_seconds"] = r.wall_seconds;
   j["threads"] = r.threads;
+  j["backend"] = r.backend;
+  if (r.backend == "mpi")
+    j["mpi"] = {{"ranks", mpi::size()},
+                {"lost_workers", r.lost_workers},
+                {"lost_candidates", r.lost_candidates}};
   j["aggregate_seeds"] = r.best_candidate.seeds;
   j["flags"] = r.flags;
   j["uncertainty"] = r.uncertainty ? (r.uncertainty_relative ? "relative" : "absolute") : "none";
@@ -139,8 +153,9 @@ int run_calibrate(const CommonOptions& o) {
   if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf(
         "aggfit calibrate: %s, %d evaluations (%ld simulated, %ld from the journal), %.3g s on %d "
-        "threads\n",
-        r.driver.c_str(), r.evaluations, r.simulated, r.cache_hits, r.wall_seconds, r.threads);
+        "threads%s\n",
+        r.driver.c_str(), r.evaluations, r.simulated, r.cache_hits, r.wall_seconds, r.threads,
+        mpi_ranks_text(r.backend).c_str());
     std::printf("  %s\n", r.termination.c_str());
     for (const ParameterEstimate& e : r.parameters)
       std::printf("  %-26s %12.5g   95 %% interval [%.4g, %.4g]%s\n", e.path.c_str(), e.value,

@@ -15,6 +15,7 @@ struct CommonOptions {
   bool json = false;              // --json: summary JSON on stdout
   int threads = 0;                // --threads (0: from config)
   bool progress = true;           // --no-progress disables it
+  double worker_timeout = 0;      // --worker-timeout (calibrate, sweep under MPI; 0: automatic)
 };
 
 // `aggfit import FILE... -o DIR`: the config is optional (--config).

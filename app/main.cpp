@@ -5,6 +5,7 @@
 
 #include "app/commands.hpp"
 #include "app/report.hpp"
+#include "calibrate/mpi/cluster.hpp"
 #include "engine/core/errors.hpp"
 
 #ifndef AGGFIT_VERSION
@@ -23,9 +24,20 @@ void add_common(CLI::App* cmd, aggfit::cli::CommonOptions& o) {
   cmd->add_flag("!--no-progress", o.progress, "do not show progress on stderr");
 }
 
+// Studies that spread over MPI ranks (docs/cluster.md).
+void add_mpi(CLI::App* cmd, aggfit::cli::CommonOptions& o) {
+  cmd->add_option("--worker-timeout", o.worker_timeout,
+                  "under MPI: seconds without an answer before a worker rank is declared lost "
+                  "(default: automatic)")
+      ->check(CLI::PositiveNumber);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun/srun every rank runs this same command line; rank 0 runs the command, the
+  // others serve its candidates (calibrate, sweep) or wait (docs/cluster.md).
+  const aggfit::mpi::Session mpi_session(argc, argv);
   CLI::App app{"aggfit " AGGFIT_VERSION
                " - DEM calibration of nanostructured aggregates against nanoindentation"};
   app.set_version_flag("--version", std::string("aggfit ") + AGGFIT_VERSION);
@@ -82,11 +94,13 @@ int main(int argc, char** argv) {
       "calibrate",
       "fit config keys to measured curves: summary.json, calibrated.yaml, report.html");
   add_common(cal, calibrate);
+  add_mpi(cal, calibrate);
   aggfit::cli::CommonOptions sweep;
   CLI::App* swp = app.add_subcommand(
       "sweep",
       "sensitivity study: one-at-a-time (Table 2), grid, LHS, Sobol, Morris, Sobol indices");
   add_common(swp, sweep);
+  add_mpi(swp, sweep);
   std::string report_dir;
   CLI::App* rep =
       app.add_subcommand("report", "regenerate DIR/report.html from a calibration's journal");
@@ -99,6 +113,13 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  if (aggfit::mpi::active() && !cal->parsed() && !swp->parsed()) {
+    if (aggfit::mpi::is_worker()) return 0;  // only calibrate and sweep use several ranks
+    std::fprintf(stderr,
+                 "aggfit: note: only calibrate and sweep use several MPI ranks; ranks 1..%d "
+                 "stay idle\n",
+                 aggfit::mpi::size() - 1);
+  }
   try {
     if (sim->parsed()) return aggfit::cli::run_simulate(simulate);
     if (gen->parsed()) return aggfit::cli::run_generate(generate);

@@ -2,6 +2,8 @@
 
 #include <iostream>
 
+#include "calibrate/mpi/cluster.hpp"
+
 namespace aggfit::cli {
 
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
@@ -11,6 +13,11 @@ bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
   out.commit();
   if (json) std::cout << text;
   return !json;
+}
+
+std::string mpi_ranks_text(const std::string& backend) {
+  if (backend != "mpi") return "";
+  return " of " + std::to_string(mpi::size() - 1) + " MPI worker ranks";
 }
 
 }  // namespace aggfit::cli

@@ -14,4 +14,7 @@ namespace aggfit::cli {
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json);
 
+// For a study's one-line summary: "" with the OpenMP backend, " on K MPI worker ranks" with MPI.
+std::string mpi_ranks_text(const std::string& backend);
+
 }  // namespace aggfit::cli

@@ -16,6 +16,7 @@
 #include "app/html.hpp"
 #include "app/progress.hpp"
 #include "app/summary.hpp"
+#include "calibrate/mpi/cluster.hpp"
 #include "calibrate/sweep/sweep.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
@@ -198,11 +199,19 @@ std::string report(const SweepResult& r, const std::string& md) {
 }  // namespace
 
 int run_sweep(const CommonOptions& o) {
+  auto threads_of = [&](const Config& c) {
+    return o.threads > 0 ? o.threads : static_cast<int>(c.integer("sweep.threads"));
+  };
+  if (mpi::is_worker())  // the same study, runs from rank 0, nothing written
+    return mpi::serve([&] {
+      const Config c = load_config(o);
+      auto sweep = std::make_shared<const Sweep>(c, "", threads_of(c));
+      return mpi::WorkerStudy{sweep, &sweep->objective(), sweep->threads()};
+    });
   const Config config = load_config(o);
   OutputDir out(o.output);
   const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
-  const int threads = o.threads > 0 ? o.threads : static_cast<int>(config.integer("sweep.threads"));
-  Sweep sweep(config, journal, threads, &g_stop);
+  Sweep sweep(config, journal, threads_of(config), &g_stop, mpi::backend({o.worker_timeout}));
   std::fprintf(stderr, "aggfit sweep: %s design, %zu runs\n", config.text("sweep.design").c_str(),
                sweep.run_count());
   g_stop.store(false);
@@ -255,6 +264,11 @@ int run_sweep(const CommonOptions& o) {
   j["failed"] = r.failed;
   j["wall_seconds"] = r.wall_seconds;
   j["threads"] = r.threads;
+  j["backend"] = r.backend;
+  if (r.backend == "mpi")
+    j["mpi"] = {{"ranks", mpi::size()},
+                {"lost_workers", r.lost_workers},
+                {"lost_candidates", r.lost_candidates}};
   j["stopped"] = r.stopped;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   for (const SweepRun& run : r.runs) {
@@ -301,9 +315,9 @@ int run_sweep(const CommonOptions& o) {
   if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf(
         "aggfit sweep: %s, %zu runs (%ld simulated, %ld from the journal, %ld failed), %.3g s on "
-        "%d threads\n",
+        "%d threads%s\n",
         r.design.c_str(), r.runs.size(), r.simulated, r.cache_hits, r.failed, r.wall_seconds,
-        r.threads);
+        r.threads, mpi_ranks_text(r.backend).c_str());
     if (!md.empty()) std::printf("%s\n", md.c_str());
     std::printf("  wrote %s/{summary.json, sweep.h5, table.csv, table.md, report.html}\n",
                 o.output.c_str());

@@ -24,3 +24,10 @@ target_include_directories(aggfit_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aggfit_calibrate PUBLIC aggfit::engine OpenMP::OpenMP_CXX
                                        PRIVATE Ceres::ceres NLopt::nlopt Eigen3::Eigen aggfit_warnings)
 target_compile_definitions(aggfit_calibrate PRIVATE AGGFIT_VERSION="${PROJECT_VERSION}")
+# The MPI backend (mpi.h only in mpi_cluster.cpp); without MPI the inert no_mpi.cpp.
+if(AGGFIT_WITH_MPI)
+  target_sources(aggfit_calibrate PRIVATE mpi/mpi_cluster.cpp)
+  target_link_libraries(aggfit_calibrate PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(aggfit_calibrate PRIVATE mpi/no_mpi.cpp)
+endif()

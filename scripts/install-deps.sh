@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libopenmpi-dev openmpi-bin
   gnuplot-nox
 )
 

@@ -44,13 +44,13 @@ double extrapolated(const Parameter& p, double u) {
 
 Calibration::Calibration(const Config& config, const std::string& config_dir,
                          const std::string& journal_path, int threads,
-                         const std::atomic<bool>* stop)
+                         const std::atomic<bool>* stop, const EvaluatorFactory& backend)
     : Calibration(config, load_target(config.text("calibration.data"), config_dir, config),
-                  journal_path, threads, stop) {}
+                  journal_path, threads, stop, backend) {}
 
 Calibration::Calibration(const Config& config, MeasuredTarget target,
                          const std::string& journal_path, int threads,
-                         const std::atomic<bool>* stop)
+                         const std::atomic<bool>* stop, const EvaluatorFactory& backend)
     : threads_(threads > 0 ? threads : omp_get_num_procs()), stop_(stop) {
   ParameterSpace space = ParameterSpace::from_config(config);
   options_ = DriverOptions::from_config(config);
@@ -60,7 +60,7 @@ Calibration::Calibration(const Config& config, MeasuredTarget target,
   for (const Parameter& p : objective_->space().parameters()) paths.push_back(p.path);
   journal_ =
       std::make_unique<Journal>(journal_path, objective_->config_hash(), paths, AGGFIT_VERSION);
-  evaluator_ = std::make_unique<OpenMpEvaluator>(*objective_, *journal_, threads_, stop_);
+  evaluator_ = (backend ? backend : openmp_evaluator())(*objective_, *journal_, threads_, stop_);
   profile_points_ = static_cast<int>(config.integer("calibration.profile_points"));
   fresh_seeds_ = static_cast<int>(config.integer("calibration.fresh_seeds"));
   first_seed_ = config.integer("calibration.first_seed");
@@ -73,7 +73,8 @@ CalibrationResult Calibration::run(
   const auto t0 = std::chrono::steady_clock::now();
   CalibrationResult res;
   res.driver = options_.driver;
-  res.threads = threads_;
+  res.threads = evaluator_->width();
+  res.backend = evaluator_->backend();
   res.journal_loaded = journal_->loaded();
   const ParameterSpace& space = objective_->space();
   const std::size_t n = space.size();
@@ -244,6 +245,8 @@ CalibrationResult Calibration::run(
   res.simulated = evaluator_->stats().simulated;
   res.cache_hits = evaluator_->stats().cache_hits;
   res.failed = evaluator_->stats().failed;
+  res.lost_workers = evaluator_->stats().lost_workers;
+  res.lost_candidates = evaluator_->stats().lost_candidates;
   res.stopped = stop_ && stop_->load();
   if (res.stopped) res.termination = "stopped by signal: best so far";
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -47,7 +47,9 @@ struct CalibrationResult {
   long simulated = 0, cache_hits = 0, failed = 0;
   std::size_t journal_loaded = 0;
   double wall_seconds = 0;
-  int threads = 1;
+  int threads = 1;                             // candidates at once
+  std::string backend;                         // "openmp", "mpi"
+  long lost_workers = 0, lost_candidates = 0;  // MPI (EvaluatorStats)
   bool stopped = false;
 };
 
@@ -62,22 +64,26 @@ struct CalibrationProgress {
 class Calibration {
  public:
   // `config_dir` resolves a relative calibration.data; `journal_path` empty: in memory.
+  // `backend` builds the evaluator (default: OpenMP threads; calibrate/mpi: worker ranks).
   Calibration(const Config& config, const std::string& config_dir, const std::string& journal_path,
-              int threads, const std::atomic<bool>* stop = nullptr);
+              int threads, const std::atomic<bool>* stop = nullptr,
+              const EvaluatorFactory& backend = {});
   // The same with the target given (twin experiments, tests).
   Calibration(const Config& config, MeasuredTarget target, const std::string& journal_path,
-              int threads, const std::atomic<bool>* stop = nullptr);
+              int threads, const std::atomic<bool>* stop = nullptr,
+              const EvaluatorFactory& backend = {});
   ~Calibration();
 
   CalibrationResult run(const std::function<void(const CalibrationProgress&)>& progress = {});
 
   const Objective& objective() const { return *objective_; }
+  int threads() const { return threads_; }  // candidates at once in this process
   const Journal& journal() const { return *journal_; }
 
  private:
   std::unique_ptr<Objective> objective_;
   std::unique_ptr<Journal> journal_;
-  std::unique_ptr<OpenMpEvaluator> evaluator_;
+  std::unique_ptr<Evaluator> evaluator_;
   DriverOptions options_;
   int threads_;
   int profile_points_, fresh_seeds_;

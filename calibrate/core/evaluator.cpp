@@ -8,12 +8,11 @@
 
 namespace aggfit {
 
-OpenMpEvaluator::OpenMpEvaluator(const Objective& objective, Journal& journal, int threads,
-                                 const std::atomic<bool>* stop)
-    : objective_(objective), journal_(journal), threads_(threads), stop_(stop) {}
+Evaluator::Evaluator(const Objective& objective, Journal& journal, const std::atomic<bool>* stop)
+    : objective_(objective), journal_(journal), stop_(stop) {}
 
-std::vector<Evaluation> OpenMpEvaluator::evaluate(const std::vector<Candidate>& batch,
-                                                  const OnEvaluated& on_evaluated) {
+std::vector<Evaluation> Evaluator::evaluate(const std::vector<Candidate>& batch,
+                                            const OnEvaluated& on_evaluated) {
   std::vector<Evaluation> out(batch.size());
   std::vector<std::size_t> todo;
   std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (index, first index of its key)
@@ -32,34 +31,24 @@ std::vector<Evaluation> OpenMpEvaluator::evaluate(const std::vector<Candidate>& 
       out[i].cached = true;
       if (out[i].ok()) objective_.score(out[i], batch[i].seeds.size());  // weights may differ
       ++stats_.cache_hits;
-      if (on_evaluated) {
-        std::lock_guard<std::mutex> lock(report);
-        on_evaluated(i, batch[i], out[i]);
-      }
+      if (on_evaluated) on_evaluated(i, batch[i], out[i]);
     } else {
       todo.push_back(i);
     }
   }
-  // Inside another parallel region (a multi-start driver) this runs on the calling thread.
-  const int threads =
-      omp_in_parallel() ? 1 : std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
-#pragma omp parallel for schedule(dynamic) num_threads(threads)
-  for (std::size_t j = 0; j < todo.size(); ++j) {
-    const std::size_t i = todo[j];
-    Evaluation e;
-    if (stop_ && stop_->load()) {
-      e.status = "cancelled";
-    } else {
-      e = objective_.evaluate(batch[i]);
-      journal_.add(objective_.key(batch[i]), batch[i], e);
-      ++stats_.simulated;
-      if (!e.ok()) ++stats_.failed;
-    }
-    out[i] = e;
-    if (on_evaluated) {
+  if (!todo.empty()) {
+    run(batch, todo, [&](std::size_t i, Evaluation e) {
+      // Only finished simulations are journaled: not "cancelled", not "lost" (a worker that
+      // died), so a resumed study runs those again.
+      if (e.status != "cancelled" && e.status.rfind("lost", 0) != 0) {
+        journal_.add(objective_.key(batch[i]), batch[i], e);
+        ++stats_.simulated;
+        if (!e.ok()) ++stats_.failed;
+      }
       std::lock_guard<std::mutex> lock(report);
-      on_evaluated(i, batch[i], out[i]);
-    }
+      out[i] = std::move(e);
+      if (on_evaluated) on_evaluated(i, batch[i], out[i]);
+    });
   }
   for (const auto& [i, first] : repeats) {
     out[i] = out[first];
@@ -68,6 +57,35 @@ std::vector<Evaluation> OpenMpEvaluator::evaluate(const std::vector<Candidate>& 
     if (on_evaluated) on_evaluated(i, batch[i], out[i]);
   }
   return out;
+}
+
+OpenMpEvaluator::OpenMpEvaluator(const Objective& objective, Journal& journal, int threads,
+                                 const std::atomic<bool>* stop)
+    : Evaluator(objective, journal, stop), threads_(threads) {}
+
+void OpenMpEvaluator::run(const std::vector<Candidate>& batch, const std::vector<std::size_t>& todo,
+                          const Finished& finished) {
+  // Inside another parallel region (a multi-start driver) this runs on the calling thread.
+  const int threads =
+      omp_in_parallel() ? 1 : std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+  for (std::size_t j = 0; j < todo.size(); ++j) {
+    const std::size_t i = todo[j];
+    Evaluation e;
+    if (stopped()) {
+      e.status = "cancelled";
+    } else {
+      e = objective_.evaluate(batch[i]);
+    }
+    finished(i, std::move(e));
+  }
+}
+
+EvaluatorFactory openmp_evaluator() {
+  return [](const Objective& objective, Journal& journal, int threads,
+            const std::atomic<bool>* stop) -> std::unique_ptr<Evaluator> {
+    return std::make_unique<OpenMpEvaluator>(objective, journal, threads, stop);
+  };
 }
 
 }  // namespace aggfit

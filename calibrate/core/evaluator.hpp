@@ -1,12 +1,14 @@
 // The one interface between drivers and simulations: evaluate a batch of candidates, get each
-// result as it finishes. Backend here: OpenMP threads, one single-threaded deterministic
-// simulation per candidate, so a result never depends on what runs beside it (an MPI backend
-// goes behind the same interface). Every evaluation goes through the journal: cached
-// candidates are not run again, finished ones are journaled at once.
+// result as it finishes. Every candidate is one deterministic simulation (one single-threaded
+// indentation per seed), so a result never depends on where or beside what it ran. Every
+// evaluation goes through the journal: cached candidates are not run again, the same
+// candidate twice in a batch runs once, finished ones are journaled at once. Backends:
+// OpenMP threads (here) and MPI worker ranks (calibrate/mpi).
 #pragma once
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,40 +17,69 @@
 
 namespace aggfit {
 
-// Called once per candidate of a batch, from the thread that finished it, one at a time.
+// Called once per candidate of a batch, from the thread that evaluated or received it, one
+// at a time.
 using OnEvaluated = std::function<void(std::size_t index, const Candidate&, const Evaluation&)>;
-
-class Evaluator {
- public:
-  virtual ~Evaluator() = default;
-  // Results in batch order. May be called concurrently (multi-start drivers).
-  virtual std::vector<Evaluation> evaluate(const std::vector<Candidate>& batch,
-                                           const OnEvaluated& on_evaluated = {}) = 0;
-  // Threads (or workers) that run candidates at once.
-  virtual int width() const = 0;
-};
 
 struct EvaluatorStats {
   std::atomic<long> simulated{0}, cache_hits{0}, failed{0};
+  // MPI: workers declared lost (no answer within the timeout) and candidates they lost
+  // (run again elsewhere; a candidate lost twice comes back "lost: ..." and is not journaled).
+  std::atomic<long> lost_workers{0}, lost_candidates{0};
 };
 
-// OpenMP backend with the journal as cache. `stop` (SIGINT, budget) makes candidates not yet
-// started come back "cancelled"; those already running finish and are journaled.
+class Evaluator {
+ public:
+  // `stop` (SIGINT, budget): candidates not yet started come back "cancelled"; those already
+  // running finish and are journaled.
+  Evaluator(const Objective& objective, Journal& journal, const std::atomic<bool>* stop);
+  virtual ~Evaluator() = default;
+  Evaluator(const Evaluator&) = delete;
+  Evaluator& operator=(const Evaluator&) = delete;
+
+  // Results in batch order. May be called concurrently (multi-start drivers).
+  std::vector<Evaluation> evaluate(const std::vector<Candidate>& batch,
+                                   const OnEvaluated& on_evaluated = {});
+  // Candidates run at once (threads, or the worker ranks' threads).
+  virtual int width() const = 0;
+  virtual std::string backend() const = 0;  // "openmp", "mpi"
+  const EvaluatorStats& stats() const { return stats_; }
+
+ protected:
+  // Runs batch[i] for every i in `todo` (none cached, no repeats) and calls `finished` once
+  // for each, with its evaluation ("cancelled" when stopped before it started).
+  using Finished = std::function<void(std::size_t i, Evaluation e)>;
+  virtual void run(const std::vector<Candidate>& batch, const std::vector<std::size_t>& todo,
+                   const Finished& finished) = 0;
+  bool stopped() const { return stop_ && stop_->load(); }
+
+  const Objective& objective_;
+  Journal& journal_;
+  EvaluatorStats stats_;
+
+ private:
+  const std::atomic<bool>* stop_;
+};
+
+// Builds the evaluator of a study (Calibration, Sweep): `threads` candidates at once.
+using EvaluatorFactory = std::function<std::unique_ptr<Evaluator>(
+    const Objective&, Journal&, int threads, const std::atomic<bool>* stop)>;
+
+// OpenMP backend: one thread per candidate, dynamic schedule.
 class OpenMpEvaluator : public Evaluator {
  public:
   OpenMpEvaluator(const Objective& objective, Journal& journal, int threads,
                   const std::atomic<bool>* stop = nullptr);
-  std::vector<Evaluation> evaluate(const std::vector<Candidate>& batch,
-                                   const OnEvaluated& on_evaluated = {}) override;
   int width() const override { return threads_; }
-  const EvaluatorStats& stats() const { return stats_; }
+  std::string backend() const override { return "openmp"; }
 
  private:
-  const Objective& objective_;
-  Journal& journal_;
+  void run(const std::vector<Candidate>& batch, const std::vector<std::size_t>& todo,
+           const Finished& finished) override;
   int threads_;
-  const std::atomic<bool>* stop_;
-  EvaluatorStats stats_;
 };
+
+// The factory of OpenMpEvaluator (the default of every study).
+EvaluatorFactory openmp_evaluator();
 
 }  // namespace aggfit

@@ -47,7 +47,7 @@ double output_value(const Evaluation& e, const std::string& name) {
 }
 
 Sweep::Sweep(const Config& config, const std::string& journal_path, int threads,
-             const std::atomic<bool>* stop)
+             const std::atomic<bool>* stop, const EvaluatorFactory& backend)
     : config_(config), threads_(threads > 0 ? threads : omp_get_num_procs()), stop_(stop) {
   design_ = config.text("sweep.design");
   samples_ = static_cast<int>(config.integer("sweep.samples"));
@@ -159,7 +159,7 @@ Sweep::Sweep(const Config& config, const std::string& journal_path, int threads,
   for (const auto& p : parameters_) paths.push_back(p.path);
   journal_ =
       std::make_unique<Journal>(journal_path, objective_->config_hash(), paths, AGGFIT_VERSION);
-  evaluator_ = std::make_unique<OpenMpEvaluator>(*objective_, *journal_, threads_, stop_);
+  evaluator_ = (backend ? backend : openmp_evaluator())(*objective_, *journal_, threads_, stop_);
 }
 
 Sweep::~Sweep() = default;
@@ -170,7 +170,8 @@ SweepResult Sweep::run(const std::function<void(long, std::size_t)>& progress) {
   r.design = design_;
   r.parameters = parameters_;
   r.outputs = outputs_;
-  r.threads = threads_;
+  r.threads = evaluator_->width();
+  r.backend = evaluator_->backend();
   r.journal_loaded = journal_->loaded();
   long done = 0;
   const std::vector<Evaluation> e =
@@ -219,6 +220,8 @@ SweepResult Sweep::run(const std::function<void(long, std::size_t)>& progress) {
   r.simulated = evaluator_->stats().simulated;
   r.cache_hits = evaluator_->stats().cache_hits;
   r.failed = evaluator_->stats().failed;
+  r.lost_workers = evaluator_->stats().lost_workers;
+  r.lost_candidates = evaluator_->stats().lost_candidates;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

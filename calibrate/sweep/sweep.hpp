@@ -50,7 +50,9 @@ struct SweepResult {
   long simulated = 0, cache_hits = 0, failed = 0;
   std::size_t journal_loaded = 0;
   double wall_seconds = 0;
-  int threads = 1;
+  int threads = 1;      // candidates at once
+  std::string backend;  // "openmp", "mpi"
+  long lost_workers = 0, lost_candidates = 0;
   bool stopped = false;
 };
 
@@ -59,13 +61,15 @@ double output_value(const Evaluation& e, const std::string& name);
 
 class Sweep {
  public:
+  // `backend` builds the evaluator (default: OpenMP threads; calibrate/mpi: worker ranks).
   Sweep(const Config& config, const std::string& journal_path, int threads,
-        const std::atomic<bool>* stop = nullptr);
+        const std::atomic<bool>* stop = nullptr, const EvaluatorFactory& backend = {});
   ~Sweep();
   // How many runs the design costs (printed before it starts).
   std::size_t run_count() const { return candidates_.size(); }
   SweepResult run(const std::function<void(long done, std::size_t total)>& progress = {});
   const Objective& objective() const { return *objective_; }
+  int threads() const { return threads_; }  // candidates at once in this process
 
  private:
   Config config_;
@@ -79,7 +83,7 @@ class Sweep {
   std::uint64_t seed_;
   std::unique_ptr<Objective> objective_;
   std::unique_ptr<Journal> journal_;
-  std::unique_ptr<OpenMpEvaluator> evaluator_;
+  std::unique_ptr<Evaluator> evaluator_;
   int threads_;
   const std::atomic<bool>* stop_;
 };

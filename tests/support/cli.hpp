@@ -35,10 +35,10 @@ inline std::string read_all(const std::filesystem::path& p) {
   return ss.str();
 }
 
-#ifdef AGGFIT_BINARY
-inline CliRun run_aggfit(const std::string& args, const std::string& prefix = "aggfit_") {
+// Runs a shell command line: exit code, stdout, stderr (through a file of the test's own).
+inline CliRun run_command(const std::string& command, const std::string& prefix) {
   const std::filesystem::path err_file = test_temp(prefix, "stderr.txt");
-  const std::string cmd = std::string(AGGFIT_BINARY) + " " + args + " 2>" + err_file.string();
+  const std::string cmd = command + " 2>" + err_file.string();
   CliRun r;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -47,6 +47,11 @@ inline CliRun run_aggfit(const std::string& args, const std::string& prefix = "a
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = read_all(err_file);
   return r;
+}
+
+#ifdef AGGFIT_BINARY
+inline CliRun run_aggfit(const std::string& args, const std::string& prefix = "aggfit_") {
+  return run_command(std::string(AGGFIT_BINARY) + " " + args, prefix);
 }
 #endif
 

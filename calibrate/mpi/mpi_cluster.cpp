@@ -1,0 +1,574 @@
+// The MPI backend (calibrate/mpi/cluster.hpp). Protocol on MPI_COMM_WORLD, all messages bytes:
+//   worker -> 0  kHello   {usable, threads, host, error}       once, after building the study
+//   0 -> worker  kWork    {dispatch id, candidate}              whenever the worker has a free slot
+//   worker -> 0  kResult  {dispatch id, evaluation}             as each candidate finishes
+//   0 -> worker  kRelease {}                                    once, at the end of the command
+//   worker -> 0  kReleased {}                                   the answer: nothing is in flight
+// So every message has arrived when the ranks finalize, and MPI_Finalize need not wait for the
+// others (Open MPI's async_mpi_finalize): a rank that died does not hold up the end.
+// Rank 0 makes MPI calls from several threads (multi-start drivers call the evaluator
+// concurrently), one at a time under a mutex: MPI_THREAD_SERIALIZED. A worker's MPI calls are
+// all on its main thread; its other threads only simulate.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "calibrate/mpi/cluster.hpp"
+#include "engine/core/errors.hpp"
+
+namespace aggfit::mpi {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+enum Tag : int { kHello = 1, kWork = 2, kResult = 3, kRelease = 4, kReleased = 5 };
+
+// ---- Messages: fixed-width fields in native byte order (one binary on a homogeneous cluster).
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    const auto* p = reinterpret_cast<const char*>(&v);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  void put(const std::string& s) {
+    put(static_cast<std::uint64_t>(s.size()));
+    bytes_.insert(bytes_.end(), s.begin(), s.end());
+  }
+  template <class T>
+  void put(const std::vector<T>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    for (const T& x : v) put(x);
+  }
+  const std::vector<char>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<char> bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<char>& b) : b_(b) {}
+  template <class T>
+  void get(T& v) {
+    need(sizeof(T));
+    std::memcpy(&v, b_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+  }
+  void get(std::string& s) {
+    std::uint64_t n = 0;
+    get(n);
+    need(n);
+    s.assign(b_.data() + at_, n);
+    at_ += n;
+  }
+  template <class T>
+  void get(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    get(n);
+    need(n);  // at least a byte each: a corrupt count cannot allocate without bound
+    v.resize(n);
+    for (T& x : v) get(x);
+  }
+
+ private:
+  void need(std::size_t n) const {
+    if (b_.size() - at_ < n) throw std::runtime_error("aggfit mpi: truncated message");
+  }
+  const std::vector<char>& b_;
+  std::size_t at_ = 0;
+};
+
+void put(Writer& w, const Candidate& c) {
+  w.put(c.x);
+  w.put(c.seeds);
+  w.put(c.phase);
+  w.put(c.order);
+}
+void get(Reader& r, Candidate& c) {
+  r.get(c.x);
+  r.get(c.seeds);
+  r.get(c.phase);
+  r.get(c.order);
+}
+void put(Writer& w, const Evaluation& e) {
+  w.put(e.status);
+  w.put(e.objective);
+  w.put(e.residuals);
+  w.put(e.curve);
+  w.put(e.features);
+  w.put(e.wall_seconds);
+}
+void get(Reader& r, Evaluation& e) {
+  r.get(e.status);
+  r.get(e.objective);
+  r.get(e.residuals);
+  r.get(e.curve);
+  r.get(e.features);
+  r.get(e.wall_seconds);
+}
+
+void send(const Writer& w, int to, Tag tag) {
+  MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+}
+
+// Receives the message `status` announced (after a probe).
+std::vector<char> receive(const MPI_Status& status) {
+  int count = 0;
+  MPI_Get_count(&status, MPI_BYTE, &count);
+  std::vector<char> b(static_cast<std::size_t>(std::max(count, 0)));
+  MPI_Recv(b.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  return b;
+}
+
+// Probes without blocking; true and `status` set when a message is waiting.
+bool probe(int from, int tag, MPI_Status& status) {
+  int flag = 0;
+  if (MPI_Iprobe(from, tag, MPI_COMM_WORLD, &flag, &status) != MPI_SUCCESS) return false;
+  return flag != 0;
+}
+
+std::string processor_name() {
+  char name[MPI_MAX_PROCESSOR_NAME] = {};
+  int length = 0;
+  MPI_Get_processor_name(name, &length);
+  return std::string(name, static_cast<std::size_t>(std::max(length, 0)));
+}
+
+// ---- The process's state.
+
+struct Worker {
+  int rank = 0;
+  int threads = 0;
+  std::string host;
+  bool usable = false;  // set up the study
+  bool lost = false;    // declared lost: gets nothing more
+  int busy = 0;         // candidates in flight
+};
+
+struct State {
+  bool initialized = false;  // MPI_Init_thread called by the Session
+  int rank = 0, size = 1;
+  bool released = false;  // rank 0: kRelease sent to the workers; a worker: received
+  bool hello_done = false;
+  std::vector<Worker> workers;  // rank 0: ranks 1..size-1
+  std::mutex mutex;             // rank 0: every MPI call and the dispatch state
+};
+
+State& state() {
+  static State s;
+  return s;
+}
+
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+// Rank 0: waits for every worker's kHello (once per process).
+void collect_hellos(State& s) {
+  if (s.hello_done) return;
+  s.hello_done = true;
+  s.workers.resize(static_cast<std::size_t>(s.size - 1));
+  for (int r = 1; r < s.size; ++r) s.workers[static_cast<std::size_t>(r - 1)].rank = r;
+  const auto deadline = Clock::now() + std::chrono::minutes(10);
+  int heard = 0;
+  std::string first_error;
+  while (heard < s.size - 1) {
+    MPI_Status st;
+    if (!probe(MPI_ANY_SOURCE, kHello, st)) {
+      if (Clock::now() > deadline) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      continue;
+    }
+    const std::vector<char> b = receive(st);
+    Worker& w = s.workers[static_cast<std::size_t>(st.MPI_SOURCE - 1)];
+    Reader r(b);
+    std::uint8_t usable = 0;
+    std::int32_t threads = 0;
+    std::string error;
+    r.get(usable);
+    r.get(threads);
+    r.get(w.host);
+    r.get(error);
+    w.usable = usable != 0 && threads > 0;
+    w.threads = threads;
+    ++heard;
+    if (!w.usable) {
+      std::fprintf(stderr, "aggfit: MPI rank %d on %s cannot run the study (%s): left out\n",
+                   w.rank, w.host.c_str(), error.c_str());
+      if (first_error.empty()) first_error = "rank " + std::to_string(w.rank) + ": " + error;
+    }
+  }
+  int usable = 0;
+  for (Worker& w : s.workers) {
+    if (w.host.empty() && !w.usable) {
+      w.lost = true;
+      std::fprintf(stderr, "aggfit: MPI rank %d did not report in within 10 minutes: left out\n",
+                   w.rank);
+    }
+    usable += w.usable ? 1 : 0;
+  }
+  if (usable == 0)
+    throw ConfigError("no MPI worker rank could run the study" +
+                      (first_error.empty() ? std::string() : " (" + first_error + ")"));
+}
+
+// Rank 0: releases every worker and waits for the answers of those not declared lost.
+void release_workers(State& s) {
+  if (s.released) return;
+  s.released = true;
+  const Writer empty;
+  for (int r = 1; r < s.size; ++r) send(empty, r, kRelease);
+  std::vector<bool> waiting(static_cast<std::size_t>(s.size), true);
+  waiting[0] = false;
+  for (const Worker& w : s.workers)
+    if (w.lost) waiting[static_cast<std::size_t>(w.rank)] = false;
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (std::find(waiting.begin(), waiting.end(), true) != waiting.end() &&
+         Clock::now() < deadline) {
+    MPI_Status st;
+    if (probe(MPI_ANY_SOURCE, MPI_ANY_TAG, st)) {
+      receive(st);  // late results and hellos are dropped
+      if (st.MPI_TAG == kReleased) waiting[static_cast<std::size_t>(st.MPI_SOURCE)] = false;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+}
+
+// A worker: answers rank 0's release.
+void answer_release(State& s) {
+  s.released = true;
+  send(Writer(), 0, kReleased);
+}
+
+// ---- Rank 0's evaluator.
+
+class MpiEvaluator : public Evaluator {
+ public:
+  MpiEvaluator(const Objective& objective, Journal& journal, const std::atomic<bool>* stop,
+               const Options& options)
+      : Evaluator(objective, journal, stop), options_(options) {
+    State& s = state();
+    std::lock_guard<std::mutex> lock(s.mutex);
+    collect_hellos(s);
+    for (const Worker& w : s.workers)
+      if (w.usable && !w.lost) width_ += w.threads;
+  }
+  int width() const override { return width_; }
+  std::string backend() const override { return "mpi"; }
+
+ private:
+  struct Job {
+    const Candidate* candidate = nullptr;
+    std::size_t index = 0;
+    int attempts = 0;  // dispatches so far
+    bool done = false;
+    Evaluation result;
+  };
+  struct InFlight {
+    Job* job;
+    int worker;  // index into State::workers
+    Clock::time_point sent;
+  };
+
+  void run(const std::vector<Candidate>& batch, const std::vector<std::size_t>& todo,
+           const Finished& finished) override {
+    std::vector<Job> jobs(todo.size());
+    State& s = state();
+    {
+      std::lock_guard<std::mutex> lock(s.mutex);
+      for (std::size_t j = 0; j < todo.size(); ++j) {
+        jobs[j].candidate = &batch[todo[j]];
+        jobs[j].index = todo[j];
+        queue_.push_back(&jobs[j]);
+      }
+    }
+    std::size_t reported = 0;
+    std::vector<bool> told(jobs.size(), false);
+    while (reported < jobs.size()) {
+      std::vector<std::size_t> ready;
+      {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        pump(s);
+        for (std::size_t j = 0; j < jobs.size(); ++j)
+          if (jobs[j].done && !told[j]) ready.push_back(j), told[j] = true;
+      }
+      for (std::size_t j : ready) finished(jobs[j].index, std::move(jobs[j].result));
+      reported += ready.size();
+      if (ready.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
+  double timeout() const {
+    if (options_.worker_timeout > 0) return options_.worker_timeout;
+    if (slowest_ <= 0) return 3600;
+    return std::max(60.0, 20 * slowest_);
+  }
+
+  // Under the state's mutex: results in, lost workers out, new candidates out.
+  void pump(State& s) {
+    const Clock::time_point now = Clock::now();
+    MPI_Status st;
+    while (probe(MPI_ANY_SOURCE, kResult, st)) {
+      const std::vector<char> b = receive(st);
+      Reader r(b);
+      std::uint64_t id = 0;
+      r.get(id);
+      const auto it = in_flight_.find(id);
+      if (it == in_flight_.end()) continue;  // from a worker already declared lost
+      Evaluation e;
+      get(r, e);
+      --s.workers[static_cast<std::size_t>(it->second.worker)].busy;
+      slowest_ = std::max(slowest_, std::chrono::duration<double>(now - it->second.sent).count());
+      it->second.job->result = std::move(e);
+      it->second.job->done = true;
+      in_flight_.erase(it);
+    }
+    const double limit = timeout();
+    for (std::size_t w = 0; w < s.workers.size(); ++w) {
+      bool overdue = false;
+      for (const auto& [id, f] : in_flight_)
+        overdue |= f.worker == static_cast<int>(w) &&
+                   std::chrono::duration<double>(now - f.sent).count() > limit;
+      if (overdue) declare_lost(s, static_cast<int>(w), limit);
+    }
+    if (stopped()) {
+      for (Job* j : queue_) j->result.status = "cancelled", j->done = true;
+      queue_.clear();
+    }
+    while (!queue_.empty()) {
+      int best = -1;
+      for (std::size_t w = 0; w < s.workers.size(); ++w) {
+        const Worker& k = s.workers[w];
+        if (!k.usable || k.lost || k.busy >= k.threads) continue;
+        if (best < 0 || k.busy < s.workers[static_cast<std::size_t>(best)].busy)
+          best = static_cast<int>(w);
+      }
+      if (best < 0) break;
+      Job* j = queue_.front();
+      queue_.pop_front();
+      const std::uint64_t id = next_id_++;
+      Writer msg;
+      msg.put(id);
+      put(msg, *j->candidate);
+      Worker& k = s.workers[static_cast<std::size_t>(best)];
+      send(msg, k.rank, kWork);
+      ++k.busy;
+      ++j->attempts;
+      in_flight_.emplace(id, InFlight{j, best, now});
+    }
+    bool any_worker = false;
+    for (const Worker& k : s.workers) any_worker |= k.usable && !k.lost;
+    if (!any_worker) {
+      for (Job* j : queue_) {
+        j->result.status = "lost: no MPI worker rank is left";
+        j->done = true;
+      }
+      queue_.clear();
+    }
+  }
+
+  void declare_lost(State& s, int w, double limit) {
+    Worker& k = s.workers[static_cast<std::size_t>(w)];
+    k.lost = true;
+    ++stats_.lost_workers;
+    int rerun = 0, given_up = 0;
+    for (auto it = in_flight_.begin(); it != in_flight_.end();) {
+      if (it->second.worker != w) {
+        ++it;
+        continue;
+      }
+      Job* j = it->second.job;
+      ++stats_.lost_candidates;
+      if (j->attempts >= 2) {
+        j->result.status = "lost: no answer from two MPI worker ranks";
+        j->done = true;
+        ++given_up;
+      } else {
+        queue_.push_front(j);  // first in line: it has waited longest
+        ++rerun;
+      }
+      it = in_flight_.erase(it);
+    }
+    k.busy = 0;
+    width_ -= k.threads;
+    std::fprintf(stderr,
+                 "aggfit: MPI rank %d on %s gave no answer in %.3g s: declared lost; %d of its "
+                 "candidates run again elsewhere, %d given up (not journaled)\n",
+                 k.rank, k.host.c_str(), limit, rerun, given_up);
+  }
+
+  Options options_;
+  int width_ = 0;
+  // Under State::mutex:
+  std::deque<Job*> queue_;
+  std::map<std::uint64_t, InFlight> in_flight_;
+  std::uint64_t next_id_ = 1;
+  double slowest_ = 0;
+};
+
+// ---- A worker's candidates: the master thread talks to rank 0, the others simulate.
+
+struct WorkQueue {
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::deque<std::pair<std::uint64_t, Candidate>> todo;
+  std::deque<std::pair<std::uint64_t, Evaluation>> results;
+  bool quit = false;
+};
+
+void simulate_jobs(const Objective& objective, WorkQueue& q) {
+  for (;;) {
+    std::pair<std::uint64_t, Candidate> job;
+    {
+      std::unique_lock<std::mutex> lock(q.mutex);
+      q.wake.wait(lock, [&] { return q.quit || !q.todo.empty(); });
+      if (q.todo.empty()) return;
+      job = std::move(q.todo.front());
+      q.todo.pop_front();
+    }
+    Evaluation e = objective.evaluate(job.second);  // never throws for a failing simulation
+    std::lock_guard<std::mutex> lock(q.mutex);
+    q.results.emplace_back(job.first, std::move(e));
+  }
+}
+
+void talk_to_rank0(WorkQueue& q) {
+  for (;;) {
+    bool idle = true;
+    MPI_Status st;
+    if (probe(0, MPI_ANY_TAG, st)) {
+      idle = false;
+      const std::vector<char> b = receive(st);
+      if (st.MPI_TAG == kRelease) break;
+      if (st.MPI_TAG == kWork) {
+        Reader r(b);
+        std::pair<std::uint64_t, Candidate> job;
+        r.get(job.first);
+        get(r, job.second);
+        std::lock_guard<std::mutex> lock(q.mutex);
+        q.todo.push_back(std::move(job));
+        q.wake.notify_one();
+      }
+    }
+    std::deque<std::pair<std::uint64_t, Evaluation>> done;
+    {
+      std::lock_guard<std::mutex> lock(q.mutex);
+      done.swap(q.results);
+    }
+    for (const auto& [id, e] : done) {
+      Writer w;
+      w.put(id);
+      put(w, e);
+      send(w, 0, kResult);
+      idle = false;
+    }
+    if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::lock_guard<std::mutex> lock(q.mutex);
+  q.quit = true;
+  q.todo.clear();  // rank 0 has every result it needs
+  q.wake.notify_all();
+}
+
+}  // namespace
+
+bool built_with_mpi() { return true; }
+
+Session::Session(int& argc, char**& argv) {
+  State& s = state();
+  if (!launched_by_mpi()) return;
+  // The release handshake has delivered every message before the end (see the top): Open MPI
+  // need not fence all ranks in MPI_Finalize, where a dead rank would hold the others forever.
+  setenv("OMPI_MCA_async_mpi_finalize", "1", 0);
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
+  s.initialized = true;
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &s.size);
+  if (provided < MPI_THREAD_SERIALIZED && s.size > 1) {
+    if (s.rank == 0)
+      std::fprintf(stderr,
+                   "aggfit: this MPI library does not provide MPI_THREAD_SERIALIZED, which "
+                   "the MPI backend needs\n");
+    MPI_Abort(MPI_COMM_WORLD, 2);
+  }
+}
+
+Session::~Session() {
+  State& s = state();
+  if (!s.initialized) return;
+  if (s.rank == 0 && s.size > 1) {
+    std::lock_guard<std::mutex> lock(s.mutex);
+    release_workers(s);
+  } else if (s.rank > 0 && !s.released) {
+    // Every worker ends on rank 0's release, whatever its command did (nothing is ever sent
+    // to a rank that has finalized).
+    MPI_Status st;
+    MPI_Probe(0, kRelease, MPI_COMM_WORLD, &st);
+    receive(st);
+    answer_release(s);
+  }
+  MPI_Finalize();
+}
+
+bool active() { return state().initialized && state().size > 1; }
+int rank() { return state().rank; }
+int size() { return state().size; }
+
+EvaluatorFactory backend(const Options& options) {
+  if (!active() || rank() != 0) return {};
+  return [options](const Objective& objective, Journal& journal, int,
+                   const std::atomic<bool>* stop) -> std::unique_ptr<Evaluator> {
+    return std::make_unique<MpiEvaluator>(objective, journal, stop, options);
+  };
+}
+
+int serve(const std::function<WorkerStudy()>& build) {
+  WorkerStudy study;
+  std::string error;
+  try {
+    study = build();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  const bool usable = error.empty() && study.objective && study.threads > 0;
+  Writer hello;
+  hello.put(static_cast<std::uint8_t>(usable ? 1 : 0));
+  hello.put(static_cast<std::int32_t>(usable ? study.threads : 0));
+  hello.put(processor_name());
+  hello.put(error);
+  send(hello, 0, kHello);
+  if (!usable) return 0;  // rank 0 leaves this rank out; the Session waits to be released
+  WorkQueue q;
+  std::vector<std::thread> simulators;
+  for (int t = 0; t < study.threads; ++t)
+    simulators.emplace_back([&] { simulate_jobs(*study.objective, q); });
+  talk_to_rank0(q);  // on the thread that initialized MPI
+  for (std::thread& t : simulators) t.join();
+  answer_release(state());
+  return 0;
+}
+
+}  // namespace aggfit::mpi

@@ -1,0 +1,263 @@
+// aggfit calibrate and sweep under `mpirun -n 3 --oversubscribe` (rank 0 and two worker
+// ranks on this machine): the same outputs as the OpenMP backend bit for bit, a worker killed
+// mid-study loses only its candidate, a sweep killed under OpenMP completes under MPI without
+// running its journaled candidates again, errors reach the user once with the exit code.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "engine/io/hdf5_file.hpp"
+#include "tests/support/cli.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Open MPI refuses root unless told; CI runs as root. Shared-memory single copy needs ptrace
+// rights that containers often lack: plain copies are enough here.
+const bool kEnvironment = [] {
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 1);
+  return true;
+}();
+
+fs::path temp(const std::string& name) { return test_temp("aggfit_mpi_", name); }
+CliRun aggfit(const std::string& args) { return run_aggfit(args, "aggfit_mpi_"); }
+std::string mpirun(int ranks, const std::string& extra = "") {
+  return std::string(AGGFIT_MPIEXEC) + " -n " + std::to_string(ranks) + " --oversubscribe " +
+         extra + " " + AGGFIT_BINARY;
+}
+CliRun under_mpi(const std::string& args, const std::string& extra = "") {
+  return run_command(mpirun(3, extra) + " " + args, "aggfit_mpi_");
+}
+
+nlohmann::json summary(const fs::path& dir) {
+  return nlohmann::json::parse(read_all(dir / "summary.json"));
+}
+
+std::size_t journal_entries(const fs::path& dir) {
+  try {
+    Hdf5File f((dir / "journal.h5").string(), Hdf5File::Mode::kRead);
+    return f.read_integers("/key").size();
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+// Every journal dataset that does not hold wall times, as raw numbers.
+void expect_same_journal(const fs::path& a, const fs::path& b) {
+  Hdf5File fa((a / "journal.h5").string(), Hdf5File::Mode::kRead);
+  Hdf5File fb((b / "journal.h5").string(), Hdf5File::Mode::kRead);
+  EXPECT_EQ(fa.read_integers("/key"), fb.read_integers("/key"));
+  for (const char* d : {"/x", "/objective", "/features", "/curve"})
+    EXPECT_EQ(fa.read_doubles(d), fb.read_doubles(d)) << d;
+}
+
+// 60-particle models: about 0.1 s a candidate.
+const char* kModel =
+    "aggregate: {structure: random, particle_count: 60}\n"
+    "indentation: {speed: 0.5 m/s, max_displacement: 50 nm}\n";
+
+std::string sweep_config(const std::string& name, int samples) {
+  const fs::path p = temp(name);
+  std::ofstream(p) << kModel
+                   << "sweep:\n"
+                      "  design: sobol-sequence\n"
+                      "  samples: "
+                   << samples
+                   << "\n"
+                      "  parameters:\n"
+                      "    - {path: bond.strength_factor, lower: 2, upper: 50}\n"
+                      "    - {path: bond.stiffness_factor, lower: 0.5, upper: 2}\n";
+  return p.string();
+}
+
+std::string calibration_config(const std::string& driver) {
+  const fs::path p = temp("cal.yaml");
+  std::ofstream(p) << kModel << "calibration:\n  data: " << AGGFIT_SOURCE_DIR
+                   << "/data/measured/synthetic-silica-300\n"
+                      "  parameters:\n"
+                      "    - {path: bond.strength_factor, lower: 3, upper: 300, scale: log}\n"
+                      "    - {path: bond.stiffness_factor, lower: 0.1, upper: 10, scale: log}\n"
+                      "  driver: "
+                   << driver
+                   << "\n"
+                      "  nlopt: {starts: 2}\n"
+                      "  max_evaluations: 12\n"
+                      "  profile_points: 3\n"
+                      "  fresh_seeds: 2\n";
+  return p.string();
+}
+
+// A worker rank's process: its command line names `out` and its environment rank 2.
+pid_t find_rank(const fs::path& out, int rank) {
+  const std::string want = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = read_all(e.path() / "cmdline");
+    for (char& c : cmdline)
+      if (c == '\0') c = ' ';
+    if (cmdline.rfind(AGGFIT_BINARY, 0) != 0 || cmdline.find(out.string()) == std::string::npos)
+      continue;
+    std::string env = read_all(e.path() / "environ");
+    std::size_t at = 0;
+    while (at < env.size()) {
+      const std::size_t end = env.find('\0', at);
+      if (env.compare(at, end - at, want) == 0) return static_cast<pid_t>(std::stol(name));
+      if (end == std::string::npos) break;
+      at = end + 1;
+    }
+  }
+  return -1;
+}
+
+TEST(MpiCli, SweepGivesTheOpenMpResult) {
+  const std::string cfg = sweep_config("sweep.yaml", 8);
+  const fs::path omp = temp("omp"), mpi = temp("mpi");
+  fs::remove_all(omp);
+  fs::remove_all(mpi);
+  const CliRun a = aggfit("sweep " + cfg + " -o " + omp.string() + " --threads 2 --no-progress");
+  ASSERT_EQ(a.code, 0) << a.err;
+  const CliRun b = under_mpi("sweep " + cfg + " -o " + mpi.string() + " --threads 1 --no-progress");
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_NE(b.out.find("of 2 MPI worker ranks"), std::string::npos) << b.out;
+  EXPECT_EQ(read_all(omp / "table.csv"), read_all(mpi / "table.csv"));
+  const auto ja = summary(omp), jb = summary(mpi);
+  EXPECT_EQ(ja["results"], jb["results"]);
+  EXPECT_EQ(ja["backend"], "openmp");
+  EXPECT_EQ(jb["backend"], "mpi");
+  EXPECT_EQ(jb["mpi"]["ranks"], 3);
+  EXPECT_EQ(jb["simulated"], 8);
+  expect_same_journal(omp, mpi);
+}
+
+TEST(MpiCli, CalibrationGivesTheOpenMpResult) {
+  // Two concurrent multi-starts (NLopt) and Jacobian batches (Ceres) through the workers.
+  for (const std::string driver : {"nlopt:LN_SBPLX", "ceres"}) {
+    const std::string cfg = calibration_config(driver);
+    const fs::path omp = temp("cal-omp"), mpi = temp("cal-mpi");
+    fs::remove_all(omp);
+    fs::remove_all(mpi);
+    const CliRun a =
+        aggfit("calibrate " + cfg + " -o " + omp.string() + " --threads 2 --no-progress");
+    ASSERT_EQ(a.code, 0) << a.err;
+    const CliRun b =
+        under_mpi("calibrate " + cfg + " -o " + mpi.string() + " --threads 1 --no-progress");
+    ASSERT_EQ(b.code, 0) << b.err;
+    auto ja = summary(omp), jb = summary(mpi);
+    EXPECT_EQ(jb["backend"], "mpi");
+    for (const char* k : {"wall_seconds", "backend", "mpi"}) ja.erase(k), jb.erase(k);
+    EXPECT_EQ(ja, jb) << driver;  // parameters, intervals, profiles, fresh seeds, counts
+    expect_same_journal(omp, mpi);
+    // The same but for the thread count each process was given (--threads 2 against 1).
+    std::string calibrated = read_all(omp / "calibrated.yaml");
+    const std::string two = "parallel:\n  threads: 2", one = "parallel:\n  threads: 1";
+    ASSERT_NE(calibrated.find(two), std::string::npos);
+    calibrated.replace(calibrated.find(two), two.size(), one);
+    EXPECT_EQ(calibrated, read_all(mpi / "calibrated.yaml"));
+  }
+}
+
+TEST(MpiCli, AKilledWorkerLosesOnlyItsCandidate) {
+  const std::string cfg = sweep_config("sweep.yaml", 40);
+  const fs::path omp = temp("omp"), mpi = temp("mpi");
+  fs::remove_all(omp);
+  fs::remove_all(mpi);
+  ASSERT_EQ(aggfit("sweep " + cfg + " -o " + omp.string() + " --no-progress").code, 0);
+  // --enable-recovery: Open MPI keeps the other ranks running when one dies.
+  const std::string cmd = mpirun(3, "--enable-recovery") + " sweep " + cfg + " -o " + mpi.string() +
+                          " --threads 1 --no-progress --worker-timeout 2";
+  const fs::path err = temp("killed.err");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", (cmd + " >/dev/null 2>" + err.string()).c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journal_entries(mpi) < 4 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const pid_t worker = find_rank(mpi, 2);
+  ASSERT_GT(worker, 0) << "no rank 2 found";
+  kill(worker, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << read_all(err);
+  EXPECT_NE(read_all(err).find("MPI rank 2 on"), std::string::npos) << read_all(err);
+  const auto j = summary(mpi);
+  EXPECT_EQ(j["mpi"]["lost_workers"], 1);
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_EQ(j["simulated"], 40);  // the lost candidate ran again on rank 1, once journaled
+  EXPECT_EQ(read_all(omp / "table.csv"), read_all(mpi / "table.csv"));
+}
+
+TEST(MpiCli, SweepKilledUnderOpenMpCompletesUnderMpi) {
+  const std::string cfg = sweep_config("sweep.yaml", 40);
+  const fs::path whole = temp("whole"), killed = temp("killed");
+  fs::remove_all(whole);
+  fs::remove_all(killed);
+  ASSERT_EQ(aggfit("sweep " + cfg + " -o " + whole.string() + " --no-progress").code, 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string o = killed.string();
+    execl(AGGFIT_BINARY, AGGFIT_BINARY, "sweep", cfg.c_str(), "-o", o.c_str(), "--threads", "1",
+          "--no-progress", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journal_entries(killed) < 5 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::size_t kept = journal_entries(killed);
+  ASSERT_GE(kept, 5u);
+  ASSERT_LT(kept, 40u);
+  EXPECT_FALSE(fs::exists(killed / "summary.json"));
+  const CliRun r =
+      under_mpi("sweep " + cfg + " -o " + killed.string() + " --threads 1 --no-progress");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = summary(killed);
+  EXPECT_EQ(j["simulated"].get<std::size_t>(), 40 - kept);
+  EXPECT_EQ(j["cache_hits"].get<std::size_t>(), kept);
+  EXPECT_EQ(read_all(whole / "table.csv"), read_all(killed / "table.csv"));
+}
+
+TEST(MpiCli, ErrorsAreReportedOnceWithTheExitCode) {
+  const std::string cfg = sweep_config("sweep.yaml", 4);
+  const CliRun r = under_mpi("sweep " + cfg + " -o " + temp("bad").string() +
+                             " --no-progress --set sweep.parameters.0.upper=-1");
+  EXPECT_EQ(r.code, 2);
+  const std::string needle = "aggfit: config error:";
+  const std::size_t first = r.err.find(needle);
+  ASSERT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(needle, first + 1), std::string::npos) << r.err;  // rank 0 only
+  EXPECT_NE(r.err.find("sweep.parameters.0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(temp("bad") / "summary.json"));
+}
+
+TEST(MpiCli, OtherCommandsRunOnceOnRankZero) {
+  const fs::path out = temp("generate");
+  fs::remove_all(out);
+  const fs::path cfg = temp("gen.yaml");
+  std::ofstream(cfg) << "aggregate: {structure: random, particle_count: 40}\n";
+  const CliRun r = under_mpi("generate " + cfg.string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("only calibrate and sweep use several MPI ranks"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "aggregate.h5"));
+}
+
+}  // namespace
+}  // namespace aggfit::testing
