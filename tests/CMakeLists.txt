@@ -46,6 +46,9 @@ target_link_libraries(calibrate_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(calibrate_cli_test aggfit)
 aggfit_test(sweep_test calibrate/sweep/sensitivity_test.cpp)
 target_link_libraries(sweep_test PRIVATE aggfit::calibrate)
+# The fallback of builds without MPI, compiled in every build (no aggfit::calibrate: with MPI
+# that library holds the real backend).
+aggfit_test(no_mpi_test calibrate/mpi/no_mpi_test.cpp ${PROJECT_SOURCE_DIR}/calibrate/mpi/no_mpi.cpp)
 if(AGGFIT_WITH_MPI)
   # mpirun -n 3 --oversubscribe on this machine (docs/cluster.md).
   aggfit_test(mpi_cli_test app/mpi_cli_test.cpp)

@@ -44,12 +44,11 @@ class Writer {
  public:
   template <class T>
   void put(const T& v) {
-    const auto* p = reinterpret_cast<const char*>(&v);
-    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+    append(&v, sizeof(T));
   }
   void put(const std::string& s) {
     put(static_cast<std::uint64_t>(s.size()));
-    bytes_.insert(bytes_.end(), s.begin(), s.end());
+    append(s.data(), s.size());
   }
   template <class T>
   void put(const std::vector<T>& v) {
@@ -59,6 +58,11 @@ class Writer {
   const std::vector<char>& bytes() const { return bytes_; }
 
  private:
+  void append(const void* p, std::size_t n) {
+    const std::size_t at = bytes_.size();
+    bytes_.resize(at + n);
+    if (n) std::memcpy(bytes_.data() + at, p, n);
+  }
   std::vector<char> bytes_;
 };
 
@@ -151,6 +155,22 @@ std::string processor_name() {
   MPI_Get_processor_name(name, &length);
   return std::string(name, static_cast<std::size_t>(std::max(length, 0)));
 }
+
+// Polling without burning a core: waits that grow from 0.1 ms to 10 ms while nothing happens
+// and start over when something does (a candidate takes 0.1 s at the very least).
+class Backoff {
+ public:
+  void idle() { std::this_thread::sleep_for(next()); }
+  std::chrono::microseconds next() {  // the wait to make now
+    const int w = wait_us_;
+    wait_us_ = std::min(2 * wait_us_, 10000);
+    return std::chrono::microseconds(w);
+  }
+  void busy() { wait_us_ = 100; }
+
+ private:
+  int wait_us_ = 100;
+};
 
 // ---- The process's state.
 
@@ -305,6 +325,7 @@ class MpiEvaluator : public Evaluator {
     }
     std::size_t reported = 0;
     std::vector<bool> told(jobs.size(), false);
+    Backoff backoff;
     while (reported < jobs.size()) {
       std::vector<std::size_t> ready;
       {
@@ -315,7 +336,10 @@ class MpiEvaluator : public Evaluator {
       }
       for (std::size_t j : ready) finished(jobs[j].index, std::move(jobs[j].result));
       reported += ready.size();
-      if (ready.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      if (ready.empty())
+        backoff.idle();
+      else
+        backoff.busy();
     }
   }
 
@@ -431,7 +455,8 @@ class MpiEvaluator : public Evaluator {
 
 struct WorkQueue {
   std::mutex mutex;
-  std::condition_variable wake;
+  std::condition_variable wake;      // simulators: a candidate, or quit
+  std::condition_variable finished;  // the talking thread: a result
   std::deque<std::pair<std::uint64_t, Candidate>> todo;
   std::deque<std::pair<std::uint64_t, Evaluation>> results;
   bool quit = false;
@@ -450,10 +475,12 @@ void simulate_jobs(const Objective& objective, WorkQueue& q) {
     Evaluation e = objective.evaluate(job.second);  // never throws for a failing simulation
     std::lock_guard<std::mutex> lock(q.mutex);
     q.results.emplace_back(job.first, std::move(e));
+    q.finished.notify_one();
   }
 }
 
 void talk_to_rank0(WorkQueue& q) {
+  Backoff backoff;
   for (;;) {
     bool idle = true;
     MPI_Status st;
@@ -483,7 +510,12 @@ void talk_to_rank0(WorkQueue& q) {
       send(w, 0, kResult);
       idle = false;
     }
-    if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (idle) {  // a result wakes the wait at once; rank 0's messages within 10 ms
+      std::unique_lock<std::mutex> lock(q.mutex);
+      q.finished.wait_for(lock, backoff.next(), [&] { return !q.results.empty(); });
+    } else {
+      backoff.busy();
+    }
   }
   std::lock_guard<std::mutex> lock(q.mutex);
   q.quit = true;

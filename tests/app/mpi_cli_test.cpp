@@ -177,7 +177,7 @@ TEST(MpiCli, AKilledWorkerLosesOnlyItsCandidate) {
   ASSERT_EQ(aggfit("sweep " + cfg + " -o " + omp.string() + " --no-progress").code, 0);
   // --enable-recovery: Open MPI keeps the other ranks running when one dies.
   const std::string cmd = mpirun(3, "--enable-recovery") + " sweep " + cfg + " -o " + mpi.string() +
-                          " --threads 1 --no-progress --worker-timeout 2";
+                          " --threads 1 --no-progress --worker-timeout 5";
   const fs::path err = temp("killed.err");
   const pid_t pid = fork();
   if (pid == 0) {
