@@ -99,33 +99,35 @@ class Reader {
   std::size_t at_ = 0;
 };
 
+// The fields of a message body, listed once for both directions: `io` is a Writer's put or a
+// Reader's get.
+template <class IO, class C>
+void candidate_fields(IO&& io, C& c) {
+  io(c.x);
+  io(c.seeds);
+  io(c.phase);
+  io(c.order);
+}
+template <class IO, class E>
+void evaluation_fields(IO&& io, E& e) {
+  io(e.status);
+  io(e.objective);
+  io(e.residuals);
+  io(e.curve);
+  io(e.features);
+  io(e.wall_seconds);
+}
 void put(Writer& w, const Candidate& c) {
-  w.put(c.x);
-  w.put(c.seeds);
-  w.put(c.phase);
-  w.put(c.order);
+  candidate_fields([&](const auto& v) { w.put(v); }, c);
 }
 void get(Reader& r, Candidate& c) {
-  r.get(c.x);
-  r.get(c.seeds);
-  r.get(c.phase);
-  r.get(c.order);
+  candidate_fields([&](auto& v) { r.get(v); }, c);
 }
 void put(Writer& w, const Evaluation& e) {
-  w.put(e.status);
-  w.put(e.objective);
-  w.put(e.residuals);
-  w.put(e.curve);
-  w.put(e.features);
-  w.put(e.wall_seconds);
+  evaluation_fields([&](const auto& v) { w.put(v); }, e);
 }
 void get(Reader& r, Evaluation& e) {
-  r.get(e.status);
-  r.get(e.objective);
-  r.get(e.residuals);
-  r.get(e.curve);
-  r.get(e.features);
-  r.get(e.wall_seconds);
+  evaluation_fields([&](auto& v) { r.get(v); }, e);
 }
 
 void send(const Writer& w, int to, Tag tag) {

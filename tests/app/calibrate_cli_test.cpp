@@ -14,6 +14,7 @@
 
 #include "engine/io/hdf5_file.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/study.hpp"
 
 namespace aggfit::testing {
 namespace {
@@ -41,19 +42,6 @@ std::string config(const std::string& extra = "") {
                       "  fresh_seeds: 1\n"
                    << extra;
   return p.string();
-}
-
-nlohmann::json summary(const fs::path& dir) {
-  return nlohmann::json::parse(read_all(dir / "summary.json"));
-}
-
-std::size_t journal_entries(const fs::path& dir) {
-  try {
-    Hdf5File f((dir / "journal.h5").string(), Hdf5File::Mode::kRead);
-    return f.read_integers("/key").size();
-  } catch (const std::exception&) {
-    return 0;
-  }
 }
 
 TEST(CalibrateCli, OutputsReportAndCalibratedSet) {

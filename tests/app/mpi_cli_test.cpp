@@ -16,6 +16,7 @@
 
 #include "engine/io/hdf5_file.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/study.hpp"
 
 namespace aggfit::testing {
 namespace {
@@ -39,19 +40,6 @@ std::string mpirun(int ranks, const std::string& extra = "") {
 }
 CliRun under_mpi(const std::string& args, const std::string& extra = "") {
   return run_command(mpirun(3, extra) + " " + args, "aggfit_mpi_");
-}
-
-nlohmann::json summary(const fs::path& dir) {
-  return nlohmann::json::parse(read_all(dir / "summary.json"));
-}
-
-std::size_t journal_entries(const fs::path& dir) {
-  try {
-    Hdf5File f((dir / "journal.h5").string(), Hdf5File::Mode::kRead);
-    return f.read_integers("/key").size();
-  } catch (const std::exception&) {
-    return 0;
-  }
 }
 
 // Every journal dataset that does not hold wall times, as raw numbers.
