@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "engine/io/hdf5_file.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/study.hpp"
 
