@@ -23,11 +23,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Open MPI refuses root unless told; CI runs as root. Shared-memory single copy needs ptrace
-// rights that containers often lack: plain copies are enough here.
+// Open MPI refuses root unless told; CI runs as root. One machine: shared memory only (no
+// network interfaces to probe), and without single copy, which needs ptrace rights that
+// containers often lack.
 const bool kEnvironment = [] {
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  setenv("OMPI_MCA_btl", "self,vader", 1);
   setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 1);
   return true;
 }();
