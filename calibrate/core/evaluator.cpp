@@ -65,19 +65,43 @@ OpenMpEvaluator::OpenMpEvaluator(const Objective& objective, Journal& journal, i
 
 void OpenMpEvaluator::run(const std::vector<Candidate>& batch, const std::vector<std::size_t>& todo,
                           const Finished& finished) {
+  // Tasks are (candidate, seed) pairs, candidate after candidate: a batch of one candidate with
+  // three seeds (a Ceres trial step) keeps every thread busy too. The thread that finishes a
+  // candidate's last seed combines its runs in seed order, so the bits are those of
+  // Objective::evaluate.
+  struct Task {
+    std::size_t job, seed;
+  };
+  std::vector<Task> tasks;
+  std::vector<std::vector<SeedRun>> runs(todo.size());
+  std::vector<std::atomic<std::size_t>> left(todo.size());
+  std::vector<std::atomic<bool>> cancelled(todo.size());
+  for (std::size_t j = 0; j < todo.size(); ++j) {
+    const std::size_t seeds = std::max<std::size_t>(1, batch[todo[j]].seeds.size());
+    runs[j].resize(batch[todo[j]].seeds.size());
+    left[j] = seeds;
+    cancelled[j] = false;
+    for (std::size_t k = 0; k < seeds; ++k) tasks.push_back({j, k});
+  }
   // Inside another parallel region (a multi-start driver) this runs on the calling thread.
   const int threads =
-      omp_in_parallel() ? 1 : std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
+      omp_in_parallel() ? 1 : std::max(1, std::min<int>(threads_, static_cast<int>(tasks.size())));
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
-  for (std::size_t j = 0; j < todo.size(); ++j) {
-    const std::size_t i = todo[j];
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const auto [j, k] = tasks[t];
+    const Candidate& c = batch[todo[j]];
+    if (stopped())
+      cancelled[j] = true;
+    else if (k < c.seeds.size())
+      runs[j][k] = objective_.run_seed(c, k);
+    if (left[j].fetch_sub(1) != 1) continue;  // not the candidate's last seed
     Evaluation e;
-    if (stopped()) {
+    if (cancelled[j])
       e.status = "cancelled";
-    } else {
-      e = objective_.evaluate(batch[i]);
-    }
-    finished(i, std::move(e));
+    else
+      e = objective_.combine(c, runs[j]);
+    runs[j].clear();
+    finished(todo[j], std::move(e));
   }
 }
 

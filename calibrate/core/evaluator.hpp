@@ -1,6 +1,7 @@
 // The one interface between drivers and simulations: evaluate a batch of candidates, get each
-// result as it finishes. Every candidate is one deterministic simulation (one single-threaded
-// indentation per seed), so a result never depends on where or beside what it ran. Every
+// result as it finishes. Every candidate is deterministic (one single-threaded indentation per
+// aggregate seed, combined in seed order), so a result never depends on where or beside what
+// it ran. Every
 // evaluation goes through the journal: cached candidates are not run again, the same
 // candidate twice in a batch runs once, finished ones are journaled at once. Backends:
 // OpenMP threads (here) and MPI worker ranks (calibrate/mpi).
@@ -65,7 +66,9 @@ class Evaluator {
 using EvaluatorFactory = std::function<std::unique_ptr<Evaluator>(
     const Objective&, Journal&, int threads, const std::atomic<bool>* stop)>;
 
-// OpenMP backend: one thread per candidate, dynamic schedule.
+// OpenMP backend: a candidate's aggregate seeds are tasks of their own (dynamic schedule), so
+// even a batch of one candidate uses several threads; each seed is one single-threaded
+// simulation, combined in seed order (bitwise Objective::evaluate).
 class OpenMpEvaluator : public Evaluator {
  public:
   OpenMpEvaluator(const Objective& objective, Journal& journal, int threads,

@@ -185,43 +185,81 @@ std::shared_ptr<const Aggregate> Objective::aggregate(const Config& c, std::int6
 }
 
 Evaluation Objective::evaluate(const Candidate& cand) const {
-  Evaluation e;
+  std::vector<SeedRun> runs;
+  for (std::size_t k = 0; k < cand.seeds.size(); ++k) {
+    runs.push_back(run_seed(cand, k));
+    if (!runs.back().error.empty()) break;  // the candidate has failed
+  }
+  return combine(cand, runs);
+}
+
+SeedRun Objective::run_seed(const Candidate& cand, std::size_t k) const {
+  SeedRun s;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t G = target_.grid.size();
-  e.curve.assign(2 * G, 0.0);
   try {
     const Config c = space_.apply(base_, cand.x);
     const bool fixed = target_.normalization == "fixed-reference";
-    double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0;
-    for (std::int64_t seed : cand.seeds) {
-      Config cs = c;
-      cs.apply_override("aggregate.seed=" + std::to_string(seed));
-      const IndentationResult r = run_indentation(cs, *aggregate(c, seed));
-      if (!(r.max_force > 0) || !std::isfinite(r.max_force))
-        throw SimulationDiverged("no force on the punch (F_max = " + std::to_string(r.max_force) +
-                                 ")");
-      const double hs = fixed ? target_.h_ref : r.max_displacement;
-      const double fs = fixed ? target_.f_ref : r.max_force;
-      const auto up = resample(r.loading, target_.grid, hs, fs);
-      const auto down = resample(r.unloading, target_.grid, hs, fs);
-      for (std::size_t g = 0; g < G; ++g) {
-        e.curve[g] += up[g] / static_cast<double>(cand.seeds.size());
-        e.curve[G + g] += down[g] / static_cast<double>(cand.seeds.size());
-      }
-      f_max += r.max_force;
-      e_el += r.energies.elastic;
-      e_pl += r.energies.plastic;
-      br += r.breakage.found ? r.breakage.force / r.max_force : 1.0;
-      bf += r.breakage.found ? r.breakage.force : 0.0;
-      intact += r.bonds_initial
-                    ? static_cast<double>(r.intact_final) / static_cast<double>(r.bonds_initial)
-                    : 1.0;
+    const std::int64_t seed = cand.seeds.at(k);
+    Config cs = c;
+    cs.apply_override("aggregate.seed=" + std::to_string(seed));
+    const IndentationResult r = run_indentation(cs, *aggregate(c, seed));
+    if (!(r.max_force > 0) || !std::isfinite(r.max_force))
+      throw SimulationDiverged("no force on the punch (F_max = " + std::to_string(r.max_force) +
+                               ")");
+    const double hs = fixed ? target_.h_ref : r.max_displacement;
+    const double fs = fixed ? target_.f_ref : r.max_force;
+    s.loading = resample(r.loading, target_.grid, hs, fs);
+    s.unloading = resample(r.unloading, target_.grid, hs, fs);
+    s.f_max = r.max_force;
+    s.e_el = r.energies.elastic;
+    s.e_pl = r.energies.plastic;
+    s.breakage_ratio = r.breakage.found ? r.breakage.force / r.max_force : 1.0;
+    s.breakage_force = r.breakage.found ? r.breakage.force : 0.0;
+    s.intact = r.bonds_initial
+                   ? static_cast<double>(r.intact_final) / static_cast<double>(r.bonds_initial)
+                   : 1.0;
+  } catch (const std::exception& ex) {
+    s.error = ex.what();
+  }
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>& runs) const {
+  Evaluation e;
+  const std::size_t G = target_.grid.size();
+  e.curve.assign(2 * G, 0.0);
+  for (const SeedRun& s : runs) e.wall_seconds += s.wall_seconds;
+  for (const SeedRun& s : runs)
+    if (!s.error.empty()) {  // the first failing seed, in seed order
+      e.status = "failed: " + s.error;
+      e.objective = std::numeric_limits<double>::infinity();
+      return e;
     }
-    const double n = static_cast<double>(cand.seeds.size());
-    e.features = {f_max / n, e_el / n,
-                  e_pl / n,  e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
-                  br / n,    intact / n,
-                  bf / n};
+  if (runs.size() != cand.seeds.size() || runs.empty()) {
+    e.status = "failed: a seed's run is missing";
+    e.objective = std::numeric_limits<double>::infinity();
+    return e;
+  }
+  const double n = static_cast<double>(cand.seeds.size());
+  double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0;
+  for (const SeedRun& s : runs) {
+    for (std::size_t g = 0; g < G; ++g) {
+      e.curve[g] += s.loading[g] / n;
+      e.curve[G + g] += s.unloading[g] / n;
+    }
+    f_max += s.f_max;
+    e_el += s.e_el;
+    e_pl += s.e_pl;
+    br += s.breakage_ratio;
+    bf += s.breakage_force;
+    intact += s.intact;
+  }
+  e.features = {f_max / n, e_el / n,
+                e_pl / n,  e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
+                br / n,    intact / n,
+                bf / n};
+  try {
     score(e, cand.seeds.size());
     e.status = "ok";
   } catch (const std::exception& ex) {
@@ -229,7 +267,6 @@ Evaluation Objective::evaluate(const Candidate& cand) const {
     e.objective = std::numeric_limits<double>::infinity();
     e.residuals.clear();
   }
-  e.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return e;
 }
 

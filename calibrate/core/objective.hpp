@@ -61,12 +61,26 @@ MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>
 // No measured data (sweeps): the curve is recorded as F in newtons on h / h_max, no residuals.
 MeasuredTarget no_data_target(double h_max, int grid_intervals = 100);
 
+// One aggregate seed's indentation of a candidate, resampled on the target's grid.
+struct SeedRun {
+  std::string error;  // empty: ok
+  std::vector<double> loading, unloading;
+  double f_max = 0, e_el = 0, e_pl = 0, breakage_ratio = 1, breakage_force = 0, intact = 1;
+  double wall_seconds = 0;
+};
+
 class Objective {
  public:
   Objective(Config base, ParameterSpace space, MeasuredTarget target, ObjectiveOptions o);
 
-  // Runs the candidate's simulations; never throws for a failing simulation (the status says).
+  // Runs the candidate's simulations, one seed after the other, and combines them; never throws
+  // for a failing simulation (the status says).
   Evaluation evaluate(const Candidate& c) const;
+  // The same in two parts, so that a backend can run a candidate's seeds at once: seed `k` of
+  // the candidate, then the combination of all its seeds' runs (in seed order: the sums, and
+  // so the bits, are those of evaluate).
+  SeedRun run_seed(const Candidate& c, std::size_t k) const;
+  Evaluation combine(const Candidate& c, const std::vector<SeedRun>& runs) const;
   // Residuals and objective of a simulated mean curve and features (the part of evaluate
   // after the simulations; public for tests).
   void score(Evaluation& e, std::size_t seed_count) const;

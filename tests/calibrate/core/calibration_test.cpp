@@ -163,6 +163,30 @@ TEST(Calibration, SameResultAtOneAndTwoThreads) {
   EXPECT_EQ(a.profile_objective, b.profile_objective);
 }
 
+TEST(Evaluator, SeedsInParallelGiveTheBitsOfOneAfterTheOther) {
+  // The OpenMP backend runs a candidate's seeds as separate tasks and combines them in seed
+  // order: every number must be that of Objective::evaluate, which runs them in turn.
+  Calibration cal(Config::from_yaml(kSmall, "small.yaml"), small_target(), "", 2);
+  const Objective& objective = cal.objective();
+  const std::vector<Candidate> batch = {{{8.0, 0.5}, {1, 2, 3}, "design", {0, 0}},
+                                        {{20.0, 1.5}, {1, 2, 3}, "design", {0, 1}}};
+  for (const std::size_t count : {std::size_t{1}, std::size_t{2}}) {  // 1: a Ceres trial step
+    Journal journal("", objective.config_hash(), {"a", "b"}, "test");
+    OpenMpEvaluator evaluator(objective, journal, 2);
+    const std::vector<Candidate> part(batch.begin(), batch.begin() + count);
+    const std::vector<Evaluation> parallel = evaluator.evaluate(part);
+    for (std::size_t i = 0; i < count; ++i) {
+      const Evaluation one = objective.evaluate(batch[i]);
+      ASSERT_EQ(one.status, "ok");
+      EXPECT_EQ(parallel[i].status, one.status);
+      EXPECT_EQ(parallel[i].objective, one.objective);
+      EXPECT_EQ(parallel[i].residuals, one.residuals);
+      EXPECT_EQ(parallel[i].curve, one.curve);
+      EXPECT_EQ(parallel[i].features, one.features);
+    }
+  }
+}
+
 TEST(Calibration, JournalIsTheCache) {
   const std::string path = test_temp("aggfit_calibration_", "journal.h5").string();
   std::filesystem::remove(path);
