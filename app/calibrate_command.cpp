@@ -103,9 +103,8 @@ int run_calibrate(const CommonOptions& o) {
   j["threads"] = r.threads;
   j["backend"] = r.backend;
   if (r.backend == "mpi")
-    j["mpi"] = {{"ranks", mpi::size()},
-                {"lost_workers", r.lost_workers},
-                {"lost_candidates", r.lost_candidates}};
+    j["mpi"] = {
+        {"ranks", mpi::size()}, {"lost_workers", r.lost_workers}, {"lost_runs", r.lost_runs}};
   j["aggregate_seeds"] = r.best_candidate.seeds;
   j["flags"] = r.flags;
   j["uncertainty"] = r.uncertainty ? (r.uncertainty_relative ? "relative" : "absolute") : "none";

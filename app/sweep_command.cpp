@@ -266,9 +266,8 @@ int run_sweep(const CommonOptions& o) {
   j["threads"] = r.threads;
   j["backend"] = r.backend;
   if (r.backend == "mpi")
-    j["mpi"] = {{"ranks", mpi::size()},
-                {"lost_workers", r.lost_workers},
-                {"lost_candidates", r.lost_candidates}};
+    j["mpi"] = {
+        {"ranks", mpi::size()}, {"lost_workers", r.lost_workers}, {"lost_runs", r.lost_runs}};
   j["stopped"] = r.stopped;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   for (const SweepRun& run : r.runs) {

@@ -246,7 +246,7 @@ CalibrationResult Calibration::run(
   res.cache_hits = evaluator_->stats().cache_hits;
   res.failed = evaluator_->stats().failed;
   res.lost_workers = evaluator_->stats().lost_workers;
-  res.lost_candidates = evaluator_->stats().lost_candidates;
+  res.lost_runs = evaluator_->stats().lost_runs;
   res.stopped = stop_ && stop_->load();
   if (res.stopped) res.termination = "stopped by signal: best so far";
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -47,9 +47,9 @@ struct CalibrationResult {
   long simulated = 0, cache_hits = 0, failed = 0;
   std::size_t journal_loaded = 0;
   double wall_seconds = 0;
-  int threads = 1;                             // candidates at once
-  std::string backend;                         // "openmp", "mpi"
-  long lost_workers = 0, lost_candidates = 0;  // MPI (EvaluatorStats)
+  int threads = 1;                       // candidates at once
+  std::string backend;                   // "openmp", "mpi"
+  long lost_workers = 0, lost_runs = 0;  // MPI (EvaluatorStats)
   bool stopped = false;
 };
 

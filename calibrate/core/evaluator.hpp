@@ -24,9 +24,10 @@ using OnEvaluated = std::function<void(std::size_t index, const Candidate&, cons
 
 struct EvaluatorStats {
   std::atomic<long> simulated{0}, cache_hits{0}, failed{0};
-  // MPI: workers declared lost (no answer within the timeout) and candidates they lost
-  // (run again elsewhere; a candidate lost twice comes back "lost: ..." and is not journaled).
-  std::atomic<long> lost_workers{0}, lost_candidates{0};
+  // MPI: workers declared lost (no answer within the timeout) and the seed runs they lost
+  // (run again elsewhere; a candidate with a run lost twice comes back "lost: ..." and is not
+  // journaled).
+  std::atomic<long> lost_workers{0}, lost_runs{0};
 };
 
 class Evaluator {

@@ -1,7 +1,11 @@
 // The MPI backend (calibrate/mpi/cluster.hpp). Protocol on MPI_COMM_WORLD, all messages bytes:
 //   worker -> 0  kHello   {usable, threads, host, error}       once, after building the study
-//   0 -> worker  kWork    {dispatch id, candidate}              whenever the worker has a free slot
-//   worker -> 0  kResult  {dispatch id, evaluation}             as each candidate finishes
+//   0 -> worker  kWork    {dispatch id, candidate, seed k}      whenever the worker has a free slot
+//   worker -> 0  kResult  {dispatch id, seed run}               as each run finishes
+// The unit of work is one aggregate seed of a candidate (Objective::run_seed), as with OpenMP:
+// a batch of one candidate on three seeds keeps three workers busy. Rank 0 combines a
+// candidate's runs in seed order when the last one is back (Objective::combine: the bits of
+// Objective::evaluate).
 //   0 -> worker  kRelease {}                                    once, at the end of the command
 //   worker -> 0  kReleased {}                                   the answer: nothing is in flight
 // So every message has arrived when the ranks finalize, and MPI_Finalize need not wait for the
@@ -108,14 +112,18 @@ void candidate_fields(IO&& io, C& c) {
   io(c.phase);
   io(c.order);
 }
-template <class IO, class E>
-void evaluation_fields(IO&& io, E& e) {
-  io(e.status);
-  io(e.objective);
-  io(e.residuals);
-  io(e.curve);
-  io(e.features);
-  io(e.wall_seconds);
+template <class IO, class R>
+void seed_run_fields(IO&& io, R& r) {
+  io(r.error);
+  io(r.loading);
+  io(r.unloading);
+  io(r.f_max);
+  io(r.e_el);
+  io(r.e_pl);
+  io(r.breakage_ratio);
+  io(r.breakage_force);
+  io(r.intact);
+  io(r.wall_seconds);
 }
 void put(Writer& w, const Candidate& c) {
   candidate_fields([&](const auto& v) { w.put(v); }, c);
@@ -123,11 +131,11 @@ void put(Writer& w, const Candidate& c) {
 void get(Reader& r, Candidate& c) {
   candidate_fields([&](auto& v) { r.get(v); }, c);
 }
-void put(Writer& w, const Evaluation& e) {
-  evaluation_fields([&](const auto& v) { w.put(v); }, e);
+void put(Writer& w, const SeedRun& run) {
+  seed_run_fields([&](const auto& v) { w.put(v); }, run);
 }
-void get(Reader& r, Evaluation& e) {
-  evaluation_fields([&](auto& v) { r.get(v); }, e);
+void get(Reader& r, SeedRun& run) {
+  seed_run_fields([&](auto& v) { r.get(v); }, run);
 }
 
 void send(const Writer& w, int to, Tag tag) {
@@ -300,49 +308,79 @@ class MpiEvaluator : public Evaluator {
   std::string backend() const override { return "mpi"; }
 
  private:
-  struct Job {
+  // A candidate of a batch, waiting for its seeds' runs.
+  struct Group {
     const Candidate* candidate = nullptr;
-    std::size_t index = 0;
-    int attempts = 0;  // dispatches so far
+    std::size_t index = 0;  // in the batch
+    std::vector<SeedRun> runs;
+    std::size_t left = 0;   // runs not back yet
+    std::string abandoned;  // "cancelled" or "lost: ..." when one of its runs did not happen
     bool done = false;
     Evaluation result;
   };
+  struct Task {
+    Group* group = nullptr;
+    std::size_t seed = 0;
+    int attempts = 0;  // dispatches so far
+  };
   struct InFlight {
-    Job* job;
+    Task* task;
     int worker;  // index into State::workers
     Clock::time_point sent;
   };
 
   void run(const std::vector<Candidate>& batch, const std::vector<std::size_t>& todo,
            const Finished& finished) override {
-    std::vector<Job> jobs(todo.size());
+    std::vector<Group> groups(todo.size());
+    std::vector<Task> tasks;
+    for (std::size_t j = 0; j < todo.size(); ++j) {
+      Group& g = groups[j];
+      g.candidate = &batch[todo[j]];
+      g.index = todo[j];
+      g.runs.resize(g.candidate->seeds.size());
+      g.left = std::max<std::size_t>(1, g.runs.size());
+      for (std::size_t k = 0; k < g.left; ++k) tasks.push_back({&g, k, 0});
+    }
     State& s = state();
     {
       std::lock_guard<std::mutex> lock(s.mutex);
-      for (std::size_t j = 0; j < todo.size(); ++j) {
-        jobs[j].candidate = &batch[todo[j]];
-        jobs[j].index = todo[j];
-        queue_.push_back(&jobs[j]);
-      }
+      for (Task& t : tasks) queue_.push_back(&t);  // `tasks` does not grow from here on
     }
     std::size_t reported = 0;
-    std::vector<bool> told(jobs.size(), false);
+    std::vector<bool> told(groups.size(), false);
     Backoff backoff;
-    while (reported < jobs.size()) {
+    while (reported < groups.size()) {
       std::vector<std::size_t> ready;
       {
         std::lock_guard<std::mutex> lock(s.mutex);
         pump(s);
-        for (std::size_t j = 0; j < jobs.size(); ++j)
-          if (jobs[j].done && !told[j]) ready.push_back(j), told[j] = true;
+        for (std::size_t j = 0; j < groups.size(); ++j)
+          if (groups[j].done && !told[j]) ready.push_back(j), told[j] = true;
       }
-      for (std::size_t j : ready) finished(jobs[j].index, std::move(jobs[j].result));
+      for (std::size_t j : ready) finished(groups[j].index, std::move(groups[j].result));
       reported += ready.size();
       if (ready.empty())
         backoff.idle();
       else
         backoff.busy();
     }
+  }
+
+  // Under the state's mutex: one of a group's runs is back (`abandoned` empty) or will not be.
+  void settle(Task& t, SeedRun run, const std::string& abandoned) {
+    Group& g = *t.group;
+    if (!abandoned.empty()) {
+      if (g.abandoned.empty()) g.abandoned = abandoned;
+    } else if (t.seed < g.runs.size()) {
+      g.runs[t.seed] = std::move(run);
+    }
+    if (--g.left > 0) return;
+    if (!g.abandoned.empty())
+      g.result.status = g.abandoned;
+    else
+      g.result = objective_.combine(*g.candidate, g.runs);
+    g.runs.clear();
+    g.done = true;
   }
 
   double timeout() const {
@@ -362,13 +400,13 @@ class MpiEvaluator : public Evaluator {
       r.get(id);
       const auto it = in_flight_.find(id);
       if (it == in_flight_.end()) continue;  // from a worker already declared lost
-      Evaluation e;
-      get(r, e);
+      SeedRun run;
+      get(r, run);
       --s.workers[static_cast<std::size_t>(it->second.worker)].busy;
       slowest_ = std::max(slowest_, std::chrono::duration<double>(now - it->second.sent).count());
-      it->second.job->result = std::move(e);
-      it->second.job->done = true;
+      Task& t = *it->second.task;
       in_flight_.erase(it);
+      settle(t, std::move(run), "");
     }
     const double limit = timeout();
     for (std::size_t w = 0; w < s.workers.size(); ++w) {
@@ -379,7 +417,7 @@ class MpiEvaluator : public Evaluator {
       if (overdue) declare_lost(s, static_cast<int>(w), limit);
     }
     if (stopped()) {
-      for (Job* j : queue_) j->result.status = "cancelled", j->done = true;
+      for (Task* t : queue_) settle(*t, {}, "cancelled");
       queue_.clear();
     }
     while (!queue_.empty()) {
@@ -391,25 +429,23 @@ class MpiEvaluator : public Evaluator {
           best = static_cast<int>(w);
       }
       if (best < 0) break;
-      Job* j = queue_.front();
+      Task* t = queue_.front();
       queue_.pop_front();
       const std::uint64_t id = next_id_++;
       Writer msg;
       msg.put(id);
-      put(msg, *j->candidate);
+      put(msg, *t->group->candidate);
+      msg.put(static_cast<std::uint64_t>(t->seed));
       Worker& k = s.workers[static_cast<std::size_t>(best)];
       send(msg, k.rank, kWork);
       ++k.busy;
-      ++j->attempts;
-      in_flight_.emplace(id, InFlight{j, best, now});
+      ++t->attempts;
+      in_flight_.emplace(id, InFlight{t, best, now});
     }
     bool any_worker = false;
     for (const Worker& k : s.workers) any_worker |= k.usable && !k.lost;
     if (!any_worker) {
-      for (Job* j : queue_) {
-        j->result.status = "lost: no MPI worker rank is left";
-        j->done = true;
-      }
+      for (Task* t : queue_) settle(*t, {}, "lost: no MPI worker rank is left");
       queue_.clear();
     }
   }
@@ -424,30 +460,29 @@ class MpiEvaluator : public Evaluator {
         ++it;
         continue;
       }
-      Job* j = it->second.job;
-      ++stats_.lost_candidates;
-      if (j->attempts >= 2) {
-        j->result.status = "lost: no answer from two MPI worker ranks";
-        j->done = true;
+      Task* t = it->second.task;
+      ++stats_.lost_runs;
+      it = in_flight_.erase(it);
+      if (t->attempts >= 2) {
+        settle(*t, {}, "lost: no answer from two MPI worker ranks");
         ++given_up;
       } else {
-        queue_.push_front(j);  // first in line: it has waited longest
+        queue_.push_front(t);  // first in line: it has waited longest
         ++rerun;
       }
-      it = in_flight_.erase(it);
     }
     k.busy = 0;
     width_ -= k.threads;
     std::fprintf(stderr,
                  "aggfit: MPI rank %d on %s gave no answer in %.3g s: declared lost; %d of its "
-                 "candidates run again elsewhere, %d given up (not journaled)\n",
+                 "runs go again elsewhere, %d given up (their candidates are not journaled)\n",
                  k.rank, k.host.c_str(), limit, rerun, given_up);
   }
 
   Options options_;
   int width_ = 0;
   // Under State::mutex:
-  std::deque<Job*> queue_;
+  std::deque<Task*> queue_;
   std::map<std::uint64_t, InFlight> in_flight_;
   std::uint64_t next_id_ = 1;
   double slowest_ = 0;
@@ -459,14 +494,19 @@ struct WorkQueue {
   std::mutex mutex;
   std::condition_variable wake;      // simulators: a candidate, or quit
   std::condition_variable finished;  // the talking thread: a result
-  std::deque<std::pair<std::uint64_t, Candidate>> todo;
-  std::deque<std::pair<std::uint64_t, Evaluation>> results;
+  struct Job {
+    std::uint64_t id = 0;
+    Candidate candidate;
+    std::uint64_t seed = 0;
+  };
+  std::deque<Job> todo;
+  std::deque<std::pair<std::uint64_t, SeedRun>> results;
   bool quit = false;
 };
 
 void simulate_jobs(const Objective& objective, WorkQueue& q) {
   for (;;) {
-    std::pair<std::uint64_t, Candidate> job;
+    WorkQueue::Job job;
     {
       std::unique_lock<std::mutex> lock(q.mutex);
       q.wake.wait(lock, [&] { return q.quit || !q.todo.empty(); });
@@ -474,9 +514,9 @@ void simulate_jobs(const Objective& objective, WorkQueue& q) {
       job = std::move(q.todo.front());
       q.todo.pop_front();
     }
-    Evaluation e = objective.evaluate(job.second);  // never throws for a failing simulation
+    SeedRun run = objective.run_seed(job.candidate, job.seed);  // a failure is in run.error
     std::lock_guard<std::mutex> lock(q.mutex);
-    q.results.emplace_back(job.first, std::move(e));
+    q.results.emplace_back(job.id, std::move(run));
     q.finished.notify_one();
   }
 }
@@ -492,23 +532,24 @@ void talk_to_rank0(WorkQueue& q) {
       if (st.MPI_TAG == kRelease) break;
       if (st.MPI_TAG == kWork) {
         Reader r(b);
-        std::pair<std::uint64_t, Candidate> job;
-        r.get(job.first);
-        get(r, job.second);
+        WorkQueue::Job job;
+        r.get(job.id);
+        get(r, job.candidate);
+        r.get(job.seed);
         std::lock_guard<std::mutex> lock(q.mutex);
         q.todo.push_back(std::move(job));
         q.wake.notify_one();
       }
     }
-    std::deque<std::pair<std::uint64_t, Evaluation>> done;
+    std::deque<std::pair<std::uint64_t, SeedRun>> done;
     {
       std::lock_guard<std::mutex> lock(q.mutex);
       done.swap(q.results);
     }
-    for (const auto& [id, e] : done) {
+    for (const auto& [id, run] : done) {
       Writer w;
       w.put(id);
-      put(w, e);
+      put(w, run);
       send(w, 0, kResult);
       idle = false;
     }

@@ -221,7 +221,7 @@ SweepResult Sweep::run(const std::function<void(long, std::size_t)>& progress) {
   r.cache_hits = evaluator_->stats().cache_hits;
   r.failed = evaluator_->stats().failed;
   r.lost_workers = evaluator_->stats().lost_workers;
-  r.lost_candidates = evaluator_->stats().lost_candidates;
+  r.lost_runs = evaluator_->stats().lost_runs;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -52,7 +52,7 @@ struct SweepResult {
   double wall_seconds = 0;
   int threads = 1;      // candidates at once
   std::string backend;  // "openmp", "mpi"
-  long lost_workers = 0, lost_candidates = 0;
+  long lost_workers = 0, lost_runs = 0;
   bool stopped = false;
 };
 

@@ -58,13 +58,14 @@ const char* kModel =
     "aggregate: {structure: random, particle_count: 60}\n"
     "indentation: {speed: 0.5 m/s, max_displacement: 50 nm}\n";
 
-std::string sweep_config(const std::string& name, int samples) {
+// `seeds` aggregate seeds per run: each is a unit of work of its own.
+std::string sweep_config(const std::string& name, int samples, int seeds = 1) {
   const fs::path p = temp(name);
   std::ofstream(p) << kModel
                    << "sweep:\n"
                       "  design: sobol-sequence\n"
-                      "  samples: "
-                   << samples
+                      "  aggregate_seeds: "
+                   << seeds << "\n  samples: " << samples
                    << "\n"
                       "  parameters:\n"
                       "    - {path: bond.strength_factor, lower: 2, upper: 50}\n"
@@ -82,6 +83,7 @@ std::string calibration_config(const std::string& driver) {
                       "  driver: "
                    << driver
                    << "\n"
+                      "  aggregate_seeds: 2\n"
                       "  nlopt: {starts: 2}\n"
                       "  max_evaluations: 12\n"
                       "  profile_points: 3\n"
@@ -113,7 +115,7 @@ pid_t find_rank(const fs::path& out, int rank) {
 }
 
 TEST(MpiCli, SweepGivesTheOpenMpResult) {
-  const std::string cfg = sweep_config("sweep.yaml", 8);
+  const std::string cfg = sweep_config("sweep.yaml", 8, 3);
   const fs::path omp = temp("omp"), mpi = temp("mpi");
   fs::remove_all(omp);
   fs::remove_all(mpi);
@@ -133,7 +135,8 @@ TEST(MpiCli, SweepGivesTheOpenMpResult) {
 }
 
 TEST(MpiCli, CalibrationGivesTheOpenMpResult) {
-  // Two concurrent multi-starts (NLopt) and Jacobian batches (Ceres) through the workers.
+  // Two concurrent multi-starts (NLopt) and Jacobian batches (Ceres) through the workers, two
+  // aggregate seeds per candidate (runs spread over the workers, combined on rank 0).
   for (const std::string driver : {"nlopt:LN_SBPLX", "ceres"}) {
     const std::string cfg = calibration_config(driver);
     const fs::path omp = temp("cal-omp"), mpi = temp("cal-mpi");
