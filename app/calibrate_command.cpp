@@ -1,7 +1,8 @@
 // aggfit calibrate CONFIG -o DIR: fit the calibration.parameters to the measured curves
 // (MODEL.md §12). DIR/journal.h5 is written as candidates finish (the cache: re-running the
 // command resumes); at the end DIR/summary.json, calibrated.yaml, report.html and
-// config.resolved.yaml appear at once. SIGINT/SIGTERM finish cleanly with the best so far.
+// config.resolved.yaml appear at once. SIGINT/SIGTERM (and SIGUSR1, for mpirun) finish cleanly
+// with the best so far.
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -63,6 +64,9 @@ int run_calibrate(const CommonOptions& o) {
   g_stop.store(false);
   auto old_int = std::signal(SIGINT, on_signal);
   auto old_term = std::signal(SIGTERM, on_signal);
+  // Under mpirun, which ends every rank on SIGTERM or SIGINT but forwards SIGUSR1: the same
+  // clean stop (docs/cluster.md).
+  auto old_usr1 = std::signal(SIGUSR1, on_signal);
   const int budget = static_cast<int>(config.integer("calibration.max_evaluations"));
   const double total = budget +
                        static_cast<double>(cal.objective().space().size()) *
@@ -81,11 +85,13 @@ int run_calibrate(const CommonOptions& o) {
   progress.finish();
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
+  std::signal(SIGUSR1, old_usr1);
 
   nlohmann::ordered_json j;
   j["command"] = "calibrate";
   j["driver"] = r.driver;
   j["termination"] = r.termination;
+  j["stopped"] = r.stopped;
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   for (const ParameterEstimate& e : r.parameters)
     params[e.path] = {{"value", e.value},

@@ -217,12 +217,16 @@ int run_sweep(const CommonOptions& o) {
   g_stop.store(false);
   auto old_int = std::signal(SIGINT, on_sweep_signal);
   auto old_term = std::signal(SIGTERM, on_sweep_signal);
+  // Under mpirun, which ends every rank on SIGTERM or SIGINT but forwards SIGUSR1: the same
+  // clean stop (docs/cluster.md).
+  auto old_usr1 = std::signal(SIGUSR1, on_sweep_signal);
   Progress progress("sweep", static_cast<double>(sweep.run_count()), "runs", o.progress);
   const SweepResult r =
       sweep.run([&](long done, std::size_t) { progress.update(static_cast<double>(done)); });
   progress.finish();
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
+  std::signal(SIGUSR1, old_usr1);
 
   const std::string md = table_md(r);
   {

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -582,6 +583,9 @@ Session::Session(int& argc, char**& argv) {
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   MPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
   MPI_Comm_size(MPI_COMM_WORLD, &s.size);
+  // mpirun forwards SIGUSR1 to every rank: rank 0's study stops cleanly on it (the commands'
+  // handlers); a worker finishes its runs and waits for the release instead of dying.
+  if (s.rank > 0) std::signal(SIGUSR1, SIG_IGN);
   if (provided < MPI_THREAD_SERIALIZED && s.size > 1) {
     if (s.rank == 0)
       std::fprintf(stderr,

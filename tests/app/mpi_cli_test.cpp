@@ -228,6 +228,35 @@ TEST(MpiCli, SweepKilledUnderOpenMpCompletesUnderMpi) {
   EXPECT_EQ(read_all(whole / "table.csv"), read_all(killed / "table.csv"));
 }
 
+TEST(MpiCli, Sigusr1StopsCleanlyWithTheBestSoFar) {
+  // mpirun ends every rank on SIGTERM, but forwards SIGUSR1: rank 0 stops handing out runs, the
+  // workers finish theirs, and the outputs are written with exit code 130.
+  const std::string cfg = sweep_config("sweep.yaml", 400);
+  const fs::path out = temp("stopped");
+  fs::remove_all(out);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // exec: the signal goes to mpirun itself.
+    const std::string cmd = "exec " + mpirun(3) + " sweep " + cfg + " -o " + out.string() +
+                            " --threads 1 --no-progress >/dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (journal_entries(out) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGUSR1);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto j = summary(out);
+  EXPECT_TRUE(j["stopped"].get<bool>());
+  EXPECT_GE(j["simulated"].get<int>(), 3);
+  EXPECT_LT(j["simulated"].get<int>(), 400);
+  EXPECT_EQ(j["simulated"].get<std::size_t>(), journal_entries(out));  // every finished run kept
+}
+
 TEST(MpiCli, ErrorsAreReportedOnceWithTheExitCode) {
   const std::string cfg = sweep_config("sweep.yaml", 4);
   const CliRun r = under_mpi("sweep " + cfg + " -o " + temp("bad").string() +
