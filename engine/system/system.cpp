@@ -152,6 +152,7 @@ void System::initialize() {
       particles_.rank[order[k]] = static_cast<std::uint32_t>(k);
   }
   bonds_.sort_by_rank(particles_);  // also remaps: bond_time() reads storage indices
+  intact_list_valid_ = false;
   if (options_.time_step > 0.0) {
     dt_ = options_.time_step;
     dt_source_ = "user";
@@ -208,6 +209,7 @@ void System::rebuild_neighbors() {
     }
   }
   bonds_.remap(particles_);
+  intact_list_valid_ = false;
   NeighborList::Options o;
   o.skin = options_.skin;
   o.extra_gap = options_.vdw.active() ? options_.vdw.cutoff : 0.0;  // vdW pairs are listed too
@@ -533,16 +535,18 @@ void System::compute_forces() {
       flush();
     }
     const std::size_t nb = bonds_.size();
-    bond_load_.resize(nb);
-    bond_flag_.resize(nb);
-    bond_broken_.resize(nb);
-    intact_list_.clear();
-    for (const std::uint32_t b : bonds_.order()) {
-      bond_flag_[b] = 0;
-      if (bonds_.intact[b]) intact_list_.push_back(b);
+    if (!intact_list_valid_ || bond_flag_.size() != nb) {
+      bond_load_.resize(nb);
+      bond_flag_.assign(nb, 0);  // broken bonds stay 0: the list never visits them
+      bond_broken_.resize(nb);
+      intact_list_.clear();
+      for (const std::uint32_t b : bonds_.order())
+        if (bonds_.intact[b]) intact_list_.push_back(b);
+      intact_list_valid_ = true;
     }
     const std::size_t batches = (intact_list_.size() + 3) / 4;
-#pragma omp parallel for schedule(static) num_threads(options_.threads)
+    std::size_t breaking = 0;
+#pragma omp parallel for schedule(static) reduction(+ : breaking) num_threads(options_.threads)
     for (std::size_t k = 0; k < batches; ++k) {
       const std::uint32_t* list = intact_list_.data() + 4 * k;
       const int count = static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - 4 * k));
@@ -552,11 +556,14 @@ void System::compute_forces() {
         const std::uint32_t b = list[l];
         bond_load_[b] = results[l].load;
         bond_flag_[b] = results[l].broken == BondBreakMode::kIntact ? 1 : 2;
-        if (bond_flag_[b] == 2) bond_broken_[b] = results[l];
+        if (bond_flag_[b] == 2) bond_broken_[b] = results[l], ++breaking;
       }
     }
-    for (const std::uint32_t b : bonds_.order())  // breakage recorded in summation order
-      if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);
+    if (breaking > 0) {
+      for (const std::uint32_t b : intact_list_)  // breakage recorded in summation order
+        if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);
+      intact_list_valid_ = false;  // the next step drops them (and zeroes their flags)
+    }
 
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
     for (std::size_t a = 0; a < n; ++a) {

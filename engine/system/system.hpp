@@ -195,9 +195,12 @@ class System {
   BondTable bonds_;
   SolidBond bond_law_;
   std::vector<PairLoad> bond_load_;
-  std::vector<std::uint8_t> bond_flag_;     // 0 none, 1 loaded, 2 breaks (see bond_broken_)
-  std::vector<BondResult> bond_broken_;     // results of bonds breaking this step
-  std::vector<std::uint32_t> intact_list_;  // scratch: intact bonds in table order
+  std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (see bond_broken_)
+  std::vector<BondResult> bond_broken_;  // results of bonds breaking this step
+  // Several threads: the intact bonds in summation order, kept until a bond breaks or the
+  // table is remapped (rebuild_neighbors, initialize), so a step scans no broken bonds.
+  std::vector<std::uint32_t> intact_list_;
+  bool intact_list_valid_ = false;
   double broken_bond_energy_ = 0.0;
   double vdw_switch_on_ = 0.0;
   // Per particle (storage index, permuted with the particles): energy dissipated so far in the
