@@ -554,7 +554,8 @@ void System::compute_forces() {
       evaluate_bond_batch(bond_law_, p, bonds_, list, count, dt_, results);
       for (int l = 0; l < count; ++l) {
         const std::uint32_t b = list[l];
-        bond_load_[b] = results[l].load;
+        const PairLoad& load = results[l].load;
+        bond_load_[b] = {load.force_i, load.torque_i, load.torque_j, load.damping_loss};
         bond_flag_[b] = results[l].broken == BondBreakMode::kIntact ? 1 : 2;
         if (bond_flag_[b] == 2) bond_broken_[b] = results[l], ++breaking;
       }
@@ -585,7 +586,7 @@ void System::compute_forces() {
       }
       for (const std::uint32_t* e = bonds_.incidence_begin(a); e != bonds_.incidence_end(a); ++e) {
         if (bond_flag_[*e] != 1) continue;
-        const PairLoad& l = bond_load_[*e];
+        const BondSlot& l = bond_load_[*e];
         if (bonds_.index_j[*e] == a) {
           f -= l.force_i;
           t += l.torque_j;

@@ -194,7 +194,13 @@ class System {
   // Bonds: the table, the law, per-bond load slots and flags (several threads).
   BondTable bonds_;
   SolidBond bond_law_;
-  std::vector<PairLoad> bond_load_;
+  // Several threads: each intact bond's loads for the gather pass (what the sums read of a
+  // PairLoad, 80 bytes instead of 104: the slots are most of that pass's memory traffic).
+  struct BondSlot {
+    Vec3 force_i, torque_i, torque_j;
+    double damping_loss;
+  };
+  std::vector<BondSlot> bond_load_;
   std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (see bond_broken_)
   std::vector<BondResult> bond_broken_;  // results of bonds breaking this step
   // Several threads: the intact bonds in summation order, kept until a bond breaks or the
