@@ -4,7 +4,7 @@
 # the calibration uses its own seeds 1-3, so it never sees those aggregates). The curves are
 # normalized by fixed references (the set's mean h_max and F_max), which keeps the absolute
 # force scale that the stiffness needs. A Sobol design in parallel, then Ceres from the best
-# point; about 3 minutes on 2 cores. Measured: N = 34.9 [19.1, 63.5], Nsf = 1.04 [0.91, 1.18]
+# point; about 2 minutes on 2 cores. Measured: N = 34.9 [19.1, 63.5], Nsf = 1.04 [0.91, 1.18]
 # (README: the fit depends on the aggregate realization, and the report flags it).
 aggregate:
   structure: random
