@@ -107,10 +107,7 @@ int run_calibrate(const CommonOptions& o) {
   j["journal_entries_at_start"] = r.journal_loaded;
   j["wall_seconds"] = r.wall_seconds;
   j["threads"] = r.threads;
-  j["backend"] = r.backend;
-  if (r.backend == "mpi")
-    j["mpi"] = {
-        {"ranks", mpi::size()}, {"lost_workers", r.lost_workers}, {"lost_runs", r.lost_runs}};
+  write_backend(j, r.backend, r.lost_workers, r.lost_runs);
   j["aggregate_seeds"] = r.best_candidate.seeds;
   j["flags"] = r.flags;
   j["uncertainty"] = r.uncertainty ? (r.uncertainty_relative ? "relative" : "absolute") : "none";

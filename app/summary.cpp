@@ -15,6 +15,14 @@ bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
   return !json;
 }
 
+void write_backend(nlohmann::ordered_json& summary, const std::string& backend, long lost_workers,
+                   long lost_runs) {
+  summary["backend"] = backend;
+  if (backend == "mpi")
+    summary["mpi"] = {
+        {"ranks", mpi::size()}, {"lost_workers", lost_workers}, {"lost_runs", lost_runs}};
+}
+
 std::string mpi_ranks_text(const std::string& backend) {
   if (backend != "mpi") return "";
   return " of " + std::to_string(mpi::size() - 1) + " MPI worker ranks";

@@ -14,7 +14,11 @@ namespace aggfit::cli {
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json);
 
-// For a study's one-line summary: "" with the OpenMP backend, " on K MPI worker ranks" with MPI.
+// For a study's one-line summary: "" with the OpenMP backend, " of K MPI worker ranks" with MPI.
 std::string mpi_ranks_text(const std::string& backend);
+// A study's backend in its summary: "backend", and with MPI an "mpi" block (ranks, lost
+// workers, lost runs).
+void write_backend(nlohmann::ordered_json& summary, const std::string& backend, long lost_workers,
+                   long lost_runs);
 
 }  // namespace aggfit::cli

@@ -268,10 +268,7 @@ int run_sweep(const CommonOptions& o) {
   j["failed"] = r.failed;
   j["wall_seconds"] = r.wall_seconds;
   j["threads"] = r.threads;
-  j["backend"] = r.backend;
-  if (r.backend == "mpi")
-    j["mpi"] = {
-        {"ranks", mpi::size()}, {"lost_workers", r.lost_workers}, {"lost_runs", r.lost_runs}};
+  write_backend(j, r.backend, r.lost_workers, r.lost_runs);
   j["stopped"] = r.stopped;
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   for (const SweepRun& run : r.runs) {

@@ -1,9 +1,8 @@
 // The one interface between drivers and simulations: evaluate a batch of candidates, get each
 // result as it finishes. Every candidate is deterministic (one single-threaded indentation per
 // aggregate seed, combined in seed order), so a result never depends on where or beside what
-// it ran. Every
-// evaluation goes through the journal: cached candidates are not run again, the same
-// candidate twice in a batch runs once, finished ones are journaled at once. Backends:
+// it ran. Every evaluation goes through the journal: cached candidates are not run again, the
+// same candidate twice in a batch runs once, finished ones are journaled at once. Backends:
 // OpenMP threads (here) and MPI worker ranks (calibrate/mpi).
 #pragma once
 

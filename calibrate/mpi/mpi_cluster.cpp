@@ -168,7 +168,7 @@ std::string processor_name() {
 }
 
 // Polling without burning a core: waits that grow from 0.1 ms to 10 ms while nothing happens
-// and start over when something does (a candidate takes 0.1 s at the very least).
+// and start over when something does (a run takes 0.1 s at the very least).
 class Backoff {
  public:
   void idle() { std::this_thread::sleep_for(next()); }
@@ -189,9 +189,10 @@ struct Worker {
   int rank = 0;
   int threads = 0;
   std::string host;
-  bool usable = false;  // set up the study
-  bool lost = false;    // declared lost: gets nothing more
-  int busy = 0;         // candidates in flight
+  bool reported = false;  // its kHello arrived
+  bool usable = false;    // set up the study
+  bool lost = false;      // declared lost: gets nothing more
+  int busy = 0;           // runs in flight
 };
 
 struct State {
@@ -240,6 +241,7 @@ void collect_hellos(State& s) {
     r.get(threads);
     r.get(w.host);
     r.get(error);
+    w.reported = true;
     w.usable = usable != 0 && threads > 0;
     w.threads = threads;
     ++heard;
@@ -251,7 +253,7 @@ void collect_hellos(State& s) {
   }
   int usable = 0;
   for (Worker& w : s.workers) {
-    if (w.host.empty() && !w.usable) {
+    if (!w.reported) {
       w.lost = true;
       std::fprintf(stderr, "aggfit: MPI rank %d did not report in within 10 minutes: left out\n",
                    w.rank);
@@ -489,11 +491,11 @@ class MpiEvaluator : public Evaluator {
   double slowest_ = 0;
 };
 
-// ---- A worker's candidates: the master thread talks to rank 0, the others simulate.
+// ---- A worker's runs: the main thread talks to rank 0, the others simulate.
 
 struct WorkQueue {
   std::mutex mutex;
-  std::condition_variable wake;      // simulators: a candidate, or quit
+  std::condition_variable wake;      // simulators: a run, or quit
   std::condition_variable finished;  // the talking thread: a result
   struct Job {
     std::uint64_t id = 0;

@@ -152,7 +152,6 @@ void System::initialize() {
       particles_.rank[order[k]] = static_cast<std::uint32_t>(k);
   }
   bonds_.sort_by_rank(particles_);  // also remaps: bond_time() reads storage indices
-  intact_list_valid_ = false;
   if (options_.time_step > 0.0) {
     dt_ = options_.time_step;
     dt_source_ = "user";

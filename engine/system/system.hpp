@@ -204,7 +204,8 @@ class System {
   std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (see bond_broken_)
   std::vector<BondResult> bond_broken_;  // results of bonds breaking this step
   // Several threads: the intact bonds in summation order, kept until a bond breaks or the
-  // table is remapped (rebuild_neighbors, initialize), so a step scans no broken bonds.
+  // table is remapped (rebuild_neighbors, which initialize calls), so a step scans no broken
+  // bonds.
   std::vector<std::uint32_t> intact_list_;
   bool intact_list_valid_ = false;
   double broken_bond_energy_ = 0.0;

@@ -88,9 +88,7 @@ TEST(CalibrateCli, KilledCalibrationResumesToTheSameResult) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (journal_entries(killed) < 5 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  wait_for_journal(killed, 5);
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -117,9 +115,7 @@ TEST(CalibrateCli, SigtermFinishesWithTheBestSoFar) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (journal_entries(out) < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  wait_for_journal(out, 3);
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);

@@ -162,7 +162,7 @@ TEST(MpiCli, CalibrationGivesTheOpenMpResult) {
   }
 }
 
-TEST(MpiCli, AKilledWorkerLosesOnlyItsCandidate) {
+TEST(MpiCli, AKilledWorkerLosesOnlyItsRuns) {
   const std::string cfg = sweep_config("sweep.yaml", 40);
   const fs::path omp = temp("omp"), mpi = temp("mpi");
   fs::remove_all(omp);
@@ -178,9 +178,7 @@ TEST(MpiCli, AKilledWorkerLosesOnlyItsCandidate) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (journal_entries(mpi) < 4 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for_journal(mpi, 4);
   const pid_t worker = find_rank(mpi, 2);
   ASSERT_GT(worker, 0) << "no rank 2 found";
   kill(worker, SIGKILL);
@@ -209,9 +207,7 @@ TEST(MpiCli, SweepKilledUnderOpenMpCompletesUnderMpi) {
           "--no-progress", static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (journal_entries(killed) < 5 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for_journal(killed, 5);
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -242,9 +238,7 @@ TEST(MpiCli, Sigusr1StopsCleanlyWithTheBestSoFar) {
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (journal_entries(out) < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for_journal(out, 3);
   kill(pid, SIGUSR1);
   int status = 0;
   waitpid(pid, &status, 0);
