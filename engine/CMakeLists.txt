@@ -14,6 +14,8 @@ add_library(aggfit_engine STATIC
   neighbor/neighbor_list.cpp
   walls/plane_wall.cpp
   system/system.cpp
+  system/force_pass.cpp
+  integrate/velocity_verlet.cpp
   bonds/solid_bond.cpp
   bonds/bond_table.cpp
   bonds/bond_batch.cpp
@@ -28,6 +30,8 @@ add_library(aggfit_engine STATIC
   analysis/curve.cpp
   analysis/resample.cpp
   protocol/indentation.cpp
+  protocol/punch_protocol.cpp
+  protocol/indentation_recorders.cpp
   analysis/force_analysis.cpp
   analysis/series_recorder.cpp
 )

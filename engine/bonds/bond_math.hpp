@@ -72,6 +72,18 @@ template <class T>
   return cos_s * v + sin_s * cross(n, v);
 }
 
+// The inputs of the breakage pre-check (SolidBond::clearly_intact, Eq. 12–15 without square
+// roots): the room sigma_max - F_n/A left for bending, the squared bending stress m2 and 2 x the
+// sum of the squared shear and twist stresses t2w2.
+template <class T>
+[[gnu::always_inline]] inline void precheck(const Constants& c, const State<T>& s, T& room, T& m2,
+                                            T& t2w2) {
+  room = c.sigma_max - s.normal_force * c.inv_area;
+  m2 = dot(s.bend, s.bend) * c.bend_stress * c.bend_stress;
+  t2w2 = 2.0 * (dot(s.shear, s.shear) * c.inv_area * c.inv_area +
+                s.twist * s.twist * c.twist_stress * c.twist_stress);
+}
+
 // One step of the bond: turn the stored loads with the pair, add the increments, fill the
 // loads and the breakage pre-check inputs.
 template <class T>
@@ -104,10 +116,7 @@ template <class T>
   s.bend = s.bend + (kn * c.inertia * dt) * w_t;
 
   // 3. Breakage pre-check inputs (Eq. 12–15).
-  o.room = c.sigma_max - s.normal_force * c.inv_area;
-  o.m2 = dot(s.bend, s.bend) * c.bend_stress * c.bend_stress;
-  o.t2w2 = 2.0 * (dot(s.shear, s.shear) * c.inv_area * c.inv_area +
-                  s.twist * s.twist * c.twist_stress * c.twist_stress);
+  precheck(c, s, o.room, o.m2, o.t2w2);
 
   // 4. Loads on i.
   T f_n = s.normal_force;

@@ -60,15 +60,17 @@ double SolidBond::energy(const BondState& s) const {
 namespace {
 inline bond_math::V3<double> v3(const Vec3& v) { return {v.x, v.y, v.z}; }
 inline Vec3 vec(const bond_math::V3<double>& v) { return {v.x, v.y, v.z}; }
+inline bond_math::State<double> state_of(const BondState& s) {
+  return {s.length0,         s.inv_length0,     s.normal_force,   s.twist_moment,
+          v3(s.shear_force), v3(s.bend_moment), v3(s.normal_prev)};
+}
 }  // namespace
 
 BondResult SolidBond::evaluate(const PairKinematics& k, BondState& s) const {
   // The update itself is bond_math::step (shared with the batched engine loop).
   bond_math::Kinematics<double> bk{v3(k.n),     k.distance,    k.arm_i,       k.arm_j,
                                    v3(k.v_rel), v3(k.omega_i), v3(k.omega_j), k.m_eff};
-  bond_math::State<double> bs{s.length0,        s.inv_length0,     s.normal_force,
-                              s.twist_moment,   v3(s.shear_force), v3(s.bend_moment),
-                              v3(s.normal_prev)};
+  bond_math::State<double> bs = state_of(s);
   bond_math::Out<double> o;
   bond_math::step(constants_, k.dt, bk, bs, o);
   s.normal_force = bs.normal_force;
@@ -97,12 +99,9 @@ BondResult SolidBond::finish(const BondState& s, double room, double m2, double 
 }
 
 BondBreakMode SolidBond::breaks(const BondState& s) const {
-  // sigma = F_n/A + |M_t| R_b/I and tau = |F_t|/A + |M_n| R_b/J against N x strength. Bonds far
-  // from breaking are cleared without square roots, using a + b <= sqrt(2 (a^2 + b^2)).
-  const double room = sigma_max_ - s.normal_force * inv_area_;  // room left for bending
-  const double m2 = norm2(s.bend_moment) * bend_stress_ * bend_stress_;
-  const double t2w2 = 2.0 * (norm2(s.shear_force) * inv_area_ * inv_area_ +
-                             s.twist_moment * s.twist_moment * twist_stress_ * twist_stress_);
+  // The criterion of a step (bond_math::precheck, clearly_intact, classify) on a stored state.
+  double room, m2, t2w2;
+  bond_math::precheck(constants_, state_of(s), room, m2, t2w2);
   if (clearly_intact(room, m2, t2w2)) return BondBreakMode::kIntact;
   return classify(s);
 }

@@ -116,6 +116,11 @@ class SolidBond {
 
   // Strain energy of a bond state: F^2 / (2 k) for each of its four springs, J.
   double energy(const BondState& s) const;
+  // The force the bond exerts on i without damping, F_n n + F_t, with n its current unit normal
+  // (for analysis: stresses, force chains), N.
+  static Vec3 force_on_i(const BondState& s, const Vec3& n) {
+    return s.normal_force * n + s.shear_force;
+  }
 
   // The derived constants bond_math::step works with.
   const BondConstants& constants() const { return constants_; }

@@ -17,7 +17,7 @@ using simd::store_lane;
 
 __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
     const ContactBatchContext& c, const ContactLane* list, int count, PairLoad* out,
-    double& max_ratio) {
+    ContactGeometry* geometry, double& max_ratio) {
   assert(count >= 1 && count <= 4);
   const Particles& p = *c.particles;
   std::uint32_t q[4], i[4], j[4];
@@ -79,13 +79,6 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
       simd::load3([&](int l) AGGFIT_INLINE { return &mem[l]->rolling_j.x; })};
   contact_math::Out<Lanes> o;
   contact_math::evaluate(w, k, c.dt, c.rolling, h, m, o);
-  if (c.hamaker > 0.0) {
-    const simd::Mask on = lanes([&](int l) AGGFIT_INLINE {
-                            return list[l < count ? l : count - 1].vdw ? 1.0 : 0.0;
-                          }) > 0.5;
-    const Lanes f = simd::select(on, c.hamaker * k.r_eff / c.six_z2, Lanes{});
-    o.force_i = o.force_i + f * k.n;  // attraction: towards j
-  }
   const Lanes ratio = k.overlap / k.r_eff;
   for (int l = 0; l < count; ++l) {
     store_lane(&c.history[q[l]].x, h, l);
@@ -102,6 +95,12 @@ __attribute__((target_clones("avx2", "default"))) void evaluate_contact_batch(
     simd::store2(&load.damping_loss, o.damping_loss[l], o.friction_loss[l]);
     load.rolling_loss = o.rolling_loss[l];
     if (ratio[l] > max_ratio) max_ratio = ratio[l];
+    if (list[l].cohesive) {
+      ContactGeometry& g = geometry[l];
+      store_lane(&g.n.x, k.n, l);
+      g.r_eff = k.r_eff[l];
+      g.gap = -k.overlap[l];
+    }
   }
 }
 

@@ -20,22 +20,26 @@ struct ContactBatchContext {
   Vec3* history = nullptr;          // per listed pair: tangential history
   ContactMemory* memory = nullptr;  // per listed pair: the budget's memory of the last step
   double dt = 0.0;                  // s
-  // vdW through the overlap (MODEL.md §5, a' = z): F = hamaker R* / six_z2 along -n for lanes
-  // with `vdw` set.
-  double hamaker = 0.0;
-  double six_z2 = 1.0;  // 6 z^2, m^2
-  bool rolling = true;  // false only when every law has mu_r = 0
+  bool rolling = true;              // false only when every law has mu_r = 0
 };
 
 struct ContactLane {
   std::uint32_t pair = 0, i = 0, j = 0;  // listed pair and its particles (storage indices)
-  bool vdw = false;                      // unbonded, with vdW on
+  bool cohesive = false;                 // the cohesion slot acts on it: geometry wanted
+};
+
+// What the cohesion slot needs of an overlapping pair: its unit normal i -> j, R* and the
+// (negative) surface gap -delta, as the contact kernel computed them.
+struct ContactGeometry {
+  Vec3 n;
+  double r_eff = 0, gap = 0;
 };
 
 // Evaluates contacts lanes[0 .. count) (1 <= count <= 4; every pair overlapping), advancing
-// their history and memory, and stores each one's load in out[0 .. count); raises max_ratio to
-// the largest delta / R*.
+// their history and memory, and stores each one's Hertz–Mindlin load in out[0 .. count) and,
+// for cohesive lanes, its geometry in geometry[0 .. count); raises max_ratio to the largest
+// delta / R*.
 void evaluate_contact_batch(const ContactBatchContext& c, const ContactLane* lanes, int count,
-                            PairLoad* out, double& max_ratio);
+                            PairLoad* out, ContactGeometry* geometry, double& max_ratio);
 
 }  // namespace aggfit

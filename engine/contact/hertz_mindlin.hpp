@@ -113,6 +113,13 @@ class HertzMindlin {
   }
   PairLoad evaluate(const PairKinematics& k, Vec3& history, ContactMemory& memory) const;
 
+  // The elastic force on i (Hertz spring plus the tangential spring on `history`, no damping):
+  // what analysis reads as the contact force, N.
+  Vec3 elastic_force(const PairKinematics& k, const Vec3& history) const {
+    return -normal_.force(k.r_eff, k.overlap) * k.n +
+           tangential_.stiffness(k.r_eff, k.overlap) * history;
+  }
+
   // Strain energy stored in the contact: Hertz normal plus the tangential spring 1/2 S_t |dt|^2.
   double energy(const PairKinematics& k, const Vec3& history) const {
     return normal_.energy(k.r_eff, k.overlap) +

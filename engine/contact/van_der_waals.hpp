@@ -14,6 +14,7 @@ struct VanDerWaals {
   double cutoff = 10e-9;           // a_cut, m, > z: zero at and beyond
 
   bool active() const { return hamaker > 0.0; }
+  double range() const { return cutoff; }
   // Attractive force magnitude for a pair with effective radius r_eff at surface gap `gap`
   // (negative when overlapping), N.
   double force(double r_eff, double gap) const {

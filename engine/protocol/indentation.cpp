@@ -6,6 +6,7 @@
 
 #include "engine/config/system_from_config.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/protocol/punch_protocol.hpp"
 
 namespace aggfit {
 namespace {
@@ -195,91 +196,33 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   r.kinetic_start = s.kinetic_energy();
   r.strain_start = s.potential_energy();
 
-  const double v = c.number("indentation.speed");
-  const double hmax = c.number("indentation.max_displacement");
-  const double interval = c.number("indentation.record_interval");
+  // The test: the integrator steps, the punch protocol (an updater) moves the punch, the curve
+  // recorder and the snapshotter (analyzers) observe.
+  PunchProtocol::Options po;
+  po.speed = c.number("indentation.speed");
+  po.max_displacement = c.number("indentation.max_displacement");
+  po.ramp = c.number("indentation.ramp");
+  po.start_gap = gap;
+  PunchProtocol protocol(po, pw, top);
+  CurveRecorder curve(0, c.number("indentation.record_interval"), r.series);
   std::vector<double> marks;  // snapshot displacements on the loading branch
   for (std::size_t k = 0; k < c.list_size("indentation.snapshots"); ++k)
-    marks.push_back(c.number("indentation.snapshots." + std::to_string(k) + ".at") * hmax);
-  std::sort(marks.begin(), marks.end());
-  std::size_t next_mark = 0;
-
-  auto h_now = [&] { return top - s.walls()[pw].point.z; };
-  auto sample = [&](bool unloading) {
-    IndentationSample x;
-    x.time = s.time();
-    x.h = h_now();
-    x.punch_force = s.walls()[pw].force.z;
-    x.substrate_force = -s.walls()[0].force.z;
-    x.intact_bonds = static_cast<std::int64_t>(s.bonds().intact_count());
-    x.broken_bonds = static_cast<std::int64_t>(s.bonds().size() - s.bonds().intact_count());
-    x.kinetic_energy = s.kinetic_energy();
-    x.work = s.walls()[pw].work;
-    x.unloading = unloading;
-    r.series.push_back(x);
-  };
-  auto snapshot = [&](const std::string& label) {
-    r.snapshots.push_back(take_snapshot(s, label, h_now(), {0, 0, 0}));
-  };
-  sample(false);
-  const double total = gap + 2.0 * hmax;
-  const double ramp = c.number("indentation.ramp");
-  const double leg1 = gap + hmax;
-  // Trapezoidal speed profile: constant acceleration from (nearly) rest over `ramp` of travel,
-  // v^2 = 2 a s, full speed, and the mirror image before h_max; the unloading leg starts the
-  // same way. A punch that hits at full speed sends a shock through the stiff bonded network.
-  auto speed = [&](double into_leg, double left_in_leg) {
-    if (!(ramp > 0.0)) return v;
-    const double start = std::sqrt((into_leg + 1e-4 * ramp) / ramp);
-    const double stop = std::sqrt((std::max(left_in_leg, 0.0) + 1e-4 * ramp) / ramp);
-    return v * std::min({1.0, start, stop});
-  };
-  double travelled = 0.0, last_record = 0.0, leg_start = 0.0;
-  bool unloading = false;
-  double vp = speed(0.0, leg1);
-  s.walls()[pw].velocity = {0, 0, -vp};
-  const auto max_steps =
-      static_cast<std::uint64_t>(4.0 * (total + 3.0 * ramp) / (v * s.time_step())) + 1000;
-  while (true) {
+    marks.push_back(c.number("indentation.snapshots." + std::to_string(k) + ".at") *
+                    po.max_displacement);
+  Snapshotter snapshots(std::move(marks), po.max_displacement, r.snapshots);
+  protocol.start(s);
+  curve.record(s, protocol, false);
+  while (!protocol.finished()) {
     s.step();
-    travelled += vp * s.time_step();
-    const double h = h_now();
-    if (!unloading) {
-      while (next_mark < marks.size() && h >= marks[next_mark]) {
-        char label[32];
-        std::snprintf(label, sizeof label, "h=%.3f", marks[next_mark] / hmax);
-        snapshot(label);
-        ++next_mark;
-      }
-      if (h >= hmax) {  // turn round
-        sample(false);
-        last_record = travelled;
-        snapshot("max");
-        unloading = true;
-        leg_start = travelled;
-        vp = speed(0.0, hmax);
-        s.walls()[pw].velocity = {0, 0, vp};
-        continue;
-      }
-    } else if (s.walls()[pw].force.z <= 0.0 || h <= 0.0) {
-      sample(true);
-      break;
-    }
-    if (travelled - last_record >= interval) {
-      sample(unloading);
-      last_record = travelled;
-    }
-    vp = unloading ? speed(travelled - leg_start, hmax) : speed(travelled, leg1 - travelled);
-    s.walls()[pw].velocity = {0, 0, unloading ? vp : -vp};
-    if (progress && (s.step_count() & 511u) == 0) {
+    const PunchEvent event = protocol.advance(s);
+    snapshots.observe(s, protocol, event);
+    curve.observe(s, protocol, event);
+    if (event == PunchEvent::kMoving && progress && (s.step_count() & 511u) == 0) {
       r.steps = s.step_count();
-      progress(std::min(1.0, travelled / total), r);
+      progress(protocol.fraction(), r);
     }
-    if (s.step_count() > max_steps)
-      throw SimulationDiverged("indentation did not finish within " + std::to_string(max_steps) +
-                               " steps");
   }
-  snapshot("end");
+  snapshots.take(s, protocol, "end");
   r.steps = s.step_count();
   r.bonds = s.bonds();
   r.ledger = s.energy_ledger();

@@ -17,20 +17,10 @@
 #include "engine/bonds/bond_table.hpp"
 #include "engine/config/config.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
+#include "engine/protocol/indentation_recorders.hpp"
 #include "engine/system/system.hpp"
 
 namespace aggfit {
-
-struct IndentationSample {
-  double time = 0;             // s
-  double h = 0;                // m, punch displacement since first contact (< 0 before)
-  double punch_force = 0;      // N, the aggregate's push on the punch
-  double substrate_force = 0;  // N, its push on the substrate
-  std::int64_t intact_bonds = 0, broken_bonds = 0;
-  double kinetic_energy = 0;  // J
-  double work = 0;            // J, done by the punch on the particles
-  bool unloading = false;
-};
 
 struct IndentationResult {
   AggregateStructure structure;  // of the aggregate as placed

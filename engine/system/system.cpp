@@ -63,7 +63,10 @@ std::string SystemOptions::validate() const {
 }
 
 System::System(const SystemOptions& options, std::vector<Material> materials)
-    : options_(options), materials_(std::move(materials)), bond_law_(options.bond) {
+    : options_(options),
+      materials_(std::move(materials)),
+      bond_law_(options.bond),
+      integrator_(VelocityVerlet::Damping{options.global_damping}) {
   if (const std::string error = options_.validate(); !error.empty())
     throw std::invalid_argument("SystemOptions." + error);
   if (materials_.empty()) throw std::invalid_argument("System: no materials");
@@ -80,6 +83,9 @@ System::System(const SystemOptions& options, std::vector<Material> materials)
       laws_[a * m + b] = HertzMindlin(p);
     }
   }
+  VanDerWaals wall = options_.vdw;  // the same law against walls, with its own strength
+  wall.hamaker = options_.wall_hamaker;
+  cohesion_ = Cohesion(options_.vdw, wall);
 }
 
 std::size_t System::add_wall(const PlaneWall& wall) {
@@ -168,13 +174,10 @@ void System::initialize() {
   rank_order_ = particles_.rank_order();
   const std::size_t n = particles_.size();
   losses_.resize(n);  // tallies survive re-initialization (walls or bonds added later)
-  wall_history_.assign(n * walls_.size(), Vec3{});
-  wall_memory_.assign(n * walls_.size(), ContactMemory{});
-  wall_active_.assign(n * walls_.size(), 0);
+  integrator_.resize(n);
+  wall_contact_.assign(n * walls_.size());
   wall_force_.assign(n * walls_.size(), Vec3{});
-  pair_history_.clear();
-  pair_memory_.clear();
-  pair_active_.clear();
+  pair_contact_.assign(0);
   rebuild_neighbors();
   // The initial forces belong to no step: nothing is dissipated by evaluating them.
   const std::vector<Losses> before = losses_;
@@ -186,11 +189,11 @@ void System::initialize() {
 void System::rebuild_neighbors() {
   // Carry contact history across the rebuild, keyed by particle IDs.
   std::unordered_map<std::uint64_t, std::pair<Vec3, ContactMemory>> carried;
-  for (std::size_t q = 0; q < pair_active_.size(); ++q) {
-    if (!pair_active_[q]) continue;
+  for (std::size_t q = 0; q < pair_contact_.size(); ++q) {
+    if (!pair_contact_.active[q]) continue;
     carried.emplace(
         pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]),
-        std::pair{pair_history_[q], pair_memory_[q]});
+        std::pair{pair_contact_.history[q], pair_contact_.memory[q]});
   }
   if (options_.sort_particles) sort_spatially();
   // Wall candidates: within R + skin now, so a contact cannot begin before the next rebuild
@@ -199,8 +202,7 @@ void System::rebuild_neighbors() {
   near_walls_.assign(particles_.size(), 0);
   wall_reference_.clear();
   for (const PlaneWall& w : walls_) wall_reference_.push_back(w.point);
-  const double wall_reach =
-      options_.skin + (options_.wall_hamaker > 0.0 ? options_.vdw.cutoff : 0.0);
+  const double wall_reach = options_.skin + cohesion_.wall_range();
   for (std::size_t a = 0; a < particles_.size(); ++a) {
     for (std::size_t w = 0; w < nw; ++w) {
       if (walls_[w].distance(particles_.position[a]) < particles_.radius[a] + wall_reach)
@@ -211,14 +213,12 @@ void System::rebuild_neighbors() {
   intact_list_valid_ = false;
   NeighborList::Options o;
   o.skin = options_.skin;
-  o.extra_gap = options_.vdw.active() ? options_.vdw.cutoff : 0.0;  // vdW pairs are listed too
+  o.extra_gap = cohesion_.pair_range();  // cohesive pairs are listed too
   o.threads = options_.threads;
   neighbors_.build(particles_, o);
   const std::size_t pairs = neighbors_.pair_count();
   pair_load_.assign(pairs, PairLoad{});
-  pair_history_.assign(pairs, Vec3{});
-  pair_memory_.assign(pairs, ContactMemory{});
-  pair_active_.assign(pairs, 0);
+  pair_contact_.assign(pairs);
   pair_loaded_.assign(pairs, 0);
   pair_bond_.assign(pairs, -1);
   if (bonds_.intact_count() > 0) {
@@ -238,9 +238,9 @@ void System::rebuild_neighbors() {
     auto it = carried.find(
         pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]));
     if (it == carried.end()) continue;
-    pair_history_[q] = it->second.first;
-    pair_memory_[q] = it->second.second;
-    pair_active_[q] = 1;
+    pair_contact_.history[q] = it->second.first;
+    pair_contact_.memory[q] = it->second.second;
+    pair_contact_.active[q] = 1;
   }
 }
 
@@ -282,6 +282,7 @@ void System::sort_spatially() {
     for (std::size_t k = 0; k < n; ++k) out[k] = losses_[order[k]];
     losses_.swap(out);
   }
+  integrator_.permute(order);
   const std::size_t nw = walls_.size();
   if (nw > 0) {
     auto permute_slots = [&](auto& slots) {
@@ -290,331 +291,13 @@ void System::sort_spatially() {
         for (std::size_t w = 0; w < nw; ++w) out[k * nw + w] = slots[order[k] * nw + w];
       slots.swap(out);
     };
-    permute_slots(wall_history_);
-    permute_slots(wall_memory_);
-    permute_slots(wall_active_);
+    permute_slots(wall_contact_.history);
+    permute_slots(wall_contact_.memory);
+    permute_slots(wall_contact_.active);
     permute_slots(wall_force_);
   }
   id_order_ = p.id_order();
   rank_order_ = p.rank_order();
-}
-
-[[gnu::always_inline]] inline bool System::classify_pair(std::size_t q, ContactLane& lane,
-                                                         PairLoad& load) {
-  // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), vdW only when unbonded.
-  // Overlapping pairs are handed back as a lane for the batched kernel; a separated pair is
-  // evaluated here (its history released, vdW) and is true when it exerts a load.
-  const Particles& p = particles_;
-  const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
-  const Vec3 dx = p.position[j] - p.position[i];
-  const double reach = p.radius[i] + p.radius[j];
-  const double d2 = norm2(dx);
-  auto unbonded = [&] {
-    const std::int32_t bond = pair_bond_[q];
-    return bond < 0 || !bonds_.intact[bond];
-  };
-  if (d2 < reach * reach) {
-    lane.pair = static_cast<std::uint32_t>(q);
-    lane.i = i;
-    lane.j = j;
-    lane.vdw = options_.vdw.active() && unbonded();
-    pair_active_[q] = 1;
-    return true;
-  }
-  lane.pair = kSeparated;
-  double released = 0.0;
-  if (pair_active_[q]) {  // contact ended: its history is deleted (MODEL.md §2)
-    released = pair_memory_[q].spring_energy;
-    pair_active_[q] = 0;
-    pair_history_[q] = Vec3{};
-    pair_memory_[q] = ContactMemory{};
-  }
-  const double vdw_reach = reach + options_.vdw.cutoff;
-  const bool vdw = options_.vdw.active() && d2 < vdw_reach * vdw_reach && unbonded();
-  if (!vdw && released == 0.0) return false;
-  load = PairLoad{};
-  load.friction_loss = released;  // the tangential spring's energy is lost with the history
-  if (vdw) {
-    const double d = std::sqrt(d2);
-    load.force_i = (options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
-  }
-  return true;
-}
-
-ContactBatchContext System::contact_context() {
-  ContactBatchContext c;
-  c.particles = &particles_;
-  c.laws = laws_.data();
-  c.materials = materials_.size();
-  c.history = pair_history_.data();
-  c.memory = pair_memory_.data();
-  c.dt = dt_;
-  c.hamaker = options_.vdw.active() ? options_.vdw.hamaker : 0.0;
-  c.six_z2 = 6.0 * options_.vdw.min_separation * options_.vdw.min_separation;
-  c.rolling = options_.interaction.rolling_friction > 0.0;
-  return c;
-}
-
-void System::break_bond(std::size_t b, const BondResult& r) {
-  const Particles& p = particles_;
-  const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
-  const Vec3 dx = p.position[j] - p.position[i];
-  const double d = norm(dx);
-  const double arm_i = p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j]);
-  broken_bond_energy_ += r.released_energy;
-  if (options_.vdw.active()) {
-    const double reach = p.radius[i] + p.radius[j];
-    vdw_switch_on_ -= options_.vdw.energy(p.radius[i] * p.radius[j] / reach, d - reach);
-  }
-  bonds_.mark_broken(b, r.broken, steps_, p.position[i] + (arm_i / d) * dx);
-}
-
-[[gnu::always_inline]] inline void System::add_wall_loads(std::size_t a, Vec3& f, Vec3& t,
-                                                          double& max_ratio) {
-  const Particles& p = particles_;
-  const std::size_t nw = walls_.size();
-  for (std::uint64_t near = near_walls_[a]; near != 0; near &= near - 1) {
-    const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(near));
-    const PlaneWall& wall = walls_[w];
-    const double d = wall.distance(p.position[a]);
-    const std::size_t slot = a * nw + w;
-    const double gap = d - p.radius[a];
-    const bool vdw = options_.wall_hamaker > 0.0 && gap < options_.vdw.cutoff;
-    if (!(gap < 0.0) && !vdw) {
-      if (wall_active_[slot]) {
-        losses_[a].friction += wall_memory_[slot].spring_energy;
-        wall_active_[slot] = 0;
-        wall_history_[slot] = Vec3{};
-        wall_memory_[slot] = ContactMemory{};
-      }
-      continue;
-    }
-    Vec3 force, torque;
-    if (gap < 0.0) {
-      const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt_);
-      const PairLoad l =
-          law(p.material[a], wall.material).evaluate(k, wall_history_[slot], wall_memory_[slot]);
-      force = l.force_i;
-      torque = l.torque_i;
-      losses_[a].add_contact(l);
-      max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
-    } else {
-      losses_[a].friction += wall_memory_[slot].spring_energy;  // contact ended
-      wall_history_[slot] = Vec3{};                             // vdW only: no contact history
-      wall_memory_[slot] = ContactMemory{};
-    }
-    if (vdw) {
-      VanDerWaals wall_vdw = options_.vdw;
-      wall_vdw.hamaker = options_.wall_hamaker;
-      force -= wall_vdw.force(p.radius[a], gap) * wall.normal;  // towards the wall
-    }
-    wall_active_[slot] = 1;  // the wall exchanges a force with this particle
-    wall_force_[slot] = -force;
-    f += force;
-    t += torque;
-  }
-  if (options_.global_damping > 0.0) {
-    const double c = options_.global_damping * p.mass[a];
-    f -= c * p.velocity[a];  // booked in the second half kick (System::step)
-    t -= (options_.global_damping * p.inertia[a]) * p.omega[a];
-  }
-}
-
-Vec3 System::body_force(std::size_t a) const {
-  const Particles& p = particles_;
-  Vec3 f = p.mass[a] * options_.gravity;
-  if (options_.pull_acceleration > 0.0) {
-    const Vec3 r = options_.pull_centre - p.position[a];
-    const double len = norm(r);
-    if (len > 0.0) f += (p.mass[a] * options_.pull_acceleration / len) * r;
-  }
-  return f;
-}
-
-void System::compute_forces() {
-  // Every particle sums its loads in one fixed order: gravity, then its pairs by partner rank,
-  // then its bonds by partner rank, then walls by index, then global damping. Both paths below keep
-  // that order exactly, so their results are bitwise identical (the determinism tests compare
-  // them).
-  Particles& p = particles_;
-  const std::size_t n = p.size();
-  double max_ratio = 0.0;
-
-  if (options_.threads <= 1) {
-    // One thread: accumulate each pair straight into both particles, no per-pair storage.
-    // Rows visited in rank order, each sorted by partner rank, deliver every particle's pairs
-    // in partner-rank order: first those with smaller ranks (as second), then its own row.
-    for (std::size_t a = 0; a < n; ++a) {
-      p.force[a] = body_force(a);
-      p.torque[a] = Vec3{};
-    }
-    // Overlapping pairs go to the batched kernel four at a time; loads are added in visiting
-    // order once their batch is done (separated pairs wait in the same queue).
-    const ContactBatchContext context = contact_context();
-    constexpr int kQueue = 32;
-    std::uint32_t queued[kQueue];  // pair of each queued load
-    std::int8_t lane_of[kQueue];   // its batch lane, or -1: separated, in `separated`
-    PairLoad separated[kQueue];
-    ContactLane contacts[4];
-    PairLoad batch_load[4];
-    int queue = 0, lanes = 0;
-    auto drain = [&] {
-      if (lanes > 0) evaluate_contact_batch(context, contacts, lanes, batch_load, max_ratio);
-      for (int k = 0; k < queue; ++k) {
-        const PairLoad& l = lane_of[k] >= 0 ? batch_load[lane_of[k]] : separated[k];
-        const std::uint32_t i = neighbors_.first(queued[k]), j = neighbors_.second(queued[k]);
-        losses_[i].add_contact(l);
-        p.force[i] += l.force_i;
-        p.torque[i] += l.torque_i;
-        p.force[j] -= l.force_i;
-        p.torque[j] += l.torque_j;
-      }
-      queue = lanes = 0;
-    };
-    for (std::size_t a : rank_order_) {
-      for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) {
-        if (!classify_pair(q, contacts[lanes], separated[queue])) continue;
-        queued[queue] = static_cast<std::uint32_t>(q);
-        lane_of[queue++] =
-            contacts[lanes].pair == kSeparated ? -1 : static_cast<std::int8_t>(lanes++);
-        if (lanes == 4 || queue == kQueue) drain();
-      }
-    }
-    drain();
-    // Bonds in summation order (by the ranks of their ends), four at a time.
-    std::uint32_t batch[4];
-    BondResult results[4];
-    int filled = 0;
-    auto flush = [&] {
-      if (filled == 0) return;
-      evaluate_bond_batch(bond_law_, p, bonds_, batch, filled, dt_, results);
-      for (int lane = 0; lane < filled; ++lane) {
-        const BondResult& r = results[lane];
-        if (r.broken != BondBreakMode::kIntact) {
-          break_bond(batch[lane], r);
-          continue;
-        }
-        const std::uint32_t i = bonds_.index_i[batch[lane]], j = bonds_.index_j[batch[lane]];
-        losses_[i].bond_damping += r.load.damping_loss;
-        p.force[i] += r.load.force_i;
-        p.torque[i] += r.load.torque_i;
-        p.force[j] -= r.load.force_i;
-        p.torque[j] += r.load.torque_j;
-      }
-      filled = 0;
-    };
-    for (const std::uint32_t b : bonds_.order()) {
-      if (!bonds_.intact[b]) continue;
-      batch[filled++] = b;
-      if (filled == 4) flush();
-    }
-    flush();
-    for (std::size_t a = 0; a < n; ++a) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
-  } else {
-    // Several threads: pass 1 writes every pair into its own slot, pass 2 gathers per particle.
-    const std::size_t pairs = neighbors_.pair_count();
-    const ContactBatchContext context = contact_context();
-    constexpr std::size_t kChunk = 256;
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-    for (std::size_t begin = 0; begin < pairs; begin += kChunk) {
-      ContactLane batch[4];
-      PairLoad batch_load[4];
-      int lanes = 0;
-      auto flush = [&] {
-        if (lanes == 0) return;
-        evaluate_contact_batch(context, batch, lanes, batch_load, max_ratio);
-        for (int l = 0; l < lanes; ++l) pair_load_[batch[l].pair] = batch_load[l];
-        lanes = 0;
-      };
-      for (std::size_t q = begin; q < std::min(pairs, begin + kChunk); ++q) {
-        const bool loaded = classify_pair(q, batch[lanes], pair_load_[q]);
-        pair_loaded_[q] = loaded ? 1 : 0;
-        if (loaded && batch[lanes].pair != kSeparated && ++lanes == 4) flush();
-      }
-      flush();
-    }
-    const std::size_t nb = bonds_.size();
-    if (!intact_list_valid_ || bond_flag_.size() != nb) {
-      bond_load_.resize(nb);
-      bond_flag_.assign(nb, 0);  // broken bonds stay 0: the list never visits them
-      bond_broken_.resize(nb);
-      intact_list_.clear();
-      for (const std::uint32_t b : bonds_.order())
-        if (bonds_.intact[b]) intact_list_.push_back(b);
-      intact_list_valid_ = true;
-    }
-    const std::size_t batches = (intact_list_.size() + 3) / 4;
-    std::size_t breaking = 0;
-#pragma omp parallel for schedule(static) reduction(+ : breaking) num_threads(options_.threads)
-    for (std::size_t k = 0; k < batches; ++k) {
-      const std::uint32_t* list = intact_list_.data() + 4 * k;
-      const int count = static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - 4 * k));
-      BondResult results[4];
-      evaluate_bond_batch(bond_law_, p, bonds_, list, count, dt_, results);
-      for (int l = 0; l < count; ++l) {
-        const std::uint32_t b = list[l];
-        const PairLoad& load = results[l].load;
-        bond_load_[b] = {load.force_i, load.torque_i, load.torque_j, load.damping_loss};
-        bond_flag_[b] = results[l].broken == BondBreakMode::kIntact ? 1 : 2;
-        if (bond_flag_[b] == 2) bond_broken_[b] = results[l], ++breaking;
-      }
-    }
-    if (breaking > 0) {
-      for (const std::uint32_t b : intact_list_)  // breakage recorded in summation order
-        if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);
-      intact_list_valid_ = false;  // the next step drops them (and zeroes their flags)
-    }
-
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-    for (std::size_t a = 0; a < n; ++a) {
-      Vec3 f = body_force(a);
-      Vec3 t;
-      for (const std::uint32_t* e = neighbors_.incidence_begin(a); e != neighbors_.incidence_end(a);
-           ++e) {
-        const std::size_t q = *e >> 1;
-        if (!pair_loaded_[q]) continue;
-        const PairLoad& l = pair_load_[q];
-        if (*e & 1u) {
-          f -= l.force_i;
-          t += l.torque_j;
-        } else {
-          losses_[a].add_contact(l);  // booked on the first particle, as in the one-thread pass
-          f += l.force_i;
-          t += l.torque_i;
-        }
-      }
-      for (const std::uint32_t* e = bonds_.incidence_begin(a); e != bonds_.incidence_end(a); ++e) {
-        if (bond_flag_[*e] != 1) continue;
-        const BondSlot& l = bond_load_[*e];
-        if (bonds_.index_j[*e] == a) {
-          f -= l.force_i;
-          t += l.torque_j;
-        } else {
-          losses_[a].bond_damping += l.damping_loss;
-          f += l.force_i;
-          t += l.torque_i;
-        }
-      }
-      add_wall_loads(a, f, t, max_ratio);
-      p.force[a] = f;
-      p.torque[a] = t;
-    }
-  }
-  max_overlap_ratio_ = max_ratio;
-
-  // Wall totals in particle-ID order, over touching particles only: a sequential scan of the
-  // contact flags collects the few touching slots, which are then summed sorted by ID.
-  const std::size_t nw = walls_.size();
-  for (PlaneWall& w : walls_) w.force = Vec3{};
-  if (nw > 0) {
-    touching_.clear();
-    const std::size_t slots = wall_active_.size();
-    for (std::size_t k = 0; k < slots; ++k) {
-      if (wall_active_[k]) touching_.push_back({p.id[k / nw], static_cast<std::uint32_t>(k)});
-    }
-    std::sort(touching_.begin(), touching_.end());
-    for (const auto& [pid, slot] : touching_) walls_[slot % nw].force += wall_force_[slot];
-  }
 }
 
 void System::check_finite() const {
@@ -641,17 +324,10 @@ void System::step() {
   if (!initialized_) initialize();
   Particles& p = particles_;
   const double dt = dt_;
-  const double half = 0.5 * dt;
+  const int threads = options_.threads;
 
   // Integrator, first half: kick with the forces of the last step, then drift.
-#pragma omp parallel for schedule(static) num_threads(options_.threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    if (!p.fixed[a]) {
-      p.velocity[a] += (half / p.mass[a]) * p.force[a];
-      p.omega[a] += (half / p.inertia[a]) * p.torque[a];
-    }
-    p.position[a] += dt * p.velocity[a];
-  }
+  integrator_.first_half(p, dt, threads);
   // Updaters: prescribed wall motion for this step; walls drift with the particles.
   for (WallMotion& m : motions_) walls_[m.wall()].velocity = m.next_velocity(dt);
   for (PlaneWall& w : walls_) w.point += dt * w.velocity;
@@ -674,21 +350,8 @@ void System::step() {
     wall.work -= 0.5 * dot(wall_force_before_[w] + wall.force, wall.velocity) * dt;
   }
 
-  // Integrator, second half kick. The drag -c m v(t + dt/2) acts half before and half after
-  // t + dt, so its share of the budget is c m v(t + dt/2) . v(t + dt) dt.
-  const double drag = options_.global_damping;
-#pragma omp parallel for schedule(static) num_threads(options_.threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    if (p.fixed[a]) continue;
-    const Vec3 v_half = p.velocity[a], w_half = p.omega[a];
-    p.velocity[a] += (half / p.mass[a]) * p.force[a];
-    p.omega[a] += (half / p.inertia[a]) * p.torque[a];
-    if (drag > 0.0) {
-      losses_[a].global_damping +=
-          drag * (p.mass[a] * dot(v_half, p.velocity[a]) + p.inertia[a] * dot(w_half, p.omega[a])) *
-          dt;
-    }
-  }
+  // Integrator, second half kick (it books its damping terms' share of the budget).
+  integrator_.second_half(p, dt, threads);
   time_ += dt;
   ++steps_;
   if (max_overlap_ratio_ > 1.0) check_finite();
@@ -727,21 +390,23 @@ double System::contact_energy() const {
     for (const std::uint32_t* it = neighbors_.incidence_begin(a); it != neighbors_.incidence_end(a);
          ++it) {
       const std::size_t q = *it >> 1;
-      if ((*it & 1u) || !pair_active_[q]) continue;
+      if ((*it & 1u) || !pair_contact_.active[q]) continue;
       const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
       const Vec3 dx = p.position[j] - p.position[i];
       const double d = norm(dx);
       const PairKinematics k = particle_pair_kinematics(p, i, j, dx * (1.0 / d), d, dt_);
-      e += laws_[p.material[i] * nmat + p.material[j]].energy(k, pair_history_[q]);
+      e += laws_[p.material[i] * nmat + p.material[j]].energy(k, pair_contact_.history[q]);
     }
   }
   const std::size_t nw = walls_.size();
   for (std::size_t a : id_order_) {
     for (std::size_t w = 0; w < nw; ++w) {
-      if (!wall_active_[a * nw + w]) continue;
+      const std::size_t slot = a * nw + w;
+      if (!wall_contact_.active[slot]) continue;
       const double d = walls_[w].distance(p.position[a]);
+      if (!(d < p.radius[a])) continue;  // held by cohesion alone: no Hertz energy
       const PairKinematics k = wall_pair_kinematics(p, a, walls_[w], d, dt_);
-      e += laws_[p.material[a] * nmat + walls_[w].material].energy(k, wall_history_[a * nw + w]);
+      e += laws_[p.material[a] * nmat + walls_[w].material].energy(k, wall_contact_.history[slot]);
     }
   }
   return e;
@@ -755,20 +420,18 @@ double System::bond_energy() const {
 }
 
 double System::vdw_energy() const {
-  if (!options_.vdw.active()) return 0.0;
+  if (!cohesion_.acts(false)) return 0.0;
   const Particles& p = particles_;
   double e = 0.0;
   for (std::size_t a : id_order_) {
     for (const std::uint32_t* it = neighbors_.incidence_begin(a); it != neighbors_.incidence_end(a);
          ++it) {
       const std::size_t q = *it >> 1;
-      if (*it & 1u) continue;
-      const std::int32_t bond = pair_bond_[q];
-      if (bond >= 0 && bonds_.intact[bond]) continue;
+      if ((*it & 1u) || !cohesion_.acts(pair_bonded(q))) continue;
       const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
       const double reach = p.radius[i] + p.radius[j];
-      e += options_.vdw.energy(p.radius[i] * p.radius[j] / reach,
-                               norm(p.position[j] - p.position[i]) - reach);
+      e += cohesion_.pair_energy(p.radius[i] * p.radius[j] / reach,
+                                 norm(p.position[j] - p.position[i]) - reach);
     }
   }
   return e;
@@ -784,8 +447,6 @@ std::vector<InteractionForce> System::interaction_forces() const {
       const Vec3 dx = p.position[j] - p.position[i];
       const double d = norm(dx);
       const double reach = p.radius[i] + p.radius[j];
-      const std::int32_t bond = pair_bond_[q];
-      const bool bonded = bond >= 0 && bonds_.intact[bond];
       InteractionForce f;
       f.id_i = p.id[i];
       f.id_j = p.id[j];
@@ -795,13 +456,12 @@ std::vector<InteractionForce> System::interaction_forces() const {
       bool acts = false;
       if (d < reach) {
         const PairKinematics k = particle_pair_kinematics(p, i, j, n, d, dt_);
-        const HertzMindlin& hm = laws_[p.material[i] * nmat + p.material[j]];
-        f.force_i = -hm.normal().force(k.r_eff, k.overlap) * n +
-                    hm.tangential().stiffness(k.r_eff, k.overlap) * pair_history_[q];
+        f.force_i =
+            laws_[p.material[i] * nmat + p.material[j]].elastic_force(k, pair_contact_.history[q]);
         acts = true;
       }
-      if (!bonded && options_.vdw.active() && d - reach < options_.vdw.cutoff) {
-        f.force_i += options_.vdw.force(p.radius[i] * p.radius[j] / reach, d - reach) * n;
+      if (cohesion_.acts(pair_bonded(q)) && d - reach < cohesion_.pair_range()) {
+        f.force_i += cohesion_.pair_force(p.radius[i] * p.radius[j] / reach, d - reach) * n;
         acts = true;
       }
       if (acts) out.push_back(f);
@@ -816,24 +476,22 @@ std::vector<InteractionForce> System::interaction_forces() const {
       f.id_i = p.id[i];
       f.id_j = p.id[j];
       f.bond = true;
-      const BondState& st = bonds_.state[b];
-      f.force_i = st.normal_force * (dx * (1.0 / d)) + st.shear_force;
+      f.force_i = SolidBond::force_on_i(bonds_.state[b], dx * (1.0 / d));
       f.contact_point =
           p.position[i] + ((p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j])) / d) * dx;
       out.push_back(f);
     }
     const std::size_t nw = walls_.size();
     for (std::size_t w = 0; w < nw; ++w) {
-      if (!wall_active_[a * nw + w]) continue;
+      if (!wall_contact_.active[a * nw + w]) continue;
       const double d = walls_[w].distance(p.position[a]);
       if (!(d < p.radius[a])) continue;
       const PairKinematics k = wall_pair_kinematics(p, a, walls_[w], d, dt_);
-      const HertzMindlin& hm = laws_[p.material[a] * nmat + walls_[w].material];
       InteractionForce f;
       f.id_i = p.id[a];
       f.wall = static_cast<int>(w);
-      f.force_i = -hm.normal().force(k.r_eff, k.overlap) * k.n +
-                  hm.tangential().stiffness(k.r_eff, k.overlap) * wall_history_[a * nw + w];
+      f.force_i = law(p.material[a], walls_[w].material)
+                      .elastic_force(k, wall_contact_.history[a * nw + w]);
       f.contact_point = p.position[a] + k.arm_i * k.n;  // R - delta/2, as for particle pairs
       out.push_back(f);
     }
@@ -850,20 +508,16 @@ EnergyLedger System::energy_ledger() const {
     e.friction += l.friction;
     e.rolling_friction += l.rolling;
     e.bond_damping += l.bond_damping;
-    e.global_damping += l.global_damping;
   }
+  e.global_damping = integrator_.global_dissipation(id_order_);
   e.bond_breakage = broken_bond_energy_;
   e.vdw_switch_on = vdw_switch_on_;
   return e;
 }
 
-std::size_t System::contact_count() const {
-  return static_cast<std::size_t>(std::count(pair_active_.begin(), pair_active_.end(), 1));
-}
+std::size_t System::contact_count() const { return pair_contact_.count(); }
 
-std::size_t System::wall_contact_count() const {
-  return static_cast<std::size_t>(std::count(wall_active_.begin(), wall_active_.end(), 1));
-}
+std::size_t System::wall_contact_count() const { return wall_contact_.count(); }
 
 double System::coordination_number() const {
   return particles_.size() == 0

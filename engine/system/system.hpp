@@ -16,6 +16,9 @@
 #include "engine/contact/hertz_mindlin.hpp"
 #include "engine/contact/material.hpp"
 #include "engine/contact/van_der_waals.hpp"
+#include "engine/integrate/velocity_verlet.hpp"
+#include "engine/interactions/cohesion.hpp"
+#include "engine/interactions/contact_slot.hpp"
 #include "engine/neighbor/neighbor_list.hpp"
 #include "engine/particles/particles.hpp"
 #include "engine/walls/plane_wall.hpp"
@@ -45,8 +48,8 @@ struct SystemOptions {
   double bond_fraction = 0.2;      // (0, 1]: time step <= bond_fraction x bond limit
   InteractionOptions interaction;
   SolidBond::Params bond;     // MODEL.md §3
-  VanDerWaals vdw;            // MODEL.md §4, between unbonded particles
-  double wall_hamaker = 0.0;  // J, >= 0: particle–wall vdW (0 = off)
+  VanDerWaals vdw;            // MODEL.md §4, the cohesion law between unbonded particles
+  double wall_hamaker = 0.0;  // J, >= 0: particle–wall vdW (0 = off), the same law otherwise
 
   // The first field out of its range as "field = value: rule" (e.g.
   // "bond.radius = -1e-09: must be > 0"), or "" when all are valid.
@@ -123,6 +126,7 @@ class System {
   const BondTable& bonds() const { return bonds_; }
   BondTable& bonds() { return bonds_; }  // for tests and generators; call initialize() after
   const SolidBond& bond_law() const { return bond_law_; }
+  const Cohesion& cohesion() const { return cohesion_; }
   const NeighborList& neighbors() const { return neighbors_; }
   const SystemOptions& options() const { return options_; }
   // Threads for the following steps; results are bitwise independent of it.
@@ -155,15 +159,31 @@ class System {
   }
 
  private:
+  // The force pass (force_pass.cpp): every listed pair through its slots (Hertz–Mindlin contact,
+  // cohesion), every intact bond through the bond slot, every near wall through the contact
+  // and cohesion slots, in the fixed summation order of ARCHITECTURE.md.
   void compute_forces();
-  // Listed pair q: overlapping pairs fill `lane` for the batched contact kernel; separated ones
-  // (lane.pair = kSeparated) are evaluated into `load` (vdW, released history). False when the
-  // pair exerts nothing.
   static constexpr std::uint32_t kSeparated = 0xffffffffu;
+  // Listed pair q: overlapping pairs fill `lane` for the batched contact kernel; separated ones
+  // (lane.pair = kSeparated) are evaluated into `load` (cohesion, released history). False when
+  // the pair exerts nothing.
   bool classify_pair(std::size_t q, ContactLane& lane, PairLoad& load);
+  // Evaluates the listed pairs `visit` hands out (visit(f) calls f(q) for each, in order) and
+  // gives each pair that exerts a load to emit(q, load), in the same order.
+  template <class Visit, class Emit>
+  void pair_pass(Visit&& visit, Emit&& emit, double& max_ratio);
+  // Evaluates bonds list[0 .. count) (intact, 1 <= count <= 4) and gives each one's result to
+  // emit(b, result).
+  template <class Emit>
+  void bond_batch(const std::uint32_t* list, int count, Emit&& emit);
+  void refresh_intact_list();
+  bool pair_bonded(std::size_t q) const {
+    const std::int32_t b = pair_bond_[q];
+    return b >= 0 && bonds_.intact[static_cast<std::size_t>(b)];
+  }
   ContactBatchContext contact_context();
   void break_bond(std::size_t b, const BondResult& r);
-  // Adds particle a's wall contacts (recording each wall's share) and global damping.
+  // Adds particle a's wall contacts and wall cohesion (recording each wall's share).
   void add_wall_loads(std::size_t a, Vec3& force, Vec3& torque, double& max_ratio);
   void rebuild_neighbors();
   void sort_spatially();
@@ -176,7 +196,11 @@ class System {
 
   SystemOptions options_;
   std::vector<Material> materials_;
+  // Interaction slots: the Hertz–Mindlin law of each material pair, cohesion, solid bonds.
   std::vector<HertzMindlin> laws_;
+  Cohesion cohesion_;
+  SolidBond bond_law_;
+  VelocityVerlet integrator_;
   Particles particles_;
   std::vector<PlaneWall> walls_;
   std::vector<WallMotion> motions_;
@@ -184,16 +208,14 @@ class System {
   std::vector<std::size_t> id_order_;    // storage indices by ID (outputs, energy sums)
   std::vector<std::size_t> rank_order_;  // storage indices by rank (the force pass)
 
-  // Per-pair slots (indexed like the neighbor list): loads and tangential history.
+  // Per listed pair (indexed like the neighbor list): the contact slot's state, the bond of the
+  // pair (or -1) and, with several threads, the pair's load and whether it is valid this step.
+  ContactStates pair_contact_;
+  std::vector<std::int32_t> pair_bond_;
   std::vector<PairLoad> pair_load_;
-  std::vector<Vec3> pair_history_;
-  std::vector<ContactMemory> pair_memory_;  // last step's damping and tangential forces
-  std::vector<std::uint8_t> pair_active_;   // Hertz contact alive (history valid)
-  std::vector<std::uint8_t> pair_loaded_;   // load slot valid this step (several threads)
-  std::vector<std::int32_t> pair_bond_;     // bond index of the pair, or -1
-  // Bonds: the table, the law, per-bond load slots and flags (several threads).
+  std::vector<std::uint8_t> pair_loaded_;
+  // Bonds: the table (the bond slot's per-pair state).
   BondTable bonds_;
-  SolidBond bond_law_;
   // Several threads: each intact bond's loads for the gather pass (what the sums read of a
   // PairLoad, 80 bytes instead of 104: the slots are most of that pass's memory traffic).
   struct BondSlot {
@@ -203,17 +225,17 @@ class System {
   std::vector<BondSlot> bond_load_;
   std::vector<std::uint8_t> bond_flag_;  // 0 none, 1 loaded, 2 breaks (see bond_broken_)
   std::vector<BondResult> bond_broken_;  // results of bonds breaking this step
-  // Several threads: the intact bonds in summation order, kept until a bond breaks or the
-  // table is remapped (rebuild_neighbors, which initialize calls), so a step scans no broken
-  // bonds.
+  bool bond_flags_clear_ = false;        // flags hold nothing of bonds off the intact list
+  // The intact bonds in summation order, kept until a bond breaks or the table is remapped
+  // (rebuild_neighbors, which initialize calls), so a step scans no broken bonds.
   std::vector<std::uint32_t> intact_list_;
   bool intact_list_valid_ = false;
   double broken_bond_energy_ = 0.0;
   double vdw_switch_on_ = 0.0;
   // Per particle (storage index, permuted with the particles): energy dissipated so far in the
-  // pairs it is the first of, its bonds as i, its walls and its global drag.
+  // pairs it is the first of, its bonds as i and its walls.
   struct Losses {
-    double contact_damping = 0, friction = 0, rolling = 0, bond_damping = 0, global_damping = 0;
+    double contact_damping = 0, friction = 0, rolling = 0, bond_damping = 0;
     void add_contact(const PairLoad& l) {
       contact_damping += l.damping_loss;
       friction += l.friction_loss;
@@ -222,11 +244,9 @@ class System {
   };
   std::vector<Losses> losses_;
   std::vector<Vec3> wall_force_before_;  // scratch: wall forces at the start of the step
-  // Per particle (storage index) and wall, flat [a * walls + w]: tangential history, contact
-  // flag and the force the wall receives.
-  std::vector<Vec3> wall_history_;
-  std::vector<ContactMemory> wall_memory_;
-  std::vector<std::uint8_t> wall_active_;
+  // Per particle (storage index) and wall, flat [a * walls + w]: the contact slot's state
+  // (active: the wall exchanges a force with the particle) and the force the wall receives.
+  ContactStates wall_contact_;
   std::vector<Vec3> wall_force_;
   std::vector<std::pair<ParticleId, std::uint32_t>> touching_;  // scratch: (ID, wall slot)
   // Walls within reach of each particle at the last rebuild (bit w), and the wall positions

@@ -216,15 +216,14 @@ TEST(HertzMindlinLaw, BatchedEngineLoopIsBitwiseTheScalarLaw) {
     c.history = history.data();
     c.memory = memory.data();
     c.dt = 1e-11;
-    c.hamaker = 6.5e-20;
-    c.six_z2 = 6.0 * 0.4e-9 * 0.4e-9;
     c.rolling = mu_r > 0.0;
     ContactLane lanes[7];
     for (std::uint32_t q = 0; q < 7; ++q) lanes[q] = {q, q, q + 1, q % 3 != 0};
     PairLoad batched[7];
+    ContactGeometry geometry[7];
     double ratio = 0.0;
-    evaluate_contact_batch(c, lanes, 4, batched, ratio);
-    evaluate_contact_batch(c, lanes + 4, 3, batched + 4, ratio);
+    evaluate_contact_batch(c, lanes, 4, batched, geometry, ratio);
+    evaluate_contact_batch(c, lanes + 4, 3, batched + 4, geometry + 4, ratio);
     int sliding = 0;
     double largest = 0.0;
     for (std::size_t q = 0; q < 7; ++q) {
@@ -232,7 +231,11 @@ TEST(HertzMindlinLaw, BatchedEngineLoopIsBitwiseTheScalarLaw) {
       const double d = std::sqrt(norm2(dx));
       const PairKinematics k = particle_pair_kinematics(p, q, q + 1, dx * (1.0 / d), d, c.dt);
       PairLoad l = law.evaluate(k, scalar_history[q], scalar_memory[q]);
-      if (lanes[q].vdw) l.force_i += (c.hamaker * k.r_eff / c.six_z2) * k.n;
+      if (lanes[q].cohesive) {  // the geometry the cohesion slot gets is the scalar one
+        EXPECT_EQ(0, std::memcmp(&k.n, &geometry[q].n, sizeof(Vec3))) << q;
+        EXPECT_EQ(k.r_eff, geometry[q].r_eff) << q;
+        EXPECT_EQ(-k.overlap, geometry[q].gap) << q;
+      }
       sliding += l.friction_loss != 0.0;
       largest = std::max(largest, k.overlap / k.r_eff);
       EXPECT_EQ(0, std::memcmp(&l, &batched[q], sizeof(PairLoad))) << q;

@@ -1,0 +1,44 @@
+// The one integrator (MODEL.md §6): velocity Verlet as kick–drift, forces, kick, with a place
+// for damping terms between the force pass and the second kick. A damping term adds its force
+// and torque to each particle's sums after every interaction (so it is the last term of the
+// fixed summation order) and books the energy it takes in the second kick, where its
+// trapezoid-consistent share is known. Today's term is the opt-in global drag -c m v, -c I w;
+// local (Cundall) damping of Step 10 goes beside it.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "engine/particles/particles.hpp"
+
+namespace aggfit {
+
+class VelocityVerlet {
+ public:
+  struct Damping {
+    double global = 0.0;  // c, 1/s, >= 0: drag -c m v and -c I w (0 = off)
+  };
+
+  VelocityVerlet() = default;
+  explicit VelocityVerlet(Damping damping) : damping_(damping) {}
+  const Damping& damping() const { return damping_; }
+
+  // First half: v += F/m dt/2, w += T/I dt/2 (fixed particles keep their velocity), x += v dt.
+  void first_half(Particles& p, double dt, int threads) const;
+  // Adds the damping terms to the forces and torques of the pass.
+  void damp(Particles& p, int threads) const;
+  // Second half kick, booking what the damping terms took over the step.
+  void second_half(Particles& p, double dt, int threads);
+
+  // Per-particle tallies (storage order, permuted with the particles).
+  void resize(std::size_t n) { drag_loss_.resize(n); }
+  void permute(const std::vector<std::size_t>& order);
+  // Energy the global drag dissipated since the start, summed in the given (ID) order, J.
+  double global_dissipation(const std::vector<std::size_t>& id_order) const;
+
+ private:
+  Damping damping_;
+  std::vector<double> drag_loss_;
+};
+
+}  // namespace aggfit

@@ -1,0 +1,67 @@
+// The indentation's analyzers: they observe the system after each step and the events of the
+// PunchProtocol, and change nothing. CurveRecorder samples the force–displacement curve every
+// `record_interval` of punch travel (and at the turn and the end); Snapshotter takes the
+// particle snapshots of MODEL.md §10 at given displacements of the loading branch and at h_max.
+// The energy ledger is the system's own analyzer (System::energy_ledger).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/force_analysis.hpp"
+#include "engine/protocol/punch_protocol.hpp"
+
+namespace aggfit {
+
+class System;
+
+struct IndentationSample {
+  double time = 0;             // s
+  double h = 0;                // m, punch displacement since first contact (< 0 before)
+  double punch_force = 0;      // N, the aggregate's push on the punch
+  double substrate_force = 0;  // N, its push on the substrate
+  std::int64_t intact_bonds = 0, broken_bonds = 0;
+  double kinetic_energy = 0;  // J
+  double work = 0;            // J, done by the punch on the particles
+  bool unloading = false;
+};
+
+class CurveRecorder {
+ public:
+  // `substrate`: the substrate wall's index; `interval`: punch travel between samples, m;
+  // samples are appended to `out`.
+  CurveRecorder(std::size_t substrate, double interval, std::vector<IndentationSample>& out)
+      : substrate_(substrate), interval_(interval), series_(out) {}
+
+  // Records one sample now (the start of the test).
+  void record(const System& s, const PunchProtocol& punch, bool unloading);
+  // After a step: a sample at the turn (still on the loading branch), at the end, and whenever
+  // the punch has travelled `interval` since the last one.
+  void observe(const System& s, const PunchProtocol& punch, PunchEvent event);
+
+ private:
+  std::size_t substrate_;
+  double interval_;
+  double last_record_ = 0.0;  // punch travel at the last sample, m
+  std::vector<IndentationSample>& series_;
+};
+
+class Snapshotter {
+ public:
+  // Snapshots at displacements `marks` (m) of the loading branch, labelled by h / h_max,
+  // appended to `out`.
+  Snapshotter(std::vector<double> marks, double max_displacement, std::vector<Snapshot>& out);
+
+  void take(const System& s, const PunchProtocol& punch, const std::string& label);
+  // After a step: marks the loading branch has passed, and "max" at the turn.
+  void observe(const System& s, const PunchProtocol& punch, PunchEvent event);
+
+ private:
+  std::vector<double> marks_;  // sorted
+  double max_displacement_;
+  std::size_t next_ = 0;
+  std::vector<Snapshot>& snapshots_;
+};
+
+}  // namespace aggfit

@@ -1,0 +1,337 @@
+// The force pass: every listed pair, bond and near wall handed to the interaction slots it has
+// (Hertz–Mindlin contact, cohesion, solid bond), their loads summed per particle in one fixed
+// order (ARCHITECTURE.md, "One time step"). No law is written here: contacts are evaluated by
+// contact_math (four at a time), bonds by bond_math, cohesion by its slot
+// (engine/interactions/cohesion.hpp). With one thread the loads are added to both particles as
+// they come; with several they are written to per-pair and per-bond slots and gathered per
+// particle. Both deliver every particle's loads in the same order, so the results are bitwise
+// the same at any thread count (the determinism tests compare them).
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "engine/bonds/bond_batch.hpp"
+#include "engine/contact/kinematics.hpp"
+#include "engine/system/system.hpp"
+
+// The pass's lambdas are inlined like its member functions: they run once per pair.
+#define AGGFIT_FORCE_INLINE __attribute__((always_inline))
+
+namespace aggfit {
+
+[[gnu::always_inline]] inline bool System::classify_pair(std::size_t q, ContactLane& lane,
+                                                         PairLoad& load) {
+  // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), cohesion where its slot's gate
+  // and range say. Overlapping pairs are handed back as a lane for the batched contact kernel; a
+  // separated pair is evaluated here (its history released, cohesion) and is true when it
+  // exerts a load.
+  const Particles& p = particles_;
+  const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+  const Vec3 dx = p.position[j] - p.position[i];
+  const double reach = p.radius[i] + p.radius[j];
+  const double d2 = norm2(dx);
+  const bool cohesive = cohesion_.acts(pair_bonded(q));
+  if (d2 < reach * reach) {
+    lane.pair = static_cast<std::uint32_t>(q);
+    lane.i = i;
+    lane.j = j;
+    lane.cohesive = cohesive;
+    pair_contact_.active[q] = 1;
+    return true;
+  }
+  lane.pair = kSeparated;
+  double released = 0.0;
+  if (pair_contact_.active[q]) {  // contact ended: its history is deleted (MODEL.md §2)
+    released = pair_contact_.release(q);
+    pair_contact_.active[q] = 0;
+  }
+  const double cohesion_reach = reach + cohesion_.pair_range();
+  const bool attracts = cohesive && d2 < cohesion_reach * cohesion_reach;
+  if (!attracts && released == 0.0) return false;
+  load = PairLoad{};
+  load.friction_loss = released;  // the tangential spring's energy is lost with the history
+  if (attracts) {
+    const double d = std::sqrt(d2);
+    load.force_i = (cohesion_.pair_force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
+  }
+  return true;
+}
+
+ContactBatchContext System::contact_context() {
+  ContactBatchContext c;
+  c.particles = &particles_;
+  c.laws = laws_.data();
+  c.materials = materials_.size();
+  c.history = pair_contact_.history.data();
+  c.memory = pair_contact_.memory.data();
+  c.dt = dt_;
+  c.rolling = options_.interaction.rolling_friction > 0.0;
+  return c;
+}
+
+template <class Visit, class Emit>
+[[gnu::always_inline]] inline void System::pair_pass(Visit&& visit, Emit&& emit,
+                                                     double& max_ratio) {
+  // Overlapping pairs go to the batched kernel four at a time; loads are emitted in visiting
+  // order once their batch is done (separated pairs wait in the same queue). Cohesion on a
+  // touching pair is added to its contact load by the cohesion slot.
+  const ContactBatchContext context = contact_context();
+  constexpr int kQueue = 32;
+  std::uint32_t queued[kQueue];  // pair of each queued load
+  std::int8_t lane_of[kQueue];   // its batch lane, or -1: separated, in `separated`
+  PairLoad separated[kQueue];
+  ContactLane contacts[4];
+  PairLoad batch_load[4];
+  ContactGeometry geometry[4];
+  int queue = 0, lanes = 0;
+  auto drain = [&] {
+    if (lanes > 0) {
+      evaluate_contact_batch(context, contacts, lanes, batch_load, geometry, max_ratio);
+      for (int l = 0; l < lanes; ++l) {
+        if (!contacts[l].cohesive) continue;
+        const ContactGeometry& g = geometry[l];
+        batch_load[l].force_i += cohesion_.pair_force(g.r_eff, g.gap) * g.n;  // towards j
+      }
+    }
+    for (int k = 0; k < queue; ++k)
+      emit(queued[k], lane_of[k] >= 0 ? batch_load[lane_of[k]] : separated[k]);
+    queue = lanes = 0;
+  };
+  visit([&](std::size_t q) AGGFIT_FORCE_INLINE {
+    if (!classify_pair(q, contacts[lanes], separated[queue])) return;
+    queued[queue] = static_cast<std::uint32_t>(q);
+    lane_of[queue++] = contacts[lanes].pair == kSeparated ? -1 : static_cast<std::int8_t>(lanes++);
+    if (lanes == 4 || queue == kQueue) drain();
+  });
+  drain();
+}
+
+template <class Emit>
+[[gnu::always_inline]] inline void System::bond_batch(const std::uint32_t* list, int count,
+                                                      Emit&& emit) {
+  BondResult results[4];
+  evaluate_bond_batch(bond_law_, particles_, bonds_, list, count, dt_, results);
+  for (int l = 0; l < count; ++l) emit(list[l], results[l]);
+}
+
+void System::refresh_intact_list() {
+  if (intact_list_valid_) return;
+  intact_list_.clear();
+  for (const std::uint32_t b : bonds_.order())
+    if (bonds_.intact[b]) intact_list_.push_back(b);
+  intact_list_valid_ = true;
+  bond_flags_clear_ = false;
+}
+
+void System::break_bond(std::size_t b, const BondResult& r) {
+  const Particles& p = particles_;
+  const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
+  const Vec3 dx = p.position[j] - p.position[i];
+  const double d = norm(dx);
+  const double reach = p.radius[i] + p.radius[j];
+  const double arm_i = p.radius[i] + 0.5 * (d - reach);
+  broken_bond_energy_ += r.released_energy;
+  vdw_switch_on_ += cohesion_.switch_on_energy(p.radius[i] * p.radius[j] / reach, d - reach);
+  bonds_.mark_broken(b, r.broken, steps_, p.position[i] + (arm_i / d) * dx);
+}
+
+[[gnu::always_inline]] inline void System::add_wall_loads(std::size_t a, Vec3& f, Vec3& t,
+                                                          double& max_ratio) {
+  const Particles& p = particles_;
+  const std::size_t nw = walls_.size();
+  for (std::uint64_t near = near_walls_[a]; near != 0; near &= near - 1) {
+    const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(near));
+    const PlaneWall& wall = walls_[w];
+    const double d = wall.distance(p.position[a]);
+    const std::size_t slot = a * nw + w;
+    const double gap = d - p.radius[a];
+    const bool cohesive = cohesion_.acts_on_walls() && gap < cohesion_.wall_range();
+    if (!(gap < 0.0) && !cohesive) {
+      if (wall_contact_.active[slot]) {
+        losses_[a].friction += wall_contact_.release(slot);
+        wall_contact_.active[slot] = 0;
+      }
+      continue;
+    }
+    Vec3 force, torque;
+    if (gap < 0.0) {
+      const PairKinematics k = wall_pair_kinematics(p, a, wall, d, dt_);
+      const PairLoad l = law(p.material[a], wall.material)
+                             .evaluate(k, wall_contact_.history[slot], wall_contact_.memory[slot]);
+      force = l.force_i;
+      torque = l.torque_i;
+      losses_[a].add_contact(l);
+      max_ratio = std::max(max_ratio, k.overlap / k.r_eff);
+    } else {
+      losses_[a].friction += wall_contact_.release(slot);  // contact ended; cohesion only
+    }
+    if (cohesive) force -= cohesion_.wall_force(p.radius[a], gap) * wall.normal;  // towards it
+    wall_contact_.active[slot] = 1;  // the wall exchanges a force with this particle
+    wall_force_[slot] = -force;
+    f += force;
+    t += torque;
+  }
+}
+
+Vec3 System::body_force(std::size_t a) const {
+  const Particles& p = particles_;
+  Vec3 f = p.mass[a] * options_.gravity;
+  if (options_.pull_acceleration > 0.0) {
+    const Vec3 r = options_.pull_centre - p.position[a];
+    const double len = norm(r);
+    if (len > 0.0) f += (p.mass[a] * options_.pull_acceleration / len) * r;
+  }
+  return f;
+}
+
+void System::compute_forces() {
+  // Every particle sums its loads in one fixed order: gravity, then its pairs by partner rank,
+  // then its bonds by partner rank, then walls by index, then the integrator's damping terms.
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  double max_ratio = 0.0;
+  refresh_intact_list();
+
+  if (options_.threads <= 1) {
+    // One thread: each load straight into both particles, no per-pair storage. Rows visited in
+    // rank order, each sorted by partner rank, deliver every particle's pairs in partner-rank
+    // order: first those with smaller ranks (as second), then its own row.
+    for (std::size_t a = 0; a < n; ++a) {
+      p.force[a] = body_force(a);
+      p.torque[a] = Vec3{};
+    }
+    pair_pass(
+        [&](auto&& pair) AGGFIT_FORCE_INLINE {
+          for (std::size_t a : rank_order_)
+            for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) pair(q);
+        },
+        [&](std::uint32_t q, const PairLoad& l) AGGFIT_FORCE_INLINE {
+          const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+          losses_[i].add_contact(l);
+          p.force[i] += l.force_i;
+          p.torque[i] += l.torque_i;
+          p.force[j] -= l.force_i;
+          p.torque[j] += l.torque_j;
+        },
+        max_ratio);
+    // Bonds in summation order (by the ranks of their ends), four at a time.
+    bool broke = false;
+    auto add_bond = [&](std::uint32_t b, const BondResult& r) AGGFIT_FORCE_INLINE {
+      if (r.broken != BondBreakMode::kIntact) {
+        break_bond(b, r);
+        broke = true;
+        return;
+      }
+      const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
+      losses_[i].bond_damping += r.load.damping_loss;
+      p.force[i] += r.load.force_i;
+      p.torque[i] += r.load.torque_i;
+      p.force[j] -= r.load.force_i;
+      p.torque[j] += r.load.torque_j;
+    };
+    for (std::size_t k = 0; k < intact_list_.size(); k += 4)
+      bond_batch(intact_list_.data() + k,
+                 static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - k)), add_bond);
+    if (broke) intact_list_valid_ = false;
+    for (std::size_t a = 0; a < n; ++a) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
+  } else {
+    // Several threads: pass 1 writes every pair and bond into its own slot, pass 2 gathers per
+    // particle.
+    const std::size_t pairs = neighbors_.pair_count();
+    constexpr std::size_t kChunk = 256;
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
+    for (std::size_t begin = 0; begin < pairs; begin += kChunk) {
+      const std::size_t end = std::min(pairs, begin + kChunk);
+      std::fill(pair_loaded_.begin() + static_cast<std::ptrdiff_t>(begin),
+                pair_loaded_.begin() + static_cast<std::ptrdiff_t>(end), std::uint8_t{0});
+      pair_pass(
+          [&](auto&& pair) AGGFIT_FORCE_INLINE {
+            for (std::size_t q = begin; q < end; ++q) pair(q);
+          },
+          [&](std::uint32_t q, const PairLoad& l) AGGFIT_FORCE_INLINE {
+            pair_load_[q] = l;
+            pair_loaded_[q] = 1;
+          },
+          max_ratio);
+    }
+    const std::size_t nb = bonds_.size();
+    if (bond_flag_.size() != nb || !bond_flags_clear_) {
+      bond_load_.resize(nb);
+      bond_flag_.assign(nb, 0);  // bonds off the list stay 0: the list never visits them
+      bond_broken_.resize(nb);
+      bond_flags_clear_ = true;
+    }
+    const std::size_t batches = (intact_list_.size() + 3) / 4;
+    std::size_t breaking = 0;
+#pragma omp parallel for schedule(static) reduction(+ : breaking) num_threads(options_.threads)
+    for (std::size_t k = 0; k < batches; ++k) {
+      const int count = static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - 4 * k));
+      bond_batch(intact_list_.data() + 4 * k, count,
+                 [&](std::uint32_t b, const BondResult& r) AGGFIT_FORCE_INLINE {
+                   const PairLoad& load = r.load;
+                   bond_load_[b] = {load.force_i, load.torque_i, load.torque_j, load.damping_loss};
+                   bond_flag_[b] = r.broken == BondBreakMode::kIntact ? 1 : 2;
+                   if (bond_flag_[b] == 2) bond_broken_[b] = r, ++breaking;
+                 });
+    }
+    if (breaking > 0) {
+      for (const std::uint32_t b : intact_list_)  // breakage recorded in summation order
+        if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);
+      intact_list_valid_ = false;  // the next step drops them (and zeroes their flags)
+    }
+
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
+    for (std::size_t a = 0; a < n; ++a) {
+      Vec3 f = body_force(a);
+      Vec3 t;
+      for (const std::uint32_t* e = neighbors_.incidence_begin(a); e != neighbors_.incidence_end(a);
+           ++e) {
+        const std::size_t q = *e >> 1;
+        if (!pair_loaded_[q]) continue;
+        const PairLoad& l = pair_load_[q];
+        if (*e & 1u) {
+          f -= l.force_i;
+          t += l.torque_j;
+        } else {
+          losses_[a].add_contact(l);  // booked on the first particle, as in the one-thread pass
+          f += l.force_i;
+          t += l.torque_i;
+        }
+      }
+      for (const std::uint32_t* e = bonds_.incidence_begin(a); e != bonds_.incidence_end(a); ++e) {
+        if (bond_flag_[*e] != 1) continue;
+        const BondSlot& l = bond_load_[*e];
+        if (bonds_.index_j[*e] == a) {
+          f -= l.force_i;
+          t += l.torque_j;
+        } else {
+          losses_[a].bond_damping += l.damping_loss;
+          f += l.force_i;
+          t += l.torque_i;
+        }
+      }
+      add_wall_loads(a, f, t, max_ratio);
+      p.force[a] = f;
+      p.torque[a] = t;
+    }
+  }
+  max_overlap_ratio_ = max_ratio;
+  integrator_.damp(p, options_.threads);  // the last terms of every particle's sum
+
+  // Wall totals in particle-ID order, over touching particles only: a sequential scan of the
+  // contact flags collects the few touching slots, which are then summed sorted by ID.
+  const std::size_t nw = walls_.size();
+  for (PlaneWall& w : walls_) w.force = Vec3{};
+  if (nw > 0) {
+    touching_.clear();
+    const std::size_t slots = wall_contact_.size();
+    for (std::size_t k = 0; k < slots; ++k) {
+      if (wall_contact_.active[k])
+        touching_.push_back({p.id[k / nw], static_cast<std::uint32_t>(k)});
+    }
+    std::sort(touching_.begin(), touching_.end());
+    for (const auto& [pid, slot] : touching_) walls_[slot % nw].force += wall_force_[slot];
+  }
+}
+
+}  // namespace aggfit
