@@ -15,6 +15,7 @@ add_library(aggfit_engine STATIC
   walls/plane_wall.cpp
   system/system.cpp
   system/force_pass.cpp
+  system/system_binding.cpp
   integrate/velocity_verlet.cpp
   bonds/solid_bond.cpp
   bonds/bond_table.cpp

@@ -72,7 +72,7 @@ class SolidBond {
  public:
   struct Params {
     double radius = 20e-9;                 // R_b, m, > 0
-    double youngs_modulus = 7.254e10;      // E_b, Pa, > 0; k_n = E_b / L0
+    double youngs_modulus = 7.254e10;      // E_b, Pa, >= 0; k_n = E_b / L0 (System: 0 = particle E)
     double shear_stiffness_ratio = 0.886;  // kappa: k_t = kappa k_n
     double stiffness_factor = 1.0;         // Nsf, > 0
     double normal_strength = 0.05e9;       // sigma_n,max, Pa, > 0

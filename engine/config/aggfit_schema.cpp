@@ -1,27 +1,31 @@
 // Every key an aggfit config may hold, with its default (MODEL.md §1), unit, rule and doc.
 // configs/paper.yaml writes these defaults out; the resolved config of every run lists them.
 #include "engine/config/schema.hpp"
+#include "engine/system/system_binding.hpp"
 
 namespace aggfit {
 namespace {
 
 using namespace schema;
 
+// The keys of a section bound to an options struct (engine/system/system_binding.cpp) follow
+// its own keys.
+std::vector<SchemaNode> with(std::vector<SchemaNode> own, std::vector<SchemaNode> bound) {
+  own.insert(own.end(), bound.begin(), bound.end());
+  return own;
+}
+
 SchemaNode material_section() {
   return section("material", "primary particles (silica), MODEL.md §1",
-                 {
-                     number("shear_modulus", dim::kPressure, 3.1e10, Rule::positive(),
-                            "shear modulus G; E = 2 G (1 + nu)"),
-                     number("poisson_ratio", dim::kNone, 0.17, Rule::closed_open(0.0, 0.5),
-                            "Poisson's ratio nu"),
-                     number("density", dim::kDensity, 2200.0, Rule::positive(), "density rho"),
-                     number("restitution", dim::kNone, 0.85, Rule::open_closed(0.0, 1.0),
-                            "coefficient of restitution e, particle-particle and particle-wall"),
-                     number("friction", dim::kNone, 0.4, Rule::nonnegative(),
-                            "static friction coefficient mu_s"),
-                     number("rolling_friction", dim::kNone, 0.01, Rule::nonnegative(),
-                            "rolling friction coefficient mu_r (EDEM constant torque)"),
-                 });
+                 with(
+                     {
+                         number("shear_modulus", dim::kPressure, 3.1e10, Rule::positive(),
+                                "shear modulus G; E = 2 G (1 + nu)"),
+                         number("poisson_ratio", dim::kNone, 0.17, Rule::closed_open(0.0, 0.5),
+                                "Poisson's ratio nu"),
+                         number("density", dim::kDensity, 2200.0, Rule::positive(), "density rho"),
+                     },
+                     binding::schema_leaves(interaction_binding(), "material")));
 }
 
 SchemaNode wall_material(const char* name, const char* doc, double e, double nu) {
@@ -35,41 +39,18 @@ SchemaNode wall_material(const char* name, const char* doc, double e, double nu)
 }
 
 SchemaNode bond_section() {
-  return section(
-      "bond", "solid bonds, MODEL.md §3 (paper Eq. 8-15)",
-      {
-          number("radius", dim::kLength, 20e-9, Rule::positive(), "bond radius R_b"),
-          number("normal_strength", dim::kPressure, 0.05e9, Rule::positive(),
-                 "tensile strength sigma_n,max (multiplied by strength_factor)"),
-          number("shear_strength", dim::kPressure, 1.1e9, Rule::positive(),
-                 "shear strength sigma_t,max (multiplied by strength_factor)"),
-          number("strength_factor", dim::kNone, 1.0, Rule::positive(),
-                 "bond strength proportionality N"),
-          number("stiffness_factor", dim::kNone, 1.0, Rule::positive(),
-                 "bond stiffness proportionality Nsf"),
-          number("shear_stiffness_ratio", dim::kNone, 0.886, Rule::positive(),
-                 "k_t / k_n (Saint-Venant factor for glass)"),
-          number("youngs_modulus", dim::kPressure, 0.0, Rule::nonnegative(),
-                 "E_b in k_n = E_b / L0; 0 = the particles' E = 2 G (1 + nu)"),
-          number("create_gap", dim::kLength, 4e-9, Rule::nonnegative(),
-                 "bonds join pairs whose surface gap is at most this (0.01 x 400 nm)"),
-          number("damping_ratio", dim::kNone, 0.0, Rule::nonnegative(),
-                 "viscous bond damping zeta, c = 2 zeta sqrt(m* k) (MODEL.md §6; default off)"),
-      });
+  // create_gap is the protocol's (bonds are made before the run), between two law keys.
+  std::vector<SchemaNode> keys = binding::schema_leaves(bond_binding(), "bond");
+  keys.insert(keys.end() - 1,
+              number("create_gap", dim::kLength, 4e-9, Rule::nonnegative(),
+                     "bonds join pairs whose surface gap is at most this (0.01 x 400 nm)"));
+  return section("bond", "solid bonds, MODEL.md §3 (paper Eq. 8-15)", std::move(keys));
 }
 
 SchemaNode vdw_section() {
   return section("vdw", "van der Waals attraction between unbonded particles, MODEL.md §4 (Eq. 16)",
-                 {
-                     number("hamaker", dim::kEnergy, 6.5e-20, Rule::nonnegative(),
-                            "Hamaker constant A_H (silica in air); 0 switches vdW off"),
-                     number("min_separation", dim::kLength, 0.4e-9, Rule::positive(),
-                            "minimum separation z: a' = max(a, z)"),
-                     number("cutoff", dim::kLength, 10e-9, Rule::positive(),
-                            "surface gap beyond which vdW is zero"),
-                     number("wall_hamaker", dim::kEnergy, 0.0, Rule::nonnegative(),
-                            "particle-wall Hamaker constant; 0 = no particle-wall vdW"),
-                 });
+                 with(binding::schema_leaves(vdw_binding(), "vdw"),
+                      binding::schema_leaves(system_binding(), "vdw")));
 }
 
 SchemaNode simulate_section() {
@@ -402,21 +383,12 @@ SchemaNode build_schema() {
             return punch;
           }(),
           section("time", "time integration, MODEL.md §6",
-                  {
-                      number("step", dim::kTime, 0.0, Rule::nonnegative(),
-                             "time step; 0 = rayleigh_fraction x Rayleigh time"),
-                      number("rayleigh_fraction", dim::kNone, 0.2, Rule::open_closed(0.0, 1.0),
-                             "fraction of the Rayleigh time of the smallest particle"),
-                      number("bond_fraction", dim::kNone, 0.2, Rule::open_closed(0.0, 1.0),
-                             "fraction of the bond limit 2/sqrt(k/m*) (the smaller step wins)"),
-                  }),
+                  binding::schema_leaves(system_binding(), "time")),
           vector3("gravity", dim::kAcceleration, {0, 0, 0}, "body acceleration"),
           section("damping", "numerical damping (off by default; never silent)",
-                  {number("global", dim::kRate, 0.0, Rule::nonnegative(),
-                          "viscous drag coefficient c in F = -c m v")}),
+                  binding::schema_leaves(system_binding(), "damping")),
           section("neighbor", "neighbor search",
-                  {number("skin", dim::kLength, 40e-9, Rule::positive(),
-                          "Verlet skin; the list is rebuilt after skin/2 of motion")}),
+                  binding::schema_leaves(system_binding(), "neighbor")),
           section("parallel", "threads",
                   {integer("threads", 1, Rule::closed(1, 1024),
                            "OpenMP threads per simulation; results do not depend on it")}),

@@ -14,6 +14,7 @@
 #include "engine/contact/kinematics.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/format.hpp"
+#include "engine/system/system_binding.hpp"
 
 namespace aggfit {
 namespace {
@@ -27,49 +28,31 @@ std::uint64_t pair_key(ParticleId a, ParticleId b) {
 }  // namespace
 
 std::string SystemOptions::validate() const {
-  std::string error;
+  std::string error = binding::validate(*this, system_binding());
+  if (error.empty()) error = binding::validate(interaction, interaction_binding());
+  if (error.empty()) error = binding::validate(bond, bond_binding());
+  if (error.empty()) error = binding::validate(vdw, vdw_binding());
   auto check = [&](const char* field, double v, bool ok, const char* rule) {
     if (error.empty() && !(ok && std::isfinite(v)))
       error = std::string(field) + " = " + shortest(v) + ": " + rule;
   };
-  check("time_step", time_step, time_step >= 0, "must be >= 0");
-  check("rayleigh_fraction", rayleigh_fraction, rayleigh_fraction > 0 && rayleigh_fraction <= 1,
-        "must be in (0, 1]");
-  check("bond_fraction", bond_fraction, bond_fraction > 0 && bond_fraction <= 1,
-        "must be in (0, 1]");
-  check("global_damping", global_damping, global_damping >= 0, "must be >= 0");
-  check("pull_acceleration", pull_acceleration, pull_acceleration >= 0, "must be >= 0");
-  check("skin", skin, skin > 0, "must be > 0");
-  check("threads", threads, threads >= 1, "must be >= 1");
-  check("interaction.restitution", interaction.restitution,
-        interaction.restitution > 0 && interaction.restitution <= 1, "must be in (0, 1]");
-  check("interaction.friction", interaction.friction, interaction.friction >= 0, "must be >= 0");
-  check("interaction.rolling_friction", interaction.rolling_friction,
-        interaction.rolling_friction >= 0, "must be >= 0");
-  check("bond.radius", bond.radius, bond.radius > 0, "must be > 0");
-  check("bond.youngs_modulus", bond.youngs_modulus, bond.youngs_modulus > 0, "must be > 0");
-  check("bond.shear_stiffness_ratio", bond.shear_stiffness_ratio, bond.shear_stiffness_ratio > 0,
-        "must be > 0");
-  check("bond.stiffness_factor", bond.stiffness_factor, bond.stiffness_factor > 0, "must be > 0");
-  check("bond.normal_strength", bond.normal_strength, bond.normal_strength > 0, "must be > 0");
-  check("bond.shear_strength", bond.shear_strength, bond.shear_strength > 0, "must be > 0");
-  check("bond.strength_factor", bond.strength_factor, bond.strength_factor > 0, "must be > 0");
-  check("bond.damping_ratio", bond.damping_ratio, bond.damping_ratio >= 0, "must be >= 0");
-  check("vdw.hamaker", vdw.hamaker, vdw.hamaker >= 0, "must be >= 0");
-  check("vdw.min_separation", vdw.min_separation, vdw.min_separation > 0, "must be > 0");
   check("vdw.cutoff", vdw.cutoff, vdw.cutoff > vdw.min_separation, "must be > vdw.min_separation");
-  check("wall_hamaker", wall_hamaker, wall_hamaker >= 0, "must be >= 0");
+  check("pull_acceleration", pull_acceleration, pull_acceleration >= 0, "must be >= 0");
+  check("threads", threads, threads >= 1, "must be >= 1");
   return error;
 }
 
 System::System(const SystemOptions& options, std::vector<Material> materials)
     : options_(options),
       materials_(std::move(materials)),
-      bond_law_(options.bond),
       integrator_(VelocityVerlet::Damping{options.global_damping}) {
   if (const std::string error = options_.validate(); !error.empty())
     throw std::invalid_argument("SystemOptions." + error);
   if (materials_.empty()) throw std::invalid_argument("System: no materials");
+  // bond.youngs_modulus = 0: the particles' E (bond_binding()).
+  if (options_.bond.youngs_modulus == 0.0)
+    options_.bond.youngs_modulus = materials_[0].youngs_modulus;
+  bond_law_ = SolidBond(options_.bond);
   const std::size_t m = materials_.size();
   laws_.resize(m * m);
   for (std::size_t a = 0; a < m; ++a) {

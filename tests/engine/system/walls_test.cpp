@@ -99,7 +99,7 @@ TEST(SystemOptions, ValidationNamesTheFieldTheValueAndTheRule) {
     System s(o, {silica()});
     FAIL() << "accepted e = 0";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "SystemOptions.interaction.restitution = 0: must be in (0, 1]");
+    EXPECT_STREQ(e.what(), "SystemOptions.material.restitution = 0: must be in (0, 1]");
   }
 }
 
