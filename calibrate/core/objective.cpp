@@ -35,7 +35,8 @@ double log_ratio(double pl, double el) {
   return std::log10(std::max(pl, 1e-3 * tot + 1e-300) / std::max(el, 1e-3 * tot + 1e-300));
 }
 
-// The model part of a config: every section but those that only steer studies.
+// The model part of a config: every top-level section but those the schema marks as study
+// sections (SchemaNode::study).
 std::uint64_t model_hash(const Config& c) {
   std::istringstream in(c.to_yaml());
   std::string line;
@@ -43,9 +44,10 @@ std::uint64_t model_hash(const Config& c) {
   Fnv1a h;
   while (std::getline(in, line)) {
     if (!line.empty() && line[0] != ' ' && line[0] != '#') {
-      skip = false;
-      for (const char* s : {"calibration:", "parallel:", "import:", "synthetic:", "sweep:"})
-        if (line.rfind(s, 0) == 0) skip = true;
+      const std::size_t colon = line.find(':');
+      const SchemaNode* section =
+          colon == std::string::npos ? nullptr : aggfit_schema().child(line.substr(0, colon));
+      skip = section != nullptr && section->study;
     }
     if (!skip) h.add(line);
   }

@@ -48,7 +48,34 @@ const SchemaNode* SchemaNode::child(const std::string& key) const {
   return nullptr;
 }
 
+namespace {
+
+void collect_numbers(const SchemaNode& n, const std::string& path,
+                     std::vector<std::pair<std::string, const SchemaNode*>>& out) {
+  for (const SchemaNode& c : n.children) {
+    const std::string key = path.empty() ? c.name : path + "." + c.name;
+    if (c.type == SchemaNode::Type::kSection) {
+      if (!(path.empty() && c.study)) collect_numbers(c, key, out);
+    } else if (c.type == SchemaNode::Type::kLeaf && c.kind == ValueKind::kNumber) {
+      out.emplace_back(key, &c);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, const SchemaNode*>> model_numbers(const SchemaNode& root) {
+  std::vector<std::pair<std::string, const SchemaNode*>> out;
+  collect_numbers(root, "", out);
+  return out;
+}
+
 namespace schema {
+
+SchemaNode study(SchemaNode section) {
+  section.study = true;
+  return section;
+}
 
 SchemaNode section(std::string name, std::string doc, std::vector<SchemaNode> children) {
   SchemaNode n;

@@ -45,6 +45,9 @@ struct SchemaNode {
   std::string name;
   Type type = Type::kLeaf;
   std::string doc;
+  // Top-level sections only: the section steers studies (calibration, sweeps, import, threads)
+  // and is not part of the model: journals' model hashes and the similarity transform skip it.
+  bool study = false;
   // Sections: their keys. Lists: the keys of one item.
   std::vector<SchemaNode> children;
   // Leaves only.
@@ -68,7 +71,13 @@ SchemaNode text(std::string name, std::string def, std::string doc);
 SchemaNode choice(std::string name, std::string def, std::vector<std::string> choices,
                   std::string doc);
 SchemaNode vector3(std::string name, Dimension d, Vec3 def, std::string doc);
+// Marks a top-level section as a study section (SchemaNode::study).
+SchemaNode study(SchemaNode section);
 }  // namespace schema
+
+// Every number leaf of the model (top-level sections not marked study, lists excluded), as its
+// dotted path and node, in schema order.
+std::vector<std::pair<std::string, const SchemaNode*>> model_numbers(const SchemaNode& root);
 
 // The schema of every aggfit config (root section).
 const SchemaNode& aggfit_schema();

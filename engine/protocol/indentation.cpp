@@ -11,43 +11,12 @@
 namespace aggfit {
 namespace {
 
-// Keys scaled by the similarity transform, with the power of sqrt(s) they scale by.
-struct Scaled {
-  const char* key;
-  int half_powers;  // value x s^(half_powers / 2)
-};
-constexpr Scaled kScaled[] = {
-    // lengths x s
-    {"particles.diameter", 2},
-    {"aggregate.particle_diameter", 2},
-    {"aggregate.lattice_gap", 2},
-    {"bond.radius", 2},
-    {"bond.create_gap", 2},
-    {"vdw.min_separation", 2},
-    {"vdw.cutoff", 2},
-    {"neighbor.skin", 2},
-    {"indentation.max_displacement", 2},
-    {"indentation.record_interval", 2},
-    {"indentation.start_gap", 2},
-    {"punch.diameter", 2},
-    // moduli and strengths x s
-    {"material.shear_modulus", 2},
-    {"substrate.youngs_modulus", 2},
-    {"punch.youngs_modulus", 2},
-    {"bond.youngs_modulus", 2},
-    {"bond.normal_strength", 2},
-    {"bond.shear_strength", 2},
-    // Hamaker constants x s^4
-    {"vdw.hamaker", 8},
-    {"vdw.wall_hamaker", 8},
-    {"aggregate.hamaker", 8},
-    // times and speeds x sqrt(s), rates / sqrt(s)
-    {"time.step", 1},
-    {"indentation.speed", 1},
-    {"aggregate.drift_speed", 1},
-    {"damping.global", -1},
-    {"aggregate.damping", -1},
-};
+// The similarity transform of MODEL.md §7 keeps density and the dimensionless groups and scales
+// lengths by s, stresses by s and times by sqrt(s): so mass scales by s^3 and a quantity of
+// dimension L^a M^b T^c by s^(a + 3b + c/2). Every number of the model is scaled by the power
+// its schema dimension gives (in half powers of s, exact for the ones that occur), so a new key
+// needs no entry of its own.
+int similarity_half_powers(const Dimension& d) { return 2 * d.length + 6 * d.mass + d.time; }
 
 struct Scales {  // physical = scaled x factor
   double length = 1, force = 1, energy = 1, time = 1, velocity = 1, stress = 1;
@@ -235,8 +204,10 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
 
 Config similarity_scaled(const Config& config, double s) {
   Config out = config;
-  for (const Scaled& k : kScaled)
-    out.set_number(k.key, config.number(k.key) * std::pow(s, 0.5 * k.half_powers));
+  for (const auto& [key, node] : model_numbers(aggfit_schema())) {
+    const int half_powers = similarity_half_powers(node->dimension);
+    if (half_powers != 0) out.set_number(key, config.number(key) * std::pow(s, 0.5 * half_powers));
+  }
   out.set_number("similarity.scale", 1.0);
   return out;
 }

@@ -110,10 +110,10 @@ struct Similarity {
   double curve = 0, ratio = 0, force = 0;
   std::size_t intact_plain = 0, intact_scaled = 0;
 };
-Similarity compare_scaled(double s) {
+Similarity compare_scaled(double s, bool ramp = false) {
   Config c = indent_config(100.0);
   c.apply_override("indentation.max_displacement=20 nm");
-  c.apply_override("indentation.ramp=0 nm");  // 3x fewer steps for rounding to grow in
+  if (!ramp) c.apply_override("indentation.ramp=0 nm");  // 3x fewer steps for rounding to grow in
   const Aggregate a = build_aggregate(c);
   const IndentationResult plain = run_indentation(c, a);
   c.set_number("similarity.scale", s);
@@ -142,6 +142,33 @@ TEST(Indentation, SimilarityTransformLeavesDimensionlessResultsUnchanged) {
   EXPECT_LT(exact.ratio, 1e-9);
   EXPECT_LT(exact.force, 1e-9);
   EXPECT_EQ(exact.intact_plain, exact.intact_scaled);
+}
+
+TEST(Indentation, SimilarityTransformScalesTheSpeedRampToo) {
+  // The ramp is a length: scaled by s like every length (it once was not, and a scaled run then
+  // met the aggregate at full speed). With s = 4^10 the runs agree exactly again.
+  const Similarity exact = compare_scaled(1048576.0, true);
+  EXPECT_LT(exact.curve, 1e-9);
+  EXPECT_LT(exact.ratio, 1e-9);
+  EXPECT_EQ(exact.intact_plain, exact.intact_scaled);
+}
+
+TEST(Indentation, SimilarityFactorsFollowEachKeysDimension) {
+  // MODEL.md §7: lengths and stresses x s, energies (A_H) x s^4, times and speeds x sqrt(s),
+  // rates / sqrt(s); density, accelerations and dimensionless keys unchanged. s = 16: exact.
+  Config c;
+  c.apply_override("import.reference_depth=100 nm");
+  const Config k = similarity_scaled(c, 16.0);
+  EXPECT_EQ(k.number("indentation.ramp"), 16.0 * c.number("indentation.ramp"));
+  EXPECT_EQ(k.number("bond.radius"), 16.0 * c.number("bond.radius"));
+  EXPECT_EQ(k.number("material.shear_modulus"), 16.0 * c.number("material.shear_modulus"));
+  EXPECT_EQ(k.number("vdw.hamaker"), 65536.0 * c.number("vdw.hamaker"));
+  EXPECT_EQ(k.number("indentation.speed"), 4.0 * c.number("indentation.speed"));
+  EXPECT_EQ(k.number("aggregate.damping"), c.number("aggregate.damping") / 4.0);
+  EXPECT_EQ(k.number("material.density"), c.number("material.density"));
+  EXPECT_EQ(k.number("bond.strength_factor"), c.number("bond.strength_factor"));
+  EXPECT_EQ(k.number("similarity.scale"), 1.0);
+  EXPECT_EQ(k.number("import.reference_depth"), 100e-9) << "study sections are not the model";
 }
 
 TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {
