@@ -18,6 +18,7 @@
 #include "app/summary.hpp"
 #include "engine/io/output_dir.hpp"
 #include "engine/protocol/indentation.hpp"
+#include "engine/protocol/indentation_summary.hpp"
 
 namespace aggfit::cli {
 namespace {
@@ -46,8 +47,7 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
   j["breakage_relative_displacement"] =
       number_or_null(r.breakage.found, r.breakage.displacement / r.max_displacement);
   j["bond_count_initial"] = r.bonds_initial;
-  j["intact_bond_fraction"] =
-      r.bonds_initial > 0 ? static_cast<double>(r.intact_final) / r.bonds_initial : 1.0;
+  j["intact_bond_fraction"] = features_of(r).intact_fraction;
   j["broken_bonds_tension"] = r.broken_tension;
   j["broken_bonds_shear"] = r.broken_shear;
   j["steps"] = r.steps;

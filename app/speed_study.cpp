@@ -24,6 +24,7 @@
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
 #include "engine/protocol/indentation.hpp"
+#include "engine/protocol/indentation_summary.hpp"
 
 namespace aggfit::cli {
 
@@ -113,8 +114,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
           diff = std::max(diff, std::fabs(mine[i] - slower[i]));
       }
       const double ratio = r.energies.plastic_over_elastic();
-      const double n_rel =
-          r.bonds_initial ? static_cast<double>(r.intact_final) / r.bonds_initial : 1.0;
+      const double n_rel = features_of(r).intact_fraction;
       j["status"] = "ok";
       j["max_curve_difference_to_slower"] =
           std::isfinite(diff) ? nlohmann::ordered_json(diff) : nlohmann::ordered_json(nullptr);

@@ -70,7 +70,7 @@ std::string table_csv(const SweepResult& r) {
       if (std::isfinite(v)) o << v;
       o << ",";
     }
-    o << "\"" << run.evaluation.status << "\"\n";
+    o << "\"" << run.evaluation.status_text() << "\"\n";
   }
   return o.str();
 }
@@ -278,7 +278,7 @@ int run_sweep(const CommonOptions& o) {
       x[r.parameters[k].path] = run.candidate.x[k];
     for (std::size_t k = 0; k < kFeatureCount; ++k)
       f[kFeatureNames[k]] = num(run.evaluation.ok() ? run.evaluation.features[k] : std::nan(""));
-    runs.push_back({{"parameters", x}, {"outputs", f}, {"status", run.evaluation.status}});
+    runs.push_back({{"parameters", x}, {"outputs", f}, {"status", run.evaluation.status_text()}});
   }
   j["results"] = runs;
   if (!r.table.empty()) {

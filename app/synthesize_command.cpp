@@ -21,6 +21,7 @@
 #include "engine/io/output_dir.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
+#include "engine/protocol/indentation_summary.hpp"
 
 namespace aggfit::cli {
 namespace {
@@ -136,20 +137,18 @@ int run_synthesize(const CommonOptions& o) {
     t.file = base.text("synthetic.name") + "_" + std::to_string(t.seed) + ".txt";
     out.write_text(t.file, instrument_file(base, t));
     const IndentationResult& r = t.result;
-    runs.push_back(
-        {{"file", t.file},
-         {"aggregate_seed", t.seed},
-         {"points", t.points},
-         {"contact_offset", t.contact_offset},
-         {"drift_rate", t.drift_rate},
-         {"h_max", r.max_displacement},
-         {"F_max", r.max_force},
-         {"E_el", r.energies.elastic},
-         {"E_pl", r.energies.plastic},
-         {"breakage_force", r.breakage.found ? nlohmann::ordered_json(r.breakage.force)
-                                             : nlohmann::ordered_json(nullptr)},
-         {"intact_bond_fraction",
-          r.bonds_initial ? static_cast<double>(r.intact_final) / r.bonds_initial : 1.0}});
+    runs.push_back({{"file", t.file},
+                    {"aggregate_seed", t.seed},
+                    {"points", t.points},
+                    {"contact_offset", t.contact_offset},
+                    {"drift_rate", t.drift_rate},
+                    {"h_max", r.max_displacement},
+                    {"F_max", r.max_force},
+                    {"E_el", r.energies.elastic},
+                    {"E_pl", r.energies.plastic},
+                    {"breakage_force", r.breakage.found ? nlohmann::ordered_json(r.breakage.force)
+                                                        : nlohmann::ordered_json(nullptr)},
+                    {"intact_bond_fraction", features_of(r).intact_fraction}});
   }
   out.write_text("config.resolved.yaml", base.to_yaml());
   nlohmann::ordered_json j;

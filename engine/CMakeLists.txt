@@ -33,6 +33,8 @@ add_library(aggfit_engine STATIC
   protocol/indentation.cpp
   protocol/punch_protocol.cpp
   protocol/indentation_recorders.cpp
+  protocol/indentation_summary.cpp
+  protocol/run_status.cpp
   analysis/force_analysis.cpp
   analysis/series_recorder.cpp
 )

@@ -40,7 +40,7 @@ std::vector<Evaluation> Evaluator::evaluate(const std::vector<Candidate>& batch,
     run(batch, todo, [&](std::size_t i, Evaluation e) {
       // Only finished simulations are journaled: not "cancelled", not "lost" (a worker that
       // died), so a resumed study runs those again.
-      if (e.status != "cancelled" && e.status.rfind("lost", 0) != 0) {
+      if (e.status != RunStatus::kCancelled && e.status != RunStatus::kLost) {
         journal_.add(objective_.key(batch[i]), batch[i], e);
         ++stats_.simulated;
         if (!e.ok()) ++stats_.failed;
@@ -97,7 +97,7 @@ void OpenMpEvaluator::run(const std::vector<Candidate>& batch, const std::vector
     if (left[j].fetch_sub(1) != 1) continue;  // not the candidate's last seed
     Evaluation e;
     if (cancelled[j])
-      e.status = "cancelled";
+      e.set_status(RunStatus::kCancelled);
     else
       e = objective_.combine(c, runs[j]);
     runs[j].clear();

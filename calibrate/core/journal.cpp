@@ -65,7 +65,7 @@ std::vector<JournalEntry> read_file(const std::string& path, std::uint64_t* conf
     e.candidate.phase = phase[i];
     e.candidate.order.assign(order.begin() + static_cast<long>(i * oc),
                              order.begin() + static_cast<long>((i + 1) * oc));
-    e.evaluation.status = status[i];
+    e.evaluation.status = parse_status_text(status[i], &e.evaluation.reason);
     e.evaluation.objective = objective[i];
     e.evaluation.curve.assign(curve.begin() + static_cast<long>(i * cc),
                               curve.begin() + static_cast<long>((i + 1) * cc));
@@ -112,14 +112,14 @@ std::optional<Evaluation> Journal::find(std::uint64_t key) const {
 }
 
 void Journal::add(std::uint64_t key, const Candidate& c, const Evaluation& e) {
-  if (e.status == "cancelled") return;
+  if (e.status == RunStatus::kCancelled) return;
   std::lock_guard<std::mutex> lock(mutex_);
   JournalEntry& j = by_key_[key];
   j.key = key;
   j.candidate = c;
   j.evaluation = e;
   j.evaluation.cached = false;
-  for (char& ch : j.evaluation.status)
+  for (char& ch : j.evaluation.reason)
     if (ch == '\n' || ch == '\r') ch = ' ';  // one line per entry in the file
   write_locked();
 }
@@ -169,7 +169,7 @@ void Journal::write_locked() const {
       features.insert(features.end(), e.evaluation.features.begin(), e.evaluation.features.end());
       objective.push_back(e.evaluation.objective);
       wall.push_back(e.evaluation.wall_seconds);
-      status.push_back(e.evaluation.status);
+      status.push_back(e.evaluation.status_text());
       phase.push_back(e.candidate.phase);
     }
     f.write("/key", keys);

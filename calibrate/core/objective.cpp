@@ -9,7 +9,7 @@
 #include "engine/analysis/resample.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
-#include "engine/protocol/indentation.hpp"
+#include "engine/protocol/indentation_summary.hpp"
 
 namespace aggfit {
 namespace {
@@ -62,25 +62,29 @@ MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>
   t.source = "simulation";
   t.normalization = normalization;
   t.grid = unit_grid(grid_intervals);
-  std::vector<IndentationResult> runs;
+  std::vector<IndentationSummary> runs;
   for (std::int64_t seed : seeds) {
     Config cs = c;
     cs.apply_override("aggregate.seed=" + std::to_string(seed));
-    runs.push_back(run_indentation(cs, build_aggregate(cs)));
-    const IndentationResult& r = runs.back();
+    runs.push_back(indent(cs, build_aggregate(cs)));
+    const IndentationSummary& r = runs.back();
+    if (!r.ok())
+      throw SimulationDiverged("aggregate seed " + std::to_string(seed) + ": " + r.reason);
+    const Features& f = r.features;
     t.names.push_back("seed " + std::to_string(seed));
-    t.f_max.push_back(r.max_force);
-    t.e_el.push_back(r.energies.elastic);
-    t.e_pl.push_back(r.energies.plastic);
-    t.breakage_ratio.push_back(r.breakage.found ? r.breakage.force / r.max_force : 1.0);
-    t.h_ref += r.max_displacement / static_cast<double>(seeds.size());
-    t.f_ref += r.max_force / static_cast<double>(seeds.size());
+    t.f_max.push_back(f.max_force);
+    t.e_el.push_back(f.elastic_energy);
+    t.e_pl.push_back(f.plastic_energy);
+    t.breakage_ratio.push_back(f.breakage_ratio());
+    t.h_ref += f.max_displacement / static_cast<double>(seeds.size());
+    t.f_ref += f.max_force / static_cast<double>(seeds.size());
   }
   const std::size_t G = t.grid.size();
   std::vector<std::vector<double>> up, down;
-  for (const IndentationResult& r : runs) {
+  for (const IndentationSummary& r : runs) {
     const bool fixed = normalization == "fixed-reference";
-    const double hs = fixed ? t.h_ref : r.max_displacement, fs = fixed ? t.f_ref : r.max_force;
+    const double hs = fixed ? t.h_ref : r.features.max_displacement;
+    const double fs = fixed ? t.f_ref : r.features.max_force;
     up.push_back(resample(r.loading, t.grid, hs, fs));
     down.push_back(resample(r.unloading, t.grid, hs, fs));
   }
@@ -204,22 +208,22 @@ SeedRun Objective::run_seed(const Candidate& cand, std::size_t k) const {
     const std::int64_t seed = cand.seeds.at(k);
     Config cs = c;
     cs.apply_override("aggregate.seed=" + std::to_string(seed));
-    const IndentationResult r = run_indentation(cs, *aggregate(c, seed));
-    if (!(r.max_force > 0) || !std::isfinite(r.max_force))
-      throw SimulationDiverged("no force on the punch (F_max = " + std::to_string(r.max_force) +
+    const IndentationSummary r = indent(cs, *aggregate(c, seed));
+    if (!r.ok()) throw SimulationDiverged(r.reason);
+    const Features& f = r.features;
+    if (!(f.max_force > 0) || !std::isfinite(f.max_force))
+      throw SimulationDiverged("no force on the punch (F_max = " + std::to_string(f.max_force) +
                                ")");
-    const double hs = fixed ? target_.h_ref : r.max_displacement;
-    const double fs = fixed ? target_.f_ref : r.max_force;
+    const double hs = fixed ? target_.h_ref : f.max_displacement;
+    const double fs = fixed ? target_.f_ref : f.max_force;
     s.loading = resample(r.loading, target_.grid, hs, fs);
     s.unloading = resample(r.unloading, target_.grid, hs, fs);
-    s.f_max = r.max_force;
-    s.e_el = r.energies.elastic;
-    s.e_pl = r.energies.plastic;
-    s.breakage_ratio = r.breakage.found ? r.breakage.force / r.max_force : 1.0;
-    s.breakage_force = r.breakage.found ? r.breakage.force : 0.0;
-    s.intact = r.bonds_initial
-                   ? static_cast<double>(r.intact_final) / static_cast<double>(r.bonds_initial)
-                   : 1.0;
+    s.f_max = f.max_force;
+    s.e_el = f.elastic_energy;
+    s.e_pl = f.plastic_energy;
+    s.breakage_ratio = f.breakage_ratio();
+    s.breakage_force = f.breakage_force.value_or(0.0);
+    s.intact = f.intact_fraction;
   } catch (const std::exception& ex) {
     s.error = ex.what();
   }
@@ -234,12 +238,12 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
   for (const SeedRun& s : runs) e.wall_seconds += s.wall_seconds;
   for (const SeedRun& s : runs)
     if (!s.error.empty()) {  // the first failing seed, in seed order
-      e.status = "failed: " + s.error;
+      e.set_status(RunStatus::kFailed, s.error);
       e.objective = std::numeric_limits<double>::infinity();
       return e;
     }
   if (runs.size() != cand.seeds.size() || runs.empty()) {
-    e.status = "failed: a seed's run is missing";
+    e.set_status(RunStatus::kFailed, "a seed's run is missing");
     e.objective = std::numeric_limits<double>::infinity();
     return e;
   }
@@ -263,9 +267,9 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
                 bf / n};
   try {
     score(e, cand.seeds.size());
-    e.status = "ok";
+    e.set_status(RunStatus::kOk);
   } catch (const std::exception& ex) {
-    e.status = std::string("failed: ") + ex.what();
+    e.set_status(RunStatus::kFailed, ex.what());
     e.objective = std::numeric_limits<double>::infinity();
     e.residuals.clear();
   }

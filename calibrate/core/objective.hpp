@@ -15,6 +15,7 @@
 #include "calibrate/core/parameter_space.hpp"
 #include "calibrate/core/target.hpp"
 #include "engine/config/config.hpp"
+#include "engine/protocol/run_status.hpp"
 
 namespace aggfit {
 
@@ -42,14 +43,21 @@ inline constexpr const char* kFeatureNames[] = {
 inline constexpr std::size_t kFeatureCount = 7;
 
 struct Evaluation {
-  std::string status = "not run";  // "ok", "failed: <reason>", "cancelled"
+  RunStatus status = RunStatus::kNotRun;
+  std::string reason;  // why it failed or was lost
   double objective = 0;
   std::vector<double> residuals;
   std::vector<double> curve;  // mean normalized force: loading then unloading on the grid
   std::vector<double> features = std::vector<double>(kFeatureCount, 0.0);  // means over seeds
   double wall_seconds = 0;
   bool cached = false;
-  bool ok() const { return status == "ok"; }
+  bool ok() const { return status == RunStatus::kOk; }
+  void set_status(RunStatus s, std::string why = "") {
+    status = s;
+    reason = std::move(why);
+  }
+  // "ok", "failed: <reason>", "cancelled", "lost: <reason>": journals, summaries and reports.
+  std::string status_text() const { return aggfit::status_text(status, reason); }
 };
 
 // A target made by simulation (twin experiments): the config's indentation on each seed,

@@ -81,7 +81,7 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   (void)grad;  // only derivative-free algorithms are admitted
   const std::vector<double> u(x, x + n);
   const Evaluation e = evaluate_point(*s->ctx, u, "local", {s->stage, s->run, s->step++, 0});
-  if (e.status == "cancelled") {
+  if (e.status == RunStatus::kCancelled) {
     s->cancelled = true;
     nlopt_force_stop(s->opt);
     return kPenalty;

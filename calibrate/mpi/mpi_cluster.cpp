@@ -379,7 +379,7 @@ class MpiEvaluator : public Evaluator {
     }
     if (--g.left > 0) return;
     if (!g.abandoned.empty())
-      g.result.status = g.abandoned;
+      g.result.status = parse_status_text(g.abandoned, &g.result.reason);
     else
       g.result = objective_.combine(*g.candidate, g.runs);
     g.runs.clear();

@@ -177,7 +177,7 @@ TEST(Evaluator, SeedsInParallelGiveTheBitsOfOneAfterTheOther) {
     const std::vector<Evaluation> parallel = evaluator.evaluate(part);
     for (std::size_t i = 0; i < count; ++i) {
       const Evaluation one = objective.evaluate(batch[i]);
-      ASSERT_EQ(one.status, "ok");
+      ASSERT_EQ(one.status_text(), "ok");
       EXPECT_EQ(parallel[i].status, one.status);
       EXPECT_EQ(parallel[i].objective, one.objective);
       EXPECT_EQ(parallel[i].residuals, one.residuals);
@@ -224,7 +224,7 @@ TEST(Calibration, FailingCandidatesAreRecordedAndTheSearchGoesOn) {
   EXPECT_GT(r.failed, 0);
   bool recorded = false;
   for (const auto& e : cal.journal().entries())
-    recorded |= e.evaluation.status.rfind("failed: ", 0) == 0;
+    recorded |= e.evaluation.status == RunStatus::kFailed && !e.evaluation.reason.empty();
   EXPECT_TRUE(recorded);
 }
 

@@ -1,0 +1,50 @@
+// The engine's narrow face for calibration and sweeps (STYLE.md): config and aggregate in; the
+// curve, the typed features and a status out. The heavy record (series, snapshots, bond table,
+// ledger) stays with run_indentation and the `indent` command.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "engine/analysis/curve.hpp"
+#include "engine/protocol/run_status.hpp"
+
+namespace aggfit {
+
+class Config;
+struct Aggregate;
+struct IndentationResult;
+
+// The features of one indentation (MODEL.md §10), computed in one place (features_of).
+struct Features {
+  double max_force = 0;                  // F_max, N
+  double max_displacement = 0;           // h_max, m
+  double elastic_energy = 0;             // E_el (Eq. 1), J
+  double plastic_energy = 0;             // E_pl (Eq. 1), J
+  std::optional<double> breakage_force;  // N: the force before the first drop, if any
+  double intact_fraction = 1;            // n / n0: intact bonds at the end over bonds made
+  std::size_t bonds_initial = 0;         // n0
+
+  double plastic_over_elastic() const;  // E_pl / E_el (inf when E_el = 0)
+  // F_b / F_max, or 1 without breakage (MODEL.md §10).
+  double breakage_ratio() const { return breakage_force ? *breakage_force / max_force : 1.0; }
+};
+
+Features features_of(const IndentationResult& r);
+
+struct IndentationSummary {
+  RunStatus status = RunStatus::kNotRun;
+  std::string reason;         // why it failed
+  Branch loading, unloading;  // the curve, physical units
+  Features features;
+  std::uint64_t steps = 0;
+  double wall_seconds = 0;
+  bool ok() const { return status == RunStatus::kOk; }
+};
+
+// Runs the indentation of `config` on `aggregate`; never throws for a failing simulation or an
+// invalid config (the status and reason say).
+IndentationSummary indent(const Config& config, const Aggregate& aggregate);
+
+}  // namespace aggfit

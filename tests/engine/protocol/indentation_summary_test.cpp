@@ -1,0 +1,78 @@
+// The engine's narrow face (indentation_summary.hpp): the features are those of the full
+// record, a failure is a status with its reason (never an exception), and run statuses
+// round-trip through their names and their one-line text.
+#include "engine/protocol/indentation_summary.hpp"
+
+#include <gtest/gtest.h>
+
+#include "engine/protocol/aggregate_builder.hpp"
+#include "engine/protocol/indentation.hpp"
+
+namespace aggfit {
+namespace {
+
+TEST(IndentationSummary, FeaturesAreThoseOfTheFullRecord) {
+  Config c;
+  c.apply_override("aggregate.structure=fcc");
+  c.apply_override("aggregate.particle_count=200");
+  c.apply_override("indentation.max_displacement=60 nm");
+  c.apply_override("bond.strength_factor=0.01");  // bonds break: every feature is exercised
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult full = run_indentation(c, a);
+  const IndentationSummary s = indent(c, a);
+  ASSERT_TRUE(s.ok()) << s.reason;
+  const Features& f = s.features;
+  EXPECT_EQ(f.max_force, full.max_force);
+  EXPECT_EQ(f.max_displacement, full.max_displacement);
+  EXPECT_EQ(f.elastic_energy, full.energies.elastic);
+  EXPECT_EQ(f.plastic_energy, full.energies.plastic);
+  EXPECT_EQ(f.plastic_over_elastic(), full.energies.plastic_over_elastic());
+  ASSERT_TRUE(full.breakage.found);
+  ASSERT_TRUE(f.breakage_force.has_value());
+  EXPECT_EQ(*f.breakage_force, full.breakage.force);
+  EXPECT_EQ(f.breakage_ratio(), full.breakage.force / full.max_force);
+  EXPECT_EQ(f.bonds_initial, full.bonds_initial);
+  EXPECT_LT(f.intact_fraction, 1.0);
+  EXPECT_EQ(f.intact_fraction,
+            static_cast<double>(full.intact_final) / static_cast<double>(full.bonds_initial));
+  EXPECT_EQ(s.loading.f, full.loading.f);
+  EXPECT_EQ(s.unloading.h, full.unloading.h);
+  EXPECT_EQ(s.steps, full.steps);
+}
+
+TEST(IndentationSummary, WithoutBreakageTheRatioIsOneAndTheForceNone) {
+  Features f;
+  f.max_force = 2e-6;
+  EXPECT_FALSE(f.breakage_force.has_value());
+  EXPECT_EQ(f.breakage_ratio(), 1.0);
+  f.breakage_force = 1e-6;
+  EXPECT_EQ(f.breakage_ratio(), 0.5);
+}
+
+TEST(IndentationSummary, AFailureIsAStatusWithItsReason) {
+  const IndentationSummary s = indent(Config{}, Aggregate{});
+  EXPECT_EQ(s.status, RunStatus::kFailed);
+  EXPECT_NE(s.reason.find("no particle"), std::string::npos) << s.reason;
+}
+
+TEST(RunStatus, NamesAndTextsRoundTrip) {
+  for (RunStatus st : {RunStatus::kNotRun, RunStatus::kOk, RunStatus::kFailed,
+                       RunStatus::kCancelled, RunStatus::kLost}) {
+    RunStatus back = RunStatus::kOk;
+    ASSERT_TRUE(StringToRunStatus(RunStatusToString(st), &back));
+    EXPECT_EQ(back, st);
+    std::string reason;
+    EXPECT_EQ(parse_status_text(status_text(st, "why: it broke"), &reason), st);
+    EXPECT_EQ(reason, "why: it broke") << "a reason may hold ': ' itself";
+  }
+  RunStatus none = RunStatus::kOk;
+  EXPECT_FALSE(StringToRunStatus("okay", &none));
+  std::string reason;
+  EXPECT_EQ(parse_status_text("ok", &reason), RunStatus::kOk);
+  EXPECT_EQ(reason, "");
+  EXPECT_EQ(parse_status_text("garbage", &reason), RunStatus::kFailed);
+  EXPECT_EQ(reason, "garbage");
+}
+
+}  // namespace
+}  // namespace aggfit
