@@ -42,6 +42,8 @@ class Cohesion {
   // The gate, MODEL.md §5: cohesion acts between unbonded particles only (a bond replaces the
   // attraction of its pair). Every place that asks whether a pair attracts asks this.
   bool acts(bool bonded) const { return pair_on_ && !bonded; }
+  // Whether particle–particle cohesion is on at all (a cheap test before the gate).
+  bool on() const { return pair_on_; }
   // Whether particle–wall cohesion is on at all.
   bool acts_on_walls() const { return wall_on_; }
   // Surface gaps below which a pair (a particle–wall pair) attracts, m; 0 when off.

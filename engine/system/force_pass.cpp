@@ -30,12 +30,11 @@ namespace aggfit {
   const Vec3 dx = p.position[j] - p.position[i];
   const double reach = p.radius[i] + p.radius[j];
   const double d2 = norm2(dx);
-  const bool cohesive = cohesion_.acts(pair_bonded(q));
   if (d2 < reach * reach) {
     lane.pair = static_cast<std::uint32_t>(q);
     lane.i = i;
     lane.j = j;
-    lane.cohesive = cohesive;
+    lane.cohesive = cohesion_.on() && cohesion_.acts(pair_bonded(q));
     pair_contact_.active[q] = 1;
     return true;
   }
@@ -46,7 +45,8 @@ namespace aggfit {
     pair_contact_.active[q] = 0;
   }
   const double cohesion_reach = reach + cohesion_.pair_range();
-  const bool attracts = cohesive && d2 < cohesion_reach * cohesion_reach;
+  const bool attracts =
+      cohesion_.on() && d2 < cohesion_reach * cohesion_reach && cohesion_.acts(pair_bonded(q));
   if (!attracts && released == 0.0) return false;
   load = PairLoad{};
   load.friction_loss = released;  // the tangential spring's energy is lost with the history
@@ -69,8 +69,8 @@ ContactBatchContext System::contact_context() {
   return c;
 }
 
-template <class Visit, class Emit>
-[[gnu::always_inline]] inline void System::pair_pass(Visit&& visit, Emit&& emit,
+template <class Ranges, class Emit>
+[[gnu::always_inline]] inline void System::pair_pass(const Ranges& ranges, Emit&& emit,
                                                      double& max_ratio) {
   // Overlapping pairs go to the batched kernel four at a time; loads are emitted in visiting
   // order once their batch is done (separated pairs wait in the same queue). Cohesion on a
@@ -97,19 +97,23 @@ template <class Visit, class Emit>
       emit(queued[k], lane_of[k] >= 0 ? batch_load[lane_of[k]] : separated[k]);
     queue = lanes = 0;
   };
-  visit([&](std::size_t q) AGGFIT_FORCE_INLINE {
-    if (!classify_pair(q, contacts[lanes], separated[queue])) return;
-    queued[queue] = static_cast<std::uint32_t>(q);
-    lane_of[queue++] = contacts[lanes].pair == kSeparated ? -1 : static_cast<std::int8_t>(lanes++);
-    if (lanes == 4 || queue == kQueue) drain();
-  });
+  const std::size_t count = ranges.count();
+  for (std::size_t r = 0; r < count; ++r) {
+    const std::size_t end = ranges.end(r);
+    for (std::size_t q = ranges.begin(r); q < end; ++q) {
+      if (!classify_pair(q, contacts[lanes], separated[queue])) continue;
+      queued[queue] = static_cast<std::uint32_t>(q);
+      lane_of[queue++] =
+          contacts[lanes].pair == kSeparated ? -1 : static_cast<std::int8_t>(lanes++);
+      if (lanes == 4 || queue == kQueue) drain();
+    }
+  }
   drain();
 }
 
 template <class Emit>
 [[gnu::always_inline]] inline void System::bond_batch(const std::uint32_t* list, int count,
-                                                      Emit&& emit) {
-  BondResult results[4];
+                                                      BondResult* results, Emit&& emit) {
   evaluate_bond_batch(bond_law_, particles_, bonds_, list, count, dt_, results);
   for (int l = 0; l < count; ++l) emit(list[l], results[l]);
 }
@@ -200,11 +204,14 @@ void System::compute_forces() {
       p.force[a] = body_force(a);
       p.torque[a] = Vec3{};
     }
+    struct Rows {  // rows in rank order
+      const System& s;
+      std::size_t count() const { return s.rank_order_.size(); }
+      std::size_t begin(std::size_t r) const { return s.neighbors_.row_begin(s.rank_order_[r]); }
+      std::size_t end(std::size_t r) const { return s.neighbors_.row_end(s.rank_order_[r]); }
+    };
     pair_pass(
-        [&](auto&& pair) AGGFIT_FORCE_INLINE {
-          for (std::size_t a : rank_order_)
-            for (std::size_t q = neighbors_.row_begin(a); q < neighbors_.row_end(a); ++q) pair(q);
-        },
+        Rows{*this},
         [&](std::uint32_t q, const PairLoad& l) AGGFIT_FORCE_INLINE {
           const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
           losses_[i].add_contact(l);
@@ -229,9 +236,11 @@ void System::compute_forces() {
       p.force[j] -= r.load.force_i;
       p.torque[j] += r.load.torque_j;
     };
+    BondResult results[4];  // scratch, out of the loop: a BondResult is 15 doubles to clear
     for (std::size_t k = 0; k < intact_list_.size(); k += 4)
       bond_batch(intact_list_.data() + k,
-                 static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - k)), add_bond);
+                 static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - k)), results,
+                 add_bond);
     if (broke) intact_list_valid_ = false;
     for (std::size_t a = 0; a < n; ++a) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
   } else {
@@ -244,10 +253,14 @@ void System::compute_forces() {
       const std::size_t end = std::min(pairs, begin + kChunk);
       std::fill(pair_loaded_.begin() + static_cast<std::ptrdiff_t>(begin),
                 pair_loaded_.begin() + static_cast<std::ptrdiff_t>(end), std::uint8_t{0});
+      struct Chunk {  // one range of pairs
+        std::size_t first, last;
+        std::size_t count() const { return 1; }
+        std::size_t begin(std::size_t) const { return first; }
+        std::size_t end(std::size_t) const { return last; }
+      };
       pair_pass(
-          [&](auto&& pair) AGGFIT_FORCE_INLINE {
-            for (std::size_t q = begin; q < end; ++q) pair(q);
-          },
+          Chunk{begin, end},
           [&](std::uint32_t q, const PairLoad& l) AGGFIT_FORCE_INLINE {
             pair_load_[q] = l;
             pair_loaded_[q] = 1;
@@ -266,7 +279,8 @@ void System::compute_forces() {
 #pragma omp parallel for schedule(static) reduction(+ : breaking) num_threads(options_.threads)
     for (std::size_t k = 0; k < batches; ++k) {
       const int count = static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - 4 * k));
-      bond_batch(intact_list_.data() + 4 * k, count,
+      BondResult results[4];
+      bond_batch(intact_list_.data() + 4 * k, count, results,
                  [&](std::uint32_t b, const BondResult& r) AGGFIT_FORCE_INLINE {
                    const PairLoad& load = r.load;
                    bond_load_[b] = {load.force_i, load.torque_i, load.torque_j, load.damping_loss};

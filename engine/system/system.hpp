@@ -168,14 +168,14 @@ class System {
   // (lane.pair = kSeparated) are evaluated into `load` (cohesion, released history). False when
   // the pair exerts nothing.
   bool classify_pair(std::size_t q, ContactLane& lane, PairLoad& load);
-  // Evaluates the listed pairs `visit` hands out (visit(f) calls f(q) for each, in order) and
-  // gives each pair that exerts a load to emit(q, load), in the same order.
-  template <class Visit, class Emit>
-  void pair_pass(Visit&& visit, Emit&& emit, double& max_ratio);
-  // Evaluates bonds list[0 .. count) (intact, 1 <= count <= 4) and gives each one's result to
-  // emit(b, result).
+  // Evaluates the listed pairs of `ranges` (ranges r = 0 .. count(), pairs begin(r) .. end(r))
+  // and gives each pair that exerts a load to emit(q, load), in that order.
+  template <class Ranges, class Emit>
+  void pair_pass(const Ranges& ranges, Emit&& emit, double& max_ratio);
+  // Evaluates bonds list[0 .. count) (intact, 1 <= count <= 4) into results[0 .. count) and
+  // gives each one's result to emit(b, result).
   template <class Emit>
-  void bond_batch(const std::uint32_t* list, int count, Emit&& emit);
+  void bond_batch(const std::uint32_t* list, int count, BondResult* results, Emit&& emit);
   void refresh_intact_list();
   bool pair_bonded(std::size_t q) const {
     const std::int32_t b = pair_bond_[q];
