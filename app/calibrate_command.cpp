@@ -3,18 +3,18 @@
 // command resumes); at the end DIR/summary.json, calibrated.yaml, report.html and
 // config.resolved.yaml appear at once. SIGINT/SIGTERM (and SIGUSR1, for mpirun) finish cleanly
 // with the best so far.
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
 #include "app/report.hpp"
+#include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "calibrate/core/calibration.hpp"
 #include "calibrate/mpi/cluster.hpp"
@@ -22,9 +22,6 @@
 
 namespace aggfit::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
 
 nlohmann::ordered_json num(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
@@ -56,17 +53,12 @@ int run_calibrate(const CommonOptions& o) {
   const Config config = load_config(o);
   OutputDir out(o.output);
   const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
-  Calibration cal(config, config_dir, journal, threads_of(config), &g_stop,
+  Calibration cal(config, config_dir, journal, threads_of(config), StopSignals::flag(),
                   mpi::backend({o.worker_timeout}));
   write_target_file((std::filesystem::path(o.output) / "target.h5").string(),
                     cal.objective().target());
 
-  g_stop.store(false);
-  auto old_int = std::signal(SIGINT, on_signal);
-  auto old_term = std::signal(SIGTERM, on_signal);
-  // Under mpirun, which ends every rank on SIGTERM or SIGINT but forwards SIGUSR1: the same
-  // clean stop (docs/cluster.md).
-  auto old_usr1 = std::signal(SIGUSR1, on_signal);
+  std::optional<StopSignals> stop_signals(std::in_place);
   const int budget = static_cast<int>(config.integer("calibration.max_evaluations"));
   const double total = budget +
                        static_cast<double>(cal.objective().space().size()) *
@@ -83,9 +75,7 @@ int run_calibrate(const CommonOptions& o) {
     progress.update(static_cast<double>(p.done), extra.str());
   });
   progress.finish();
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
-  std::signal(SIGUSR1, old_usr1);
+  stop_signals.reset();
 
   nlohmann::ordered_json j;
   j["command"] = "calibrate";

@@ -3,18 +3,18 @@
 // config.resolved.yaml at once.
 #include <unistd.h>
 
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/html.hpp"
 #include "app/progress.hpp"
+#include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "calibrate/mpi/cluster.hpp"
 #include "calibrate/sweep/sweep.hpp"
@@ -23,9 +23,6 @@
 
 namespace aggfit::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_sweep_signal(int) { g_stop.store(true); }
 
 nlohmann::ordered_json num(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
@@ -211,22 +208,16 @@ int run_sweep(const CommonOptions& o) {
   const Config config = load_config(o);
   OutputDir out(o.output);
   const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
-  Sweep sweep(config, journal, threads_of(config), &g_stop, mpi::backend({o.worker_timeout}));
+  Sweep sweep(config, journal, threads_of(config), StopSignals::flag(),
+              mpi::backend({o.worker_timeout}));
   std::fprintf(stderr, "aggfit sweep: %s design, %zu runs\n", config.text("sweep.design").c_str(),
                sweep.run_count());
-  g_stop.store(false);
-  auto old_int = std::signal(SIGINT, on_sweep_signal);
-  auto old_term = std::signal(SIGTERM, on_sweep_signal);
-  // Under mpirun, which ends every rank on SIGTERM or SIGINT but forwards SIGUSR1: the same
-  // clean stop (docs/cluster.md).
-  auto old_usr1 = std::signal(SIGUSR1, on_sweep_signal);
+  std::optional<StopSignals> stop_signals(std::in_place);
   Progress progress("sweep", static_cast<double>(sweep.run_count()), "runs", o.progress);
   const SweepResult r =
       sweep.run([&](long done, std::size_t) { progress.update(static_cast<double>(done)); });
   progress.finish();
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
-  std::signal(SIGUSR1, old_usr1);
+  stop_signals.reset();
 
   const std::string md = table_md(r);
   {

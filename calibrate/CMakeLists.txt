@@ -4,6 +4,10 @@
 add_library(aggfit_calibrate STATIC
   experiment/text_file.cpp
   experiment/readers.cpp
+  experiment/reader_parts.cpp
+  experiment/hysitron_txt_reader.cpp
+  experiment/hysitron_hld_reader.cpp
+  experiment/csv_reader.cpp
   experiment/clean.cpp
   experiment/dataset.cpp
   experiment/import.cpp

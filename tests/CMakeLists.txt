@@ -47,6 +47,9 @@ target_link_libraries(calibrate_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(calibrate_cli_test aggfit)
 aggfit_test(sweep_test calibrate/sweep/sensitivity_test.cpp)
 target_link_libraries(sweep_test PRIVATE aggfit::calibrate)
+# The MPI wire format is a header without MPI: tested in every build.
+aggfit_test(mpi_wire_test calibrate/mpi/wire_test.cpp)
+target_link_libraries(mpi_wire_test PRIVATE aggfit::calibrate)
 # The fallback of builds without MPI, compiled in every build (no aggfit::calibrate: with MPI
 # that library holds the real backend).
 aggfit_test(no_mpi_test calibrate/mpi/no_mpi_test.cpp ${PROJECT_SOURCE_DIR}/calibrate/mpi/no_mpi.cpp)

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "calibrate/mpi/cluster.hpp"
+#include "calibrate/mpi/wire.hpp"
 #include "engine/core/errors.hpp"
 
 namespace aggfit::mpi {
@@ -42,102 +43,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 enum Tag : int { kHello = 1, kWork = 2, kResult = 3, kRelease = 4, kReleased = 5 };
-
-// ---- Messages: fixed-width fields in native byte order (one binary on a homogeneous cluster).
-
-class Writer {
- public:
-  template <class T>
-  void put(const T& v) {
-    append(&v, sizeof(T));
-  }
-  void put(const std::string& s) {
-    put(static_cast<std::uint64_t>(s.size()));
-    append(s.data(), s.size());
-  }
-  template <class T>
-  void put(const std::vector<T>& v) {
-    put(static_cast<std::uint64_t>(v.size()));
-    for (const T& x : v) put(x);
-  }
-  const std::vector<char>& bytes() const { return bytes_; }
-
- private:
-  void append(const void* p, std::size_t n) {
-    const std::size_t at = bytes_.size();
-    bytes_.resize(at + n);
-    if (n) std::memcpy(bytes_.data() + at, p, n);
-  }
-  std::vector<char> bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::vector<char>& b) : b_(b) {}
-  template <class T>
-  void get(T& v) {
-    need(sizeof(T));
-    std::memcpy(&v, b_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-  }
-  void get(std::string& s) {
-    std::uint64_t n = 0;
-    get(n);
-    need(n);
-    s.assign(b_.data() + at_, n);
-    at_ += n;
-  }
-  template <class T>
-  void get(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    get(n);
-    need(n);  // at least a byte each: a corrupt count cannot allocate without bound
-    v.resize(n);
-    for (T& x : v) get(x);
-  }
-
- private:
-  void need(std::size_t n) const {
-    if (b_.size() - at_ < n) throw std::runtime_error("aggfit mpi: truncated message");
-  }
-  const std::vector<char>& b_;
-  std::size_t at_ = 0;
-};
-
-// The fields of a message body, listed once for both directions: `io` is a Writer's put or a
-// Reader's get.
-template <class IO, class C>
-void candidate_fields(IO&& io, C& c) {
-  io(c.x);
-  io(c.seeds);
-  io(c.phase);
-  io(c.order);
-}
-template <class IO, class R>
-void seed_run_fields(IO&& io, R& r) {
-  io(r.error);
-  io(r.loading);
-  io(r.unloading);
-  io(r.f_max);
-  io(r.e_el);
-  io(r.e_pl);
-  io(r.breakage_ratio);
-  io(r.breakage_force);
-  io(r.intact);
-  io(r.wall_seconds);
-}
-void put(Writer& w, const Candidate& c) {
-  candidate_fields([&](const auto& v) { w.put(v); }, c);
-}
-void get(Reader& r, Candidate& c) {
-  candidate_fields([&](auto& v) { r.get(v); }, c);
-}
-void put(Writer& w, const SeedRun& run) {
-  seed_run_fields([&](const auto& v) { w.put(v); }, run);
-}
-void get(Reader& r, SeedRun& run) {
-  seed_run_fields([&](auto& v) { r.get(v); }, run);
-}
 
 void send(const Writer& w, int to, Tag tag) {
   MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);

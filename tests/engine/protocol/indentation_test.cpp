@@ -169,6 +169,8 @@ TEST(Indentation, SimilarityFactorsFollowEachKeysDimension) {
   EXPECT_EQ(k.number("bond.strength_factor"), c.number("bond.strength_factor"));
   EXPECT_EQ(k.number("similarity.scale"), 1.0);
   EXPECT_EQ(k.number("import.reference_depth"), 100e-9) << "study sections are not the model";
+  for (const auto& [key, node] : model_numbers(aggfit_schema()))
+    EXPECT_FALSE(aggfit_schema().child(key.substr(0, key.find('.')))->study) << key;
 }
 
 TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {
