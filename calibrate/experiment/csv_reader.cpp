@@ -16,10 +16,6 @@ namespace aggfit::reader_detail {
 MeasuredCurve read_csv(const TextFile& f, const ColumnOptions& o) {
   if (looks_like_results_export(f)) refuse_results_export(f);
   MeasuredCurve m;
-  auto is_comment = [](std::string_view l) {
-    l = trim(l);
-    return starts_with(l, "#") || starts_with(l, "%") || starts_with(l, "//");
-  };
   // The header is the last non-comment text line before the first numeric one.
   std::size_t header = f.lines.size(), first_data = f.lines.size();
   for (std::size_t k = 0; k < f.lines.size(); ++k) {
@@ -67,24 +63,7 @@ MeasuredCurve read_csv(const TextFile& f, const ColumnOptions& o) {
     comma = d.find(',') != std::string::npos && d.find('.') == std::string::npos;
   }
   const RecordParser parser{f, cols, roles, sep, comma};
-  std::size_t seg_begin = 0;
-  bool blank_seen = false;
-  for (std::size_t k = header + 1; k < f.lines.size(); ++k) {
-    const TextLine& line = f.lines[k];
-    if (trim(line.text).empty()) {
-      if (m.data.size() > seg_begin) {
-        m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
-        seg_begin = m.data.size();
-        blank_seen = true;
-      }
-      continue;
-    }
-    if (is_comment(line.text)) continue;
-    parser.record(line, m.data, m.has_time);
-  }
-  check_has_data(m, f, head.number);
-  if (blank_seen && m.data.size() > seg_begin)
-    m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
+  read_records(f, header + 1, parser, head.number, true, m);
   const char* sep_name = sep == '\t' ? "tab" : sep == ';' ? "';'" : sep == ',' ? "','" : "blank";
   m.format =
       std::string("csv (") + sep_name + " separated, decimal " + (comma ? "comma" : "point") + ")";

@@ -48,23 +48,7 @@ MeasuredCurve read_hysitron_txt(const TextFile& f, const ColumnOptions& o) {
   const Roles roles = assign_roles(cols, o, f.path, header.number);
   set_columns(m, cols, roles);
   const RecordParser parser{f, cols, roles, sep, false};
-  std::size_t seg_begin = 0;
-  bool blank_seen = false;
-  for (++k; k < f.lines.size(); ++k) {
-    const TextLine& line = f.lines[k];
-    if (trim(line.text).empty()) {
-      if (m.data.size() > seg_begin) {
-        m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
-        seg_begin = m.data.size();
-        blank_seen = true;
-      }
-      continue;
-    }
-    parser.record(line, m.data, m.has_time);
-  }
-  check_has_data(m, f, header.number);
-  if (blank_seen && m.data.size() > seg_begin)
-    m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
+  read_records(f, k + 1, parser, header.number, false, m);
   if (m.data.size() != expected)
     throw DataFormatError(located(f.path, f.lines.back().number,
                                   "the header promises " + std::to_string(expected) +

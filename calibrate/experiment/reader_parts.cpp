@@ -200,4 +200,31 @@ bool looks_like_results_export(const TextFile& f) {
       "force-displacement curve; export the quasi-static curve (Depth, Load, Time) instead"));
 }
 
+bool is_comment(std::string_view l) {
+  l = trim(l);
+  return starts_with(l, "#") || starts_with(l, "%") || starts_with(l, "//");
+}
+
+void read_records(const TextFile& f, std::size_t first, const RecordParser& parser,
+                  std::size_t header_line, bool comments, MeasuredCurve& m) {
+  std::size_t seg_begin = 0;
+  bool blank_seen = false;
+  for (std::size_t k = first; k < f.lines.size(); ++k) {
+    const TextLine& line = f.lines[k];
+    if (trim(line.text).empty()) {
+      if (m.data.size() > seg_begin) {
+        m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
+        seg_begin = m.data.size();
+        blank_seen = true;
+      }
+      continue;
+    }
+    if (comments && is_comment(line.text)) continue;
+    parser.record(line, m.data, m.has_time);
+  }
+  check_has_data(m, f, header_line);
+  if (blank_seen && m.data.size() > seg_begin)
+    m.segments.push_back({seg_begin, m.data.size(), SegmentKind::kUnknown});
+}
+
 }  // namespace aggfit::reader_detail

@@ -110,6 +110,14 @@ struct RecordParser {
   }
 };
 
+// A CSV comment line: starts with #, % or // (after blanks).
+bool is_comment(std::string_view line);
+
+// Records from line index `first` to the end into m.data; empty lines between records split
+// segments (older exports), `comments` skips comment lines. Refuses a file without records.
+void read_records(const TextFile& f, std::size_t first, const RecordParser& parser,
+                  std::size_t header_line, bool comments, MeasuredCurve& m);
+
 bool is_numeric_line(std::string_view text, char sep, bool decimal_comma);
 
 void check_has_data(const MeasuredCurve& m, const TextFile& f, std::size_t header_line);
