@@ -6,6 +6,7 @@
 // file only in kernels (see engine/core/lanes.hpp).
 #pragma once
 
+#include "engine/contact/hertz_law.hpp"
 #include "engine/core/lanes.hpp"
 
 namespace aggfit::contact_math {
@@ -68,13 +69,13 @@ template <class T>
                                             bool with_rolling, V3<T>& h, Memory<T>& m, Out<T>& o) {
   const T delta = k.overlap;
   const T root = simd::root(k.r_eff * delta);
-  const T fe = (4.0 / 3.0) * law.e_star * root * delta;  // Hertz spring
-  const T s_n = 2.0 * law.e_star * root;
+  const T fe = hertz::normal_force(law.e_star, root, delta);  // Hertz spring
+  const T s_n = hertz::normal_stiffness(law.e_star, root);
   const T c_n = law.damping_factor * simd::root(s_n * k.m_eff);
   const T v_n = dot(k.v_rel, k.n);
   const T normal = c_n * v_n - fe;  // spring pushes i away from j; damper drags
   const V3<T> v_t = k.v_rel - v_n * k.n;
-  const T s_t = 8.0 * law.g_star * root;
+  const T s_t = hertz::tangential_stiffness(law.g_star, root);
   // c_t = factor sqrt(S_t m*) = c_n sqrt(S_t / S_n) = c_n sqrt(4 G* / E*): no second sqrt.
   const T c_t = c_n * law.damping_ratio;
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/contact/hertz_law.hpp"
 #include "engine/contact/pair.hpp"
 
 namespace aggfit {
@@ -23,13 +24,13 @@ double damping_ratio_from_restitution(double restitution);
 struct HertzNormal {
   double e_star;  // effective Young's modulus E*, Pa
   double force(double r_eff, double delta) const {
-    return 4.0 / 3.0 * e_star * std::sqrt(r_eff * delta) * delta;
+    return hertz::normal_force(e_star, std::sqrt(r_eff * delta), delta);
   }
   double stiffness(double r_eff, double delta) const {
-    return 2.0 * e_star * std::sqrt(r_eff * delta);
+    return hertz::normal_stiffness(e_star, std::sqrt(r_eff * delta));
   }
   double energy(double r_eff, double delta) const {
-    return 8.0 / 15.0 * e_star * std::sqrt(r_eff * delta) * delta * delta;
+    return hertz::normal_energy(e_star, std::sqrt(r_eff * delta), delta);
   }
 };
 
@@ -61,7 +62,7 @@ struct MindlinTangential {
   double friction;  // mu_s >= 0
 
   double stiffness(double r_eff, double delta) const {
-    return 8.0 * g_star * std::sqrt(r_eff * delta);
+    return hertz::tangential_stiffness(g_star, std::sqrt(r_eff * delta));
   }
 };
 
