@@ -26,11 +26,11 @@
 namespace aggfit {
 
 // Interaction coefficients shared by all particle–particle and particle–wall contacts
-// (MODEL.md §1: e, mu_s, mu_r are the same for both).
+// (MODEL.md §1: e, mu_s, mu_r are the same for both); the defaults are the law's.
 struct InteractionOptions {
-  double restitution = 0.85;       // (0, 1]
-  double friction = 0.4;           // mu_s >= 0
-  double rolling_friction = 0.01;  // mu_r >= 0
+  double restitution = HertzMindlin::Params{}.restitution;            // (0, 1]
+  double friction = HertzMindlin::Params{}.friction;                  // mu_s >= 0
+  double rolling_friction = HertzMindlin::Params{}.rolling_friction;  // mu_r >= 0
 };
 
 struct SystemOptions {
