@@ -16,4 +16,8 @@ double effective_youngs_modulus(const Material& a, const Material& b);
 // 1/G* = 2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2.
 double effective_shear_modulus(const Material& a, const Material& b);
 
+// Rayleigh time of a sphere of radius r, pi r sqrt(rho / G) / (0.1631 nu + 0.8766), s
+// (MODEL.md §6): the time a Rayleigh wave takes across it, the scale of the contact step.
+double rayleigh_time(const Material& m, double radius);
+
 }  // namespace aggfit

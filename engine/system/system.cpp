@@ -84,11 +84,8 @@ std::size_t System::add_wall(const PlaneWall& wall) {
 double System::rayleigh_time() const {
   double t = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const Material& mat = materials_[particles_.material[i]];
-    const double tr = std::numbers::pi * particles_.radius[i] *
-                      std::sqrt(mat.density / mat.shear_modulus()) /
-                      (0.1631 * mat.poisson_ratio + 0.8766);
-    t = std::min(t, tr);
+    t = std::min(t,
+                 aggfit::rayleigh_time(materials_[particles_.material[i]], particles_.radius[i]));
   }
   return t;
 }
