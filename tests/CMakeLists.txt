@@ -20,6 +20,7 @@ aggfit_test(contact_test engine/contact/impact_test.cpp engine/contact/sliding_r
 # It calls the 4-lane contact math directly (engine/core/lanes.hpp).
 set_source_files_properties(engine/contact/hertz_mindlin_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 aggfit_test(neighbor_test engine/neighbor/neighbor_list_test.cpp)
+aggfit_test(interactions_test engine/interactions/cohesion_test.cpp)
 aggfit_test(system_test engine/system/energy_test.cpp engine/system/determinism_test.cpp engine/system/walls_test.cpp)
 aggfit_test(core_test engine/core/units_test.cpp engine/core/random_test.cpp)
 aggfit_test(config_test engine/config/config_test.cpp)
