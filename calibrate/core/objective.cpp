@@ -68,8 +68,7 @@ MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>
     cs.apply_override("aggregate.seed=" + std::to_string(seed));
     runs.push_back(indent(cs, build_aggregate(cs)));
     const IndentationSummary& r = runs.back();
-    if (!r.ok())
-      throw SimulationDiverged("aggregate seed " + std::to_string(seed) + ": " + r.reason);
+    if (!r.ok()) throw SimulationDiverged(r.reason);
     const Features& f = r.features;
     t.names.push_back("seed " + std::to_string(seed));
     t.f_max.push_back(f.max_force);

@@ -13,8 +13,10 @@ SystemOptions system_options(const Config& c) {
   binding::read(c, vdw_binding(), o.vdw);
   o.gravity = c.vector3("gravity");
   o.threads = static_cast<int>(c.integer("parallel.threads"));
-  if (!(o.vdw.cutoff > o.vdw.min_separation))
-    throw ConfigError(c.origin() + ": vdw.cutoff: must be larger than vdw.min_separation");
+  // The bound keys were checked at load; this adds the rules across keys (vdw.cutoff >
+  // vdw.min_separation), stated once, in SystemOptions::validate.
+  if (const std::string error = o.validate(); !error.empty())
+    throw ConfigError(c.origin() + ": " + error);
   return o;
 }
 

@@ -29,7 +29,6 @@ void VelocityVerlet::second_half(Particles& p, double dt, int threads) {
   // budget is c m v(t + dt/2) . v(t + dt) dt.
   const double half = 0.5 * dt;
   const double drag = damping_.global;
-  drag_loss_.resize(p.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t a = 0; a < p.size(); ++a) {
     if (p.fixed[a]) continue;
@@ -52,7 +51,7 @@ void VelocityVerlet::permute(const std::vector<std::size_t>& order) {
 
 double VelocityVerlet::global_dissipation(const std::vector<std::size_t>& id_order) const {
   double e = 0.0;
-  for (const std::size_t a : id_order) e += a < drag_loss_.size() ? drag_loss_[a] : 0.0;
+  for (const std::size_t a : id_order) e += drag_loss_[a];
   return e;
 }
 

@@ -21,7 +21,6 @@ class VelocityVerlet {
 
   VelocityVerlet() = default;
   explicit VelocityVerlet(Damping damping) : damping_(damping) {}
-  const Damping& damping() const { return damping_; }
 
   // First half: v += F/m dt/2, w += T/I dt/2 (fixed particles keep their velocity), x += v dt.
   void first_half(Particles& p, double dt, int threads) const;
@@ -30,7 +29,8 @@ class VelocityVerlet {
   // Second half kick, booking what the damping terms took over the step.
   void second_half(Particles& p, double dt, int threads);
 
-  // Per-particle tallies (storage order, permuted with the particles).
+  // Per-particle tallies (storage order, permuted with the particles); System::initialize sizes
+  // them.
   void resize(std::size_t n) { drag_loss_.resize(n); }
   void permute(const std::vector<std::size_t>& order);
   // Energy the global drag dissipated since the start, summed in the given (ID) order, J.

@@ -36,9 +36,6 @@ class Cohesion {
         pair_range_(std::visit([](const auto& l) { return l.range(); }, pair_)),
         wall_range_(std::visit([](const auto& l) { return l.range(); }, wall_)) {}
 
-  const CohesionLaw& pair_law() const { return pair_; }
-  const CohesionLaw& wall_law() const { return wall_; }
-
   // The gate, MODEL.md §5: cohesion acts between unbonded particles only (a bond replaces the
   // attraction of its pair). Every place that asks whether a pair attracts asks this.
   bool acts(bool bonded) const { return pair_on_ && !bonded; }

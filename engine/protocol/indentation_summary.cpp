@@ -1,9 +1,8 @@
 #include "engine/protocol/indentation_summary.hpp"
 
-#include <chrono>
-#include <exception>
 #include <limits>
 
+#include "engine/core/errors.hpp"
 #include "engine/protocol/indentation.hpp"
 
 namespace aggfit {
@@ -29,7 +28,6 @@ Features features_of(const IndentationResult& r) {
 
 IndentationSummary indent(const Config& config, const Aggregate& aggregate) {
   IndentationSummary s;
-  const auto t0 = std::chrono::steady_clock::now();
   try {
     IndentationResult r = run_indentation(config, aggregate);
     s.features = features_of(r);
@@ -37,11 +35,10 @@ IndentationSummary indent(const Config& config, const Aggregate& aggregate) {
     s.unloading = std::move(r.unloading);
     s.steps = r.steps;
     s.status = RunStatus::kOk;
-  } catch (const std::exception& e) {
+  } catch (const SimulationDiverged& e) {
     s.status = RunStatus::kFailed;
     s.reason = e.what();
   }
-  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
 

@@ -39,12 +39,12 @@ struct IndentationSummary {
   Branch loading, unloading;  // the curve, physical units
   Features features;
   std::uint64_t steps = 0;
-  double wall_seconds = 0;
   bool ok() const { return status == RunStatus::kOk; }
 };
 
-// Runs the indentation of `config` on `aggregate`; never throws for a failing simulation or an
-// invalid config (the status and reason say).
+// Runs the indentation of `config` on `aggregate`. A simulation that fails (SimulationDiverged)
+// is a status with its reason, not an exception; bad input (ConfigError, ...) is still thrown,
+// as by run_indentation.
 IndentationSummary indent(const Config& config, const Aggregate& aggregate);
 
 }  // namespace aggfit

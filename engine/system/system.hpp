@@ -126,7 +126,6 @@ class System {
   const BondTable& bonds() const { return bonds_; }
   BondTable& bonds() { return bonds_; }  // for tests and generators; call initialize() after
   const SolidBond& bond_law() const { return bond_law_; }
-  const Cohesion& cohesion() const { return cohesion_; }
   const NeighborList& neighbors() const { return neighbors_; }
   const SystemOptions& options() const { return options_; }
   // Threads for the following steps; results are bitwise independent of it.

@@ -19,7 +19,7 @@ TEST(MpiWire, ACandidateAndASeedRunRoundTripBitwise) {
   c.phase = "jacobian";
   c.order = {2, 7, -1};
   SeedRun run;
-  run.error = "";
+  run.error = "no force on the punch (F_max = 0)";
   run.loading = {0.0, 0.5, 1.0};
   run.unloading = {1.0, std::nan("")};
   run.f_max = 5.79e-6;
@@ -42,6 +42,7 @@ TEST(MpiWire, ACandidateAndASeedRunRoundTripBitwise) {
   EXPECT_EQ(c2.seeds, c.seeds);
   EXPECT_EQ(c2.phase, c.phase);
   EXPECT_EQ(c2.order, c.order);
+  EXPECT_EQ(run2.error, run.error);
   EXPECT_EQ(run2.loading, run.loading);
   ASSERT_EQ(run2.unloading.size(), 2u);
   EXPECT_TRUE(std::isnan(run2.unloading[1]));

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/errors.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
 
@@ -49,10 +50,21 @@ TEST(IndentationSummary, WithoutBreakageTheRatioIsOneAndTheForceNone) {
   EXPECT_EQ(f.breakage_ratio(), 0.5);
 }
 
-TEST(IndentationSummary, AFailureIsAStatusWithItsReason) {
-  const IndentationSummary s = indent(Config{}, Aggregate{});
+TEST(IndentationSummary, AFailedSimulationIsAStatusWithItsReason) {
+  // A punch at 10 km/s moves 370 nm in one 37 ps step, more than a particle radius: the run
+  // diverges (SimulationDiverged), which the face reports instead of throwing.
+  Config c;
+  c.apply_override("aggregate.structure=fcc");
+  c.apply_override("aggregate.particle_count=20");
+  c.apply_override("indentation.speed=1e4 m/s");
+  c.apply_override("indentation.ramp=0 nm");
+  const IndentationSummary s = indent(c, build_aggregate(c));
   EXPECT_EQ(s.status, RunStatus::kFailed);
-  EXPECT_NE(s.reason.find("no particle"), std::string::npos) << s.reason;
+  EXPECT_NE(s.reason.find("overlap"), std::string::npos) << s.reason;
+}
+
+TEST(IndentationSummary, BadInputIsStillAConfigError) {
+  EXPECT_THROW(indent(Config{}, Aggregate{}), ConfigError) << "no particle: the caller's error";
 }
 
 TEST(RunStatus, NamesAndTextsRoundTrip) {
