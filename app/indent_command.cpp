@@ -64,9 +64,9 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
                       {"contact_damping", e.contact_damping},
                       {"rolling_friction", e.rolling_friction},
                       {"bond_breakage", e.bond_breakage},
-                      {"vdw_on_breakage", e.vdw_switch_on},
                       {"bond_damping", e.bond_damping},
-                      {"global_damping", e.global_damping}};
+                      {"global_damping", e.global_damping},
+                      {"local_damping", e.local_damping}};
   j["stored_energy_change"] = (r.strain_end - r.strain_start);
   j["kinetic_energy_change"] = (r.kinetic_end - r.kinetic_start);
   j["energy_balance_error"] = r.energy_balance_error;

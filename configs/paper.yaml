@@ -24,7 +24,7 @@ vdw:                      # van der Waals, MODEL.md §4
   hamaker: 6.5e-20 J            # silica in air
   min_separation: 0.4 nm
   cutoff: 10 nm
-  wall_hamaker: 0 J             # no particle-wall vdW
+  wall_hamaker: -1 J            # < 0: vdw.hamaker (substrate and punch adhere, MODEL.md §4)
 substrate:                # glass (not in the paper)
   youngs_modulus: 6.3e10 Pa
   poisson_ratio: 0.22
@@ -38,6 +38,7 @@ time:
   bond_fraction: 0.2      # and at most 0.2 x the bond limit 2/sqrt(k/m*)
 damping:
   global: 0 1/s           # no artificial damping (MODEL.md §6)
+  local: 0                # local (Cundall) damping alpha, MODEL.md §6a
 aggregate:                # the paper aggregate, MODEL.md §8 (aggfit generate)
   structure: random       # centripetal aggregation; fcc / hcp balls also available
   particle_count: 3300

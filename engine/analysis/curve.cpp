@@ -29,7 +29,9 @@ CurveEnergies curve_energies(const Branch& loading, const Branch& unloading) {
   return e;
 }
 
-Breakage detect_breakage(const Branch& loading, double drop_fraction) {
+Breakage detect_breakage(const Branch& loading, double drop_fraction,
+                         const std::vector<std::int64_t>& broken) {
+  const bool counts = !broken.empty();
   Breakage b;
   double peak = -std::numeric_limits<double>::infinity();
   std::size_t at = 0;
@@ -38,7 +40,8 @@ Breakage detect_breakage(const Branch& loading, double drop_fraction) {
       peak = loading.f[k];
       at = k;
     }
-    if (peak > 0.0 && loading.f[k] < (1.0 - drop_fraction) * peak) {
+    if (peak > 0.0 && loading.f[k] < (1.0 - drop_fraction) * peak &&
+        (!counts || broken[k] > broken[at])) {
       b.found = true;
       b.force = peak;
       b.displacement = loading.h[at];

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace aggfit {
@@ -38,7 +39,11 @@ struct Breakage {
 };
 
 // The first drop of the loading force by at least drop_fraction below its running maximum
-// (MODEL.md §10); the breakage force is the running maximum at that moment.
-Breakage detect_breakage(const Branch& loading, double drop_fraction);
+// (MODEL.md §10); the breakage force is the running maximum at that moment. With `broken` (a
+// simulated curve: bonds broken so far at each point of the branch) a drop counts only if bonds
+// broke during it, since the running maximum (a drop with every bond intact is rearrangement);
+// without (a measured curve) every drop counts.
+Breakage detect_breakage(const Branch& loading, double drop_fraction,
+                         const std::vector<std::int64_t>& broken = {});
 
 }  // namespace aggfit

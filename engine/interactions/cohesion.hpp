@@ -1,8 +1,8 @@
 // The cohesion slot (MODEL.md §4–5): the attraction between particles and between a particle
-// and a wall, for touching and separated pairs alike. The force pass asks it three things: does
-// cohesion act on this pair (the gate), how far does it reach, and how strong is it at a given
-// gap; the direction (along the pair normal, towards the partner) is geometry and stays in the
-// pass.
+// and a wall, for touching, separated and bonded pairs alike (a solid bridge does not screen the
+// attraction of the surfaces beside it, decision 8). The force pass asks it two things: how far
+// does it reach, and how strong is it at a given gap; the direction (along the pair normal,
+// towards the partner) is geometry and stays in the pass.
 //
 // The law is one of the registered cohesion laws (`CohesionLaw`). A law L is a small const
 // evaluator with
@@ -36,10 +36,8 @@ class Cohesion {
         pair_range_(std::visit([](const auto& l) { return l.range(); }, pair_)),
         wall_range_(std::visit([](const auto& l) { return l.range(); }, wall_)) {}
 
-  // The gate, MODEL.md §5: cohesion acts between unbonded particles only (a bond replaces the
-  // attraction of its pair). Every place that asks whether a pair attracts asks this.
-  bool acts(bool bonded) const { return pair_on_ && !bonded; }
-  // Whether particle–particle cohesion is on at all (a cheap test before the gate).
+  // Whether particle–particle cohesion is on (MODEL.md §5: then between every pair within
+  // pair_range(), bonded or not, so a bond's breakage changes nothing in it).
   bool on() const { return pair_on_; }
   // Whether particle–wall cohesion is on at all.
   bool acts_on_walls() const { return wall_on_; }
@@ -61,13 +59,6 @@ class Cohesion {
   double wall_energy(double r, double gap) const {
     return std::visit([&](const auto& l) { return l.energy(r, gap); }, wall_);
   }
-  // The potential a pair enters when its bond breaks and the gate opens (the ledger's
-  // vdw_switch_on entry), J: minus the cohesive energy at its gap then, or 0 when the gate does
-  // not depend on the bond.
-  double switch_on_energy(double r_eff, double gap) const {
-    return acts(false) && !acts(true) ? -pair_energy(r_eff, gap) : 0.0;
-  }
-
  private:
   CohesionLaw pair_, wall_;
   bool pair_on_, wall_on_;

@@ -60,10 +60,11 @@ void unscale(IndentationResult& r, double s) {
   for (Vec3& v : r.bonds.broken_at) v *= k.length;
   EnergyLedger& e = r.ledger;
   for (double* v : {&e.wall_work, &e.contact_damping, &e.friction, &e.rolling_friction,
-                    &e.bond_damping, &e.global_damping, &e.bond_breakage, &e.vdw_switch_on,
+                    &e.bond_damping, &e.global_damping, &e.local_damping, &e.bond_breakage,
                     &r.kinetic_start, &r.kinetic_end, &r.strain_start, &r.strain_end})
     *v *= k.energy;
   r.time_step *= k.time;
+  r.hold_time *= k.time;
   r.top_z *= k.length;
   r.aggregate_radius *= k.length;
   r.structure.diameter *= k.length;
@@ -74,16 +75,21 @@ void unscale(IndentationResult& r, double s) {
 
 // Branches, energies, breakage and bond counts from the recorded series (physical units).
 void analyse(IndentationResult& r, double drop_fraction) {
+  // Samples taken as a hold began show the aggregate out of equilibrium: the branches and the
+  // quasi-static measure use the rest (a hold's relaxed end included).
+  auto in_branches = [](const IndentationSample& x) { return x.hold != HoldMark::kBegan; };
   r.loading = {};
   r.unloading = {};
   r.loading.h.push_back(0.0);  // the curve starts at first contact with zero force
   r.loading.f.push_back(0.0);
+  std::vector<std::int64_t> broken{0};  // bonds broken at each loading point
   std::size_t peak = 0;
   for (std::size_t k = 0; k < r.series.size(); ++k) {
     const IndentationSample& x = r.series[k];
-    if (!x.unloading && x.h > 0.0) {
+    if (!x.unloading && x.h > 0.0 && in_branches(x)) {
       r.loading.h.push_back(x.h);
       r.loading.f.push_back(x.punch_force);
+      broken.push_back(x.broken_bonds);
       peak = k;
     }
   }
@@ -92,12 +98,12 @@ void analyse(IndentationResult& r, double drop_fraction) {
     r.unloading.f.push_back(r.series[peak].punch_force);
   }
   for (const IndentationSample& x : r.series) {
-    if (!x.unloading) continue;
+    if (!x.unloading || !in_branches(x)) continue;
     r.unloading.h.push_back(std::max(x.h, 0.0));
     r.unloading.f.push_back(x.punch_force);
   }
   r.energies = curve_energies(r.loading, r.unloading);
-  r.breakage = detect_breakage(r.loading, drop_fraction);
+  r.breakage = detect_breakage(r.loading, drop_fraction, broken);
   r.max_force = 0.0;
   for (double f : r.loading.f) r.max_force = std::max(r.max_force, f);
   r.max_displacement = r.loading.h.back();
@@ -107,7 +113,7 @@ void analyse(IndentationResult& r, double drop_fraction) {
   // Over the samples after the punch has done 1 % of its largest work (the first touch of a
   // resting aggregate is all kinetic and says nothing about the loading rate).
   for (const IndentationSample& x : r.series)
-    if (x.work > 1e-2 * work_max && x.work > 0.0)
+    if (in_branches(x) && x.work > 1e-2 * work_max && x.work > 0.0)
       r.kinetic_to_work_ratio_max =
           std::max(r.kinetic_to_work_ratio_max, x.kinetic_energy / x.work);
   r.intact_final = r.bonds.intact_count();
@@ -122,10 +128,81 @@ void analyse(IndentationResult& r, double drop_fraction) {
   r.energy_balance_error = w != 0.0 ? std::fabs(imbalance) / std::fabs(w) : 0.0;
 }
 
-IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
-                               const IndentationProgress& progress) {
-  IndentationResult r;
-  System s(system_options(c), materials(c));
+// The equilibrated start (MODEL.md §8, decision 10): the unbonded aggregate relaxes on the
+// substrate with every interaction of the test on (contacts, vdW between all pairs and with the
+// substrate, gravity) under local damping, until its kinetic energy is below the tolerance;
+// then it is stopped and bonded, so the bonds start stress-free in a state of equilibrium.
+struct Equilibration {
+  std::uint64_t steps = 0;
+  double kinetic_ratio = 0;  // kinetic over cohesive energy at the end
+};
+
+Equilibration equilibrate(System& s, const Config& c, const IndentationProgress& progress,
+                          IndentationResult& r) {
+  // Rolling friction (EDEM's constant directional torque) acts on spinning particles only: at
+  // rest it holds nothing, so a state it holds while creeping is no equilibrium of the test's
+  // model, and the bonds would inherit its torques the moment the particles stop. The
+  // relaxation runs without it and ends where the contact forces alone balance every torque.
+  const InteractionOptions test = s.options().interaction;
+  InteractionOptions relax = test;
+  relax.rolling_friction = 0.0;
+  s.set_interaction(relax);
+  s.set_damping(0.0, c.number("indentation.equilibrate.local_damping"));
+  s.initialize();
+  const double tolerance = c.number("indentation.equilibrate.kinetic_tolerance");
+  const auto min_steps = static_cast<std::uint64_t>(c.integer("indentation.equilibrate.min_steps"));
+  const auto max_steps = static_cast<std::uint64_t>(c.integer("indentation.equilibrate.max_steps"));
+  // The energy scale: the cohesive energy of the aggregate (its vdW wells) plus the strain its
+  // contacts take from them; without cohesion nothing pulls, and a floor of round-off size.
+  double e_ref = std::fabs(s.vdw_energy()) + s.contact_energy();
+  const std::uint64_t start = s.step_count();
+  Equilibration e;
+  constexpr std::uint64_t kChunk = 200;
+  while (true) {
+    s.run(kChunk);
+    e.steps = s.step_count() - start;
+    e_ref = std::max(e_ref, std::fabs(s.vdw_energy()) + s.contact_energy());
+    const double ke = s.kinetic_energy();
+    e.kinetic_ratio = e_ref > 0.0 ? ke / e_ref : 0.0;
+    if (progress) {
+      r.steps = e.steps;
+      progress(0.0, r);
+    }
+    if (e.steps >= min_steps && !(e.kinetic_ratio > tolerance)) break;
+    if (e.steps >= max_steps)
+      throw SimulationDiverged(
+          "the equilibrated start did not relax within indentation.equilibrate.max_steps = " +
+          std::to_string(max_steps) + " steps (kinetic energy " + std::to_string(e.kinetic_ratio) +
+          " of the cohesive energy)");
+  }
+  s.stop_particles();
+  s.set_interaction(test);
+  return e;
+}
+
+// Ledger entries since `start`.
+EnergyLedger since(const EnergyLedger& now, const EnergyLedger& start) {
+  EnergyLedger e = now;
+  e.wall_work -= start.wall_work;
+  e.contact_damping -= start.contact_damping;
+  e.friction -= start.friction;
+  e.rolling_friction -= start.rolling_friction;
+  e.bond_damping -= start.bond_damping;
+  e.global_damping -= start.global_damping;
+  e.local_damping -= start.local_damping;
+  e.bond_breakage -= start.bond_breakage;
+  return e;
+}
+
+}  // namespace
+
+PreparedIndentation prepare_indentation(const Config& c, const Aggregate& aggregate,
+                                        const IndentationProgress& progress) {
+  PreparedIndentation t;
+  IndentationResult& r = t.result;
+  const SystemOptions options = system_options(c);
+  t.system = std::make_unique<System>(options, materials(c));
+  System& s = *t.system;
   const double density = c.number("material.density");
   // Place the aggregate: centred on the load axis (x = y = 0), resting on the substrate z = 0.
   Vec3 centroid;
@@ -136,17 +213,13 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   }
   centroid *= 1.0 / static_cast<double>(aggregate.size());
   const Vec3 shift{-centroid.x, -centroid.y, -bottom};
-  std::vector<Vec3> placed;
   double top = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < aggregate.size(); ++k) {
-    placed.push_back(aggregate.position[k] + shift);
-    top = std::max(top, placed.back().z + aggregate.radius[k]);
-    s.particles().add(static_cast<ParticleId>(k), placed.back(), aggregate.radius[k], density,
+    const Vec3 x = aggregate.position[k] + shift;
+    top = std::max(top, x.z + aggregate.radius[k]);
+    s.particles().add(static_cast<ParticleId>(k), x, aggregate.radius[k], density,
                       kParticleMaterial);
   }
-  r.top_z = top;
-  r.structure = measure_structure(placed, aggregate.radius, c.number("bond.create_gap"));
-  r.aggregate_radius = 0.5 * r.structure.diameter;
 
   PlaneWall substrate, punch;
   substrate.name = "substrate";
@@ -155,15 +228,45 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   punch.material = kPunchMaterial;
   punch.normal = {0, 0, -1};
   const double gap = c.number("indentation.start_gap");
-  punch.point = {0, 0, top + gap};
-  s.add_wall(substrate);
-  const std::size_t pw = s.add_wall(punch);
+  // Out of reach while the aggregate relaxes; placed `gap` above its relaxed top afterwards.
+  punch.point = {0, 0, top + gap + options.vdw.cutoff + 2.0 * options.skin};
+  t.substrate = s.add_wall(substrate);
+  t.punch = s.add_wall(punch);
+
+  const Equilibration relaxed = equilibrate(s, c, progress, r);
+  r.equilibration_steps = relaxed.steps;
+  r.equilibration_kinetic_ratio = relaxed.kinetic_ratio;
+  std::vector<Vec3> placed;
+  top = -std::numeric_limits<double>::infinity();
+  for (const std::size_t a : s.particles().id_order()) {
+    placed.push_back(s.particles().position[a]);
+    top = std::max(top, placed.back().z + s.particles().radius[a]);
+  }
+  r.top_z = top;
+  s.walls()[t.punch].point = {0, 0, top + gap};
+  r.structure = measure_structure(placed, aggregate.radius, c.number("bond.create_gap"));
+  r.aggregate_radius = 0.5 * r.structure.diameter;
   r.bonds_initial = s.create_bonds(c.number("bond.create_gap"));
+  s.set_damping(options.global_damping, options.local_damping);
   s.initialize();
   r.time_step = s.time_step();
   r.time_step_source = s.time_step_source();
   r.kinetic_start = s.kinetic_energy();
   r.strain_start = s.potential_energy();
+  return t;
+}
+
+namespace {
+
+IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
+                               const IndentationProgress& progress) {
+  PreparedIndentation t = prepare_indentation(c, aggregate, progress);
+  System& s = *t.system;
+  IndentationResult r = std::move(t.result);
+  const std::size_t pw = t.punch;
+  const double top = r.top_z, gap = c.number("indentation.start_gap");
+  const EnergyLedger ledger_start = s.energy_ledger();
+  const std::uint64_t step0 = s.step_count();
 
   // The test: the integrator steps, the punch protocol (an updater) moves the punch, the curve
   // recorder and the snapshotter (analyzers) observe.
@@ -172,8 +275,11 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.max_displacement = c.number("indentation.max_displacement");
   po.ramp = c.number("indentation.ramp");
   po.start_gap = gap;
+  po.kinetic_limit = c.number("indentation.quasi_static.kinetic_limit");
+  po.resume_fraction = c.number("indentation.quasi_static.resume_fraction");
+  po.max_hold = c.number("indentation.quasi_static.max_hold");
   PunchProtocol protocol(po, pw, top);
-  CurveRecorder curve(0, c.number("indentation.record_interval"), r.series);
+  CurveRecorder curve(t.substrate, c.number("indentation.record_interval"), s.time(), r.series);
   std::vector<double> marks;  // snapshot displacements on the loading branch
   for (std::size_t k = 0; k < c.list_size("indentation.snapshots"); ++k)
     marks.push_back(c.number("indentation.snapshots." + std::to_string(k) + ".at") *
@@ -186,15 +292,18 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
     const PunchEvent event = protocol.advance(s);
     snapshots.observe(s, protocol, event);
     curve.observe(s, protocol, event);
-    if (event == PunchEvent::kMoving && progress && (s.step_count() & 511u) == 0) {
-      r.steps = s.step_count();
+    if (progress && (s.step_count() & 511u) == 0) {
+      r.steps = s.step_count() - step0;
       progress(protocol.fraction(), r);
     }
   }
   snapshots.take(s, protocol, "end");
-  r.steps = s.step_count();
+  r.steps = s.step_count() - step0;
+  r.holds = protocol.holds();
+  r.unrelaxed_holds = protocol.unrelaxed_holds();
+  r.hold_time = protocol.hold_time();
   r.bonds = s.bonds();
-  r.ledger = s.energy_ledger();
+  r.ledger = since(s.energy_ledger(), ledger_start);
   r.kinetic_end = s.kinetic_energy();
   r.strain_end = s.potential_energy();
   return r;

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,13 @@ struct IndentationResult {
   double kinetic_start = 0, kinetic_end = 0, strain_start = 0, strain_end = 0;
   double energy_balance_error = 0;  // |imbalance| / punch work
   double kinetic_to_work_ratio_max = 0;
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;  // of the test, after the equilibrated start
+  // The equilibrated start (MODEL.md §8): its steps and its final kinetic / cohesive energy.
+  std::uint64_t equilibration_steps = 0;
+  double equilibration_kinetic_ratio = 0;
+  // Equilibrium control (MODEL.md §6a): holds, those that ended unrelaxed, their total time (s).
+  std::size_t holds = 0, unrelaxed_holds = 0;
+  double hold_time = 0;
   double time_step = 0;
   std::string time_step_source;
   double top_z = 0;  // the aggregate's top before contact (h = top_z - punch z), m
@@ -52,6 +59,19 @@ using IndentationProgress = std::function<void(double fraction, const Indentatio
 
 IndentationResult run_indentation(const Config& config, const Aggregate& aggregate,
                                   const IndentationProgress& progress = {});
+
+// The test's system before the punch moves (MODEL.md §8–9, physical units: similarity.scale is
+// not applied): the aggregate centred on the load axis on the substrate, relaxed with every
+// interaction on (the equilibrated start), bonded stress-free in that state and at rest, the
+// punch start_gap above its top. `result` holds the structure, the bond count, the time step
+// and the equilibration's figures.
+struct PreparedIndentation {
+  std::unique_ptr<System> system;
+  std::size_t substrate = 0, punch = 1;  // wall indices
+  IndentationResult result;
+};
+PreparedIndentation prepare_indentation(const Config& config, const Aggregate& aggregate,
+                                        const IndentationProgress& progress = {});
 
 // The similarity transform of MODEL.md §7 applied to a config: lengths x s, moduli and
 // strengths x s, Hamaker constants x s^4, times x sqrt(s), speeds x sqrt(s), rates / sqrt(s).

@@ -7,10 +7,11 @@
 
 namespace aggfit {
 
-void CurveRecorder::record(const System& s, const PunchProtocol& punch, bool unloading) {
+void CurveRecorder::record(const System& s, const PunchProtocol& punch, bool unloading,
+                           HoldMark hold) {
   const PlaneWall& punch_wall = s.walls()[punch.punch()];
   IndentationSample x;
-  x.time = s.time();
+  x.time = s.time() - time0_;
   x.h = punch.h(s);
   x.punch_force = punch_wall.force.z;
   x.substrate_force = -s.walls()[substrate_].force.z;
@@ -19,6 +20,7 @@ void CurveRecorder::record(const System& s, const PunchProtocol& punch, bool unl
   x.kinetic_energy = s.kinetic_energy();
   x.work = punch_wall.work;
   x.unloading = unloading;
+  x.hold = hold;
   series_.push_back(x);
   last_record_ = punch.travelled();
 }
@@ -30,6 +32,14 @@ void CurveRecorder::observe(const System& s, const PunchProtocol& punch, PunchEv
       return;
     case PunchEvent::kFinished:
       record(s, punch, true);
+      return;
+    case PunchEvent::kHoldBegan:
+      record(s, punch, punch.unloading(), HoldMark::kBegan);
+      return;
+    case PunchEvent::kHoldEnded:
+      record(s, punch, punch.unloading(), HoldMark::kEnded);
+      return;
+    case PunchEvent::kHolding:
       return;
     case PunchEvent::kMoving:
       if (punch.travelled() - last_record_ >= interval_) record(s, punch, punch.unloading());
@@ -48,8 +58,9 @@ void Snapshotter::take(const System& s, const PunchProtocol& punch, const std::s
 }
 
 void Snapshotter::observe(const System& s, const PunchProtocol& punch, PunchEvent event) {
-  const bool loading_step =
-      event == PunchEvent::kTurned || (event == PunchEvent::kMoving && !punch.unloading());
+  const bool loading_step = event == PunchEvent::kTurned ||
+                            ((event == PunchEvent::kMoving || event == PunchEvent::kHoldEnded) &&
+                             !punch.unloading());
   if (!loading_step) return;
   const double h = punch.h(s);
   while (next_ < marks_.size() && h >= marks_[next_]) {

@@ -1,6 +1,7 @@
 // The indentation's analyzers: they observe the system after each step and the events of the
 // PunchProtocol, and change nothing. CurveRecorder samples the force–displacement curve every
-// `record_interval` of punch travel (and at the turn and the end); Snapshotter takes the
+// `record_interval` of punch travel (and at the turn, the end and both ends of every hold);
+// Snapshotter takes the
 // particle snapshots of MODEL.md §10 at given displacements of the loading branch and at h_max.
 // The energy ledger is the system's own analyzer (System::energy_ledger).
 #pragma once
@@ -16,8 +17,15 @@ namespace aggfit {
 
 class System;
 
+// Where a sample stands relative to the protocol's holds (MODEL.md §6a).
+enum class HoldMark : std::uint8_t {
+  kNone = 0,   // the punch was moving
+  kBegan = 1,  // a hold began: the aggregate out of equilibrium (not part of the branches)
+  kEnded = 2,  // a hold ended: the relaxed state at that displacement
+};
+
 struct IndentationSample {
-  double time = 0;             // s
+  double time = 0;             // s since the test began (after the equilibrated start)
   double h = 0;                // m, punch displacement since first contact (< 0 before)
   double punch_force = 0;      // N, the aggregate's push on the punch
   double substrate_force = 0;  // N, its push on the substrate
@@ -25,17 +33,20 @@ struct IndentationSample {
   double kinetic_energy = 0;  // J
   double work = 0;            // J, done by the punch on the particles
   bool unloading = false;
+  HoldMark hold = HoldMark::kNone;
 };
 
 class CurveRecorder {
  public:
   // `substrate`: the substrate wall's index; `interval`: punch travel between samples, m;
-  // samples are appended to `out`.
-  CurveRecorder(std::size_t substrate, double interval, std::vector<IndentationSample>& out)
-      : substrate_(substrate), interval_(interval), series_(out) {}
+  // `time0`: the system's time at the start of the test, s; samples are appended to `out`.
+  CurveRecorder(std::size_t substrate, double interval, double time0,
+                std::vector<IndentationSample>& out)
+      : substrate_(substrate), interval_(interval), time0_(time0), series_(out) {}
 
   // Records one sample now (the start of the test).
-  void record(const System& s, const PunchProtocol& punch, bool unloading);
+  void record(const System& s, const PunchProtocol& punch, bool unloading,
+              HoldMark hold = HoldMark::kNone);
   // After a step: a sample at the turn (still on the loading branch), at the end, and whenever
   // the punch has travelled `interval` since the last one.
   void observe(const System& s, const PunchProtocol& punch, PunchEvent event);
@@ -43,6 +54,7 @@ class CurveRecorder {
  private:
   std::size_t substrate_;
   double interval_;
+  double time0_;
   double last_record_ = 0.0;  // punch travel at the last sample, m
   std::vector<IndentationSample>& series_;
 };

@@ -21,7 +21,8 @@ double PunchProtocol::speed(double into_leg, double left_in_leg) const {
   if (!(ramp > 0.0)) return v;
   const double start = std::sqrt((into_leg + 1e-4 * ramp) / ramp);
   const double stop = std::sqrt((std::max(left_in_leg, 0.0) + 1e-4 * ramp) / ramp);
-  return v * std::min({1.0, start, stop});
+  const double resume = std::sqrt((std::max(travelled_ - resumed_at_, 0.0) + 1e-4 * ramp) / ramp);
+  return v * std::min({1.0, start, stop, resume});
 }
 
 void PunchProtocol::set_velocity(System& s) const {
@@ -34,17 +35,64 @@ double PunchProtocol::fraction() const { return std::min(1.0, travelled_ / total
 
 void PunchProtocol::start(System& s) {
   travelled_ = leg_start_ = 0.0;
-  unloading_ = finished_ = false;
+  resumed_at_ = -1e300;
+  unloading_ = finished_ = holding_ = false;
+  armed_ = true;
+  holds_ = unrelaxed_ = 0;
+  hold_time_ = 0.0;
   vp_ = speed(0.0, leg1_);
   set_velocity(s);
-  max_steps_ =
-      static_cast<std::uint64_t>(4.0 * (total_ + 3.0 * o_.ramp) / (o_.speed * s.time_step())) +
-      1000;
+  double mass = 0.0;
+  for (const double m : s.particles().mass) mass += m;
+  kinetic_floor_ = 0.5 * mass * o_.speed * o_.speed;
+  moving_steps_ = 0;
+  // Steps of the planned travel at full speed, x 4 for the ramps and slower legs; holds are
+  // bounded by max_hold each and not counted here.
+  const double planned = (total_ + 3.0 * o_.ramp) / (o_.speed * s.time_step());
+  max_steps_ = static_cast<std::uint64_t>(std::min(4.0 * planned, 9e18)) + 1000;
+}
+
+PunchEvent PunchProtocol::control(System& s) {
+  if (!(o_.kinetic_limit > 0.0)) return PunchEvent::kMoving;
+  const double work = s.walls()[punch_].work;
+  const double limit = o_.kinetic_limit * std::max(work, kinetic_floor_);
+  const double ke = s.kinetic_energy();
+  if (holding_) {
+    const double held = s.time() - hold_began_;
+    const bool relaxed = ke < o_.resume_fraction * limit;
+    if (!relaxed && held < o_.max_hold) return PunchEvent::kHolding;
+    holding_ = false;
+    hold_time_ += held;
+    if (!relaxed) {
+      ++unrelaxed_;
+      armed_ = false;  // no new hold until the kinetic energy has been below its limit once
+    }
+    resumed_at_ = travelled_;
+    return PunchEvent::kHoldEnded;
+  }
+  if (!armed_) {
+    armed_ = ke < limit;
+    return PunchEvent::kMoving;
+  }
+  // Holds begin once the punch touches (h > 0): before that nothing it does moves particles.
+  if (ke > limit && h(s) > 0.0) {
+    holding_ = true;
+    ++holds_;
+    hold_began_ = s.time();
+    vp_ = 0.0;
+    set_velocity(s);
+    return PunchEvent::kHoldBegan;
+  }
+  return PunchEvent::kMoving;
 }
 
 PunchEvent PunchProtocol::advance(System& s) {
   travelled_ += vp_ * s.time_step();
+  const PunchEvent held = control(s);
+  if (held == PunchEvent::kHoldBegan || held == PunchEvent::kHolding) return held;
+  ++moving_steps_;
   const double h_now = h(s);
+  const PlaneWall& punch = s.walls()[punch_];
   if (!unloading_) {
     if (h_now >= o_.max_displacement) {  // turn round
       unloading_ = true;
@@ -53,17 +101,18 @@ PunchEvent PunchProtocol::advance(System& s) {
       set_velocity(s);
       return PunchEvent::kTurned;
     }
-  } else if (s.walls()[punch_].force.z <= 0.0 || h_now <= 0.0) {
+  } else if (norm2(punch.force) == 0.0 || h_now <= 0.0) {
+    // Let go: after any adhesive pull-off no particle is within the punch's reach any more.
     finished_ = true;
     return PunchEvent::kFinished;
   }
   vp_ = unloading_ ? speed(travelled_ - leg_start_, o_.max_displacement)
                    : speed(travelled_, leg1_ - travelled_);
   set_velocity(s);
-  if (s.step_count() > max_steps_)
+  if (moving_steps_ > max_steps_)
     throw SimulationDiverged("indentation did not finish within " + std::to_string(max_steps_) +
-                             " steps");
-  return PunchEvent::kMoving;
+                             " steps of punch motion");
+  return held;
 }
 
 }  // namespace aggfit

@@ -1,8 +1,9 @@
-// The flat-punch protocol as an updater (MODEL.md §9): between steps it sets the punch wall's
-// velocity along the load axis from the trapezoidal speed profile, turns at h_max and says when
-// the test is over (unloading until the punch force is <= 0 or h <= 0). It owns the speed
-// profile, the travel and the phase; analyzers (CurveRecorder, Snapshotter) observe the events
-// it reports. Holds (Step 10) belong here too.
+// The flat-punch protocol as an updater (MODEL.md §9, §6a): between steps it sets the punch
+// wall's velocity along the load axis from the trapezoidal speed profile, holds the punch while
+// the aggregate is out of equilibrium (equilibrium-controlled loading), turns at h_max and says
+// when the test is over (unloading until the punch has let go: no force on it, every particle
+// beyond the cohesion range; or h <= 0). It owns the speed profile, the holds, the travel and
+// the phase; analyzers (CurveRecorder, Snapshotter) observe the events it reports.
 #pragma once
 
 #include <cstddef>
@@ -17,6 +18,9 @@ enum class PunchEvent : std::uint8_t {
   kMoving = 0,  // loading or unloading, nothing else happened
   kTurned,      // reached h_max this step: the punch now moves back up
   kFinished,    // the unloading ended: the test is over
+  kHoldBegan,   // the kinetic energy passed its limit: the punch stands still from now on
+  kHolding,     // a step of a hold
+  kHoldEnded,   // the hold is over (relaxed, or timed out: see unrelaxed_holds()); moving on
 };
 
 class PunchProtocol {
@@ -26,6 +30,13 @@ class PunchProtocol {
     double max_displacement = 0;  // h_max, m, > 0
     double ramp = 0;              // travel over which the speed ramps up or down, m (0 = none)
     double start_gap = 0;         // punch face above the aggregate's top at the start, m
+    // Equilibrium control (MODEL.md §6a): the punch holds when the kinetic energy exceeds
+    // kinetic_limit x max(punch work so far, 1/2 M v^2) and moves on (from rest, with the ramp)
+    // once it is below resume_fraction of that limit; a hold longer than max_hold ends unrelaxed
+    // and is counted. kinetic_limit = 0: no holds.
+    double kinetic_limit = 0;
+    double resume_fraction = 0.1;  // (0, 1]
+    double max_hold = 0;           // s, > 0 when kinetic_limit > 0
   };
 
   // `punch` is the punch wall's index in `s`; `top_z` the aggregate's top (h = top_z - punch z).
@@ -40,9 +51,14 @@ class PunchProtocol {
   double h(const System& s) const;  // m, punch displacement since first contact (< 0 before)
   bool unloading() const { return unloading_; }
   bool finished() const { return finished_; }
+  bool holding() const { return holding_; }
   double travelled() const { return travelled_; }  // m, punch travel so far
   double fraction() const;                         // of the protocol's whole travel, in [0, 1]
   std::size_t punch() const { return punch_; }
+  // Holds so far, those that ended by max_hold instead of relaxing, and their total time, s.
+  std::size_t holds() const { return holds_; }
+  std::size_t unrelaxed_holds() const { return unrelaxed_; }
+  double hold_time() const { return hold_time_; }
 
  private:
   // The speed `into_leg` into the leg with `left_in_leg` to go: constant acceleration from
@@ -50,6 +66,8 @@ class PunchProtocol {
   // leg's end. A punch that hits at full speed sends a shock through the stiff bonded network.
   double speed(double into_leg, double left_in_leg) const;
   void set_velocity(System& s) const;
+  // The hold logic after a step; kMoving when the punch is free to move on.
+  PunchEvent control(System& s);
 
   Options o_;
   std::size_t punch_;
@@ -58,8 +76,14 @@ class PunchProtocol {
   double total_;   // planned travel: start gap + 2 h_max
   double vp_ = 0;  // punch speed of the coming step
   double travelled_ = 0, leg_start_ = 0;
+  double resumed_at_ = -1e300;  // travel when the punch last moved on after a hold
+  double kinetic_floor_ = 0;    // 1/2 M v^2, J
   bool unloading_ = false, finished_ = false;
-  std::uint64_t max_steps_ = 0;
+  bool holding_ = false, armed_ = true;  // armed: a new hold may begin
+  double hold_began_ = 0;                // s
+  std::size_t holds_ = 0, unrelaxed_ = 0;
+  double hold_time_ = 0;
+  std::uint64_t moving_steps_ = 0, max_steps_ = 0;
 };
 
 }  // namespace aggfit

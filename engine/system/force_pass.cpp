@@ -21,8 +21,8 @@ namespace aggfit {
 
 [[gnu::always_inline]] inline bool System::classify_pair(std::size_t q, ContactLane& lane,
                                                          PairLoad& load) {
-  // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), cohesion where its slot's gate
-  // and range say. Overlapping pairs are handed back as a lane for the batched contact kernel; a
+  // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), cohesion within its slot's
+  // range (bonded or not). Overlapping pairs are handed back as a lane for the batched contact kernel; a
   // separated pair is evaluated here (its history released, cohesion) and is true when it
   // exerts a load.
   const Particles& p = particles_;
@@ -34,7 +34,7 @@ namespace aggfit {
     lane.pair = static_cast<std::uint32_t>(q);
     lane.i = i;
     lane.j = j;
-    lane.cohesive = cohesion_.on() && cohesion_.acts(pair_bonded(q));
+    lane.cohesive = cohesion_.on();
     pair_contact_.active[q] = 1;
     return true;
   }
@@ -45,8 +45,7 @@ namespace aggfit {
     pair_contact_.active[q] = 0;
   }
   const double cohesion_reach = reach + cohesion_.pair_range();
-  const bool attracts =
-      cohesion_.on() && d2 < cohesion_reach * cohesion_reach && cohesion_.acts(pair_bonded(q));
+  const bool attracts = cohesion_.on() && d2 < cohesion_reach * cohesion_reach;
   if (!attracts && released == 0.0) return false;
   load = PairLoad{};
   load.friction_loss = released;  // the tangential spring's energy is lost with the history
@@ -128,14 +127,14 @@ void System::refresh_intact_list() {
 }
 
 void System::break_bond(std::size_t b, const BondResult& r) {
+  // The bond's own strain energy is all a breakage releases: the pair's contact and cohesion
+  // act before and after it alike (MODEL.md §4).
   const Particles& p = particles_;
   const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
   const Vec3 dx = p.position[j] - p.position[i];
   const double d = norm(dx);
-  const double reach = p.radius[i] + p.radius[j];
-  const double arm_i = p.radius[i] + 0.5 * (d - reach);
+  const double arm_i = p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j]);
   broken_bond_energy_ += r.released_energy;
-  vdw_switch_on_ += cohesion_.switch_on_energy(p.radius[i] * p.radius[j] / reach, d - reach);
   bonds_.mark_broken(b, r.broken, steps_, p.position[i] + (arm_i / d) * dx);
 }
 

@@ -45,7 +45,7 @@ std::string SystemOptions::validate() const {
 System::System(const SystemOptions& options, std::vector<Material> materials)
     : options_(options),
       materials_(std::move(materials)),
-      integrator_(VelocityVerlet::Damping{options.global_damping}) {
+      integrator_(VelocityVerlet::Damping{options.global_damping, options.local_damping}) {
   if (const std::string error = options_.validate(); !error.empty())
     throw std::invalid_argument("SystemOptions." + error);
   if (materials_.empty()) throw std::invalid_argument("System: no materials");
@@ -53,21 +53,9 @@ System::System(const SystemOptions& options, std::vector<Material> materials)
   if (options_.bond.youngs_modulus == 0.0)
     options_.bond.youngs_modulus = materials_[0].youngs_modulus;
   bond_law_ = SolidBond(options_.bond);
-  const std::size_t m = materials_.size();
-  laws_.resize(m * m);
-  for (std::size_t a = 0; a < m; ++a) {
-    for (std::size_t b = 0; b < m; ++b) {
-      HertzMindlin::Params p;
-      p.e_star = effective_youngs_modulus(materials_[a], materials_[b]);
-      p.g_star = effective_shear_modulus(materials_[a], materials_[b]);
-      p.restitution = options_.interaction.restitution;
-      p.friction = options_.interaction.friction;
-      p.rolling_friction = options_.interaction.rolling_friction;
-      laws_[a * m + b] = HertzMindlin(p);
-    }
-  }
+  make_laws();
   VanDerWaals wall = options_.vdw;  // the same law against walls, with its own strength
-  wall.hamaker = options_.wall_hamaker;
+  wall.hamaker = options_.resolved_wall_hamaker();
   cohesion_ = Cohesion(options_.vdw, wall);
 }
 
@@ -122,6 +110,48 @@ double System::bond_time() const {
   return dt;
 }
 
+void System::make_laws() {
+  const std::size_t m = materials_.size();
+  laws_.resize(m * m);
+  for (std::size_t a = 0; a < m; ++a) {
+    for (std::size_t b = 0; b < m; ++b) {
+      HertzMindlin::Params p;
+      p.e_star = effective_youngs_modulus(materials_[a], materials_[b]);
+      p.g_star = effective_shear_modulus(materials_[a], materials_[b]);
+      p.restitution = options_.interaction.restitution;
+      p.friction = options_.interaction.friction;
+      p.rolling_friction = options_.interaction.rolling_friction;
+      laws_[a * m + b] = HertzMindlin(p);
+    }
+  }
+}
+
+void System::set_interaction(const InteractionOptions& interaction) {
+  SystemOptions o = options_;
+  o.interaction = interaction;
+  if (const std::string error = o.validate(); !error.empty())
+    throw std::invalid_argument("SystemOptions." + error);
+  options_ = o;
+  make_laws();
+}
+
+void System::set_damping(double global, double local) {
+  SystemOptions o = options_;
+  o.global_damping = global;
+  o.local_damping = local;
+  if (const std::string error = o.validate(); !error.empty())
+    throw std::invalid_argument("SystemOptions." + error);
+  options_ = o;
+  integrator_.set_damping({global, local});
+}
+
+void System::stop_particles() {
+  for (std::size_t a = 0; a < particles_.size(); ++a) {
+    particles_.velocity[a] = Vec3{};
+    particles_.omega[a] = Vec3{};
+  }
+}
+
 std::size_t System::create_bonds(double create_gap) {
   const std::size_t made = bonds_.create(particles_, create_gap, steps_);
   initialized_ = false;
@@ -129,8 +159,14 @@ std::size_t System::create_bonds(double create_gap) {
 }
 
 void System::initialize() {
-  // Ranks (the summation order) in spatial order, ties by ID: neighbors get nearby ranks.
-  {
+  const std::size_t n = particles_.size();
+  // Initialized before with the same particles and walls (bonds made on a relaxed aggregate, or
+  // new damping): the contact states carry over, and the ranks stay (a rank change could turn a
+  // pair round, and its history with it).
+  const bool carry = ever_initialized_ && wall_contact_.size() == n * walls_.size() &&
+                     losses_.size() == n;
+  if (!carry) {
+    // Ranks (the summation order) in spatial order, ties by ID: neighbors get nearby ranks.
     // The cell is the particle diameter, not the interaction range: ranks, and so every bit
     // of the results, do not depend on the neighbor skin (a speed setting).
     const std::vector<std::size_t> order = spatial_order(2.0 * particles_.max_radius());
@@ -152,18 +188,19 @@ void System::initialize() {
   }
   id_order_ = particles_.id_order();
   rank_order_ = particles_.rank_order();
-  const std::size_t n = particles_.size();
   losses_.resize(n);  // tallies survive re-initialization (walls or bonds added later)
   integrator_.resize(n);
-  wall_contact_.assign(n * walls_.size());
-  wall_force_.assign(n * walls_.size(), Vec3{});
-  pair_contact_.assign(0);
+  if (!carry) {
+    wall_contact_.assign(n * walls_.size());
+    wall_force_.assign(n * walls_.size(), Vec3{});
+    pair_contact_.assign(0);
+  }
   rebuild_neighbors();
   // The initial forces belong to no step: nothing is dissipated by evaluating them.
   const std::vector<Losses> before = losses_;
   compute_forces();
   losses_ = before;
-  initialized_ = true;
+  initialized_ = ever_initialized_ = true;
 }
 
 void System::rebuild_neighbors() {
@@ -400,18 +437,27 @@ double System::bond_energy() const {
 }
 
 double System::vdw_energy() const {
-  if (!cohesion_.acts(false)) return 0.0;
   const Particles& p = particles_;
   double e = 0.0;
-  for (std::size_t a : id_order_) {
-    for (const std::uint32_t* it = neighbors_.incidence_begin(a); it != neighbors_.incidence_end(a);
-         ++it) {
-      const std::size_t q = *it >> 1;
-      if ((*it & 1u) || !cohesion_.acts(pair_bonded(q))) continue;
-      const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
-      const double reach = p.radius[i] + p.radius[j];
-      e += cohesion_.pair_energy(p.radius[i] * p.radius[j] / reach,
-                                 norm(p.position[j] - p.position[i]) - reach);
+  if (cohesion_.on()) {
+    for (std::size_t a : id_order_) {
+      for (const std::uint32_t* it = neighbors_.incidence_begin(a);
+           it != neighbors_.incidence_end(a); ++it) {
+        const std::size_t q = *it >> 1;
+        if (*it & 1u) continue;
+        const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+        const double reach = p.radius[i] + p.radius[j];
+        e += cohesion_.pair_energy(p.radius[i] * p.radius[j] / reach,
+                                   norm(p.position[j] - p.position[i]) - reach);
+      }
+    }
+  }
+  if (cohesion_.acts_on_walls()) {
+    for (std::size_t a : id_order_) {
+      for (const PlaneWall& w : walls_) {
+        const double gap = w.distance(p.position[a]) - p.radius[a];
+        if (gap < cohesion_.wall_range()) e += cohesion_.wall_energy(p.radius[a], gap);
+      }
     }
   }
   return e;
@@ -440,7 +486,7 @@ std::vector<InteractionForce> System::interaction_forces() const {
             laws_[p.material[i] * nmat + p.material[j]].elastic_force(k, pair_contact_.history[q]);
         acts = true;
       }
-      if (cohesion_.acts(pair_bonded(q)) && d - reach < cohesion_.pair_range()) {
+      if (cohesion_.on() && d - reach < cohesion_.pair_range()) {
         f.force_i += cohesion_.pair_force(p.radius[i] * p.radius[j] / reach, d - reach) * n;
         acts = true;
       }
@@ -490,8 +536,8 @@ EnergyLedger System::energy_ledger() const {
     e.bond_damping += l.bond_damping;
   }
   e.global_damping = integrator_.global_dissipation(id_order_);
+  e.local_damping = integrator_.local_dissipation(id_order_);
   e.bond_breakage = broken_bond_energy_;
-  e.vdw_switch_on = vdw_switch_on_;
   return e;
 }
 

@@ -41,6 +41,7 @@ struct SystemOptions {
   double pull_acceleration = 0.0;  // m/s^2, >= 0
   Vec3 pull_centre;                // m
   double global_damping = 0.0;     // 1/s, >= 0; opt-in drag -c m v and -c I w, reported
+  double local_damping = 0.0;      // alpha in [0, 1); opt-in local damping (MODEL.md §6a), reported
   double skin = 40e-9;             // m, > 0, neighbor-list skin
   int threads = 1;                 // >= 1; results do not depend on it
   bool sort_particles = true;      // re-sort storage spatially at each neighbor rebuild
@@ -48,8 +49,11 @@ struct SystemOptions {
   double bond_fraction = 0.2;      // (0, 1]: time step <= bond_fraction x bond limit
   InteractionOptions interaction;
   SolidBond::Params bond;     // MODEL.md §3
-  VanDerWaals vdw;            // MODEL.md §4, the cohesion law between unbonded particles
-  double wall_hamaker = 0.0;  // J, >= 0: particle–wall vdW (0 = off), the same law otherwise
+  VanDerWaals vdw;  // MODEL.md §4, the cohesion law between particles (bonded or not)
+  // J: particle–wall vdW, the same law otherwise; 0 = off, < 0 = vdw.hamaker (the default, so
+  // a calibration of A_H moves both).
+  double wall_hamaker = -1.0;
+  double resolved_wall_hamaker() const { return wall_hamaker < 0.0 ? vdw.hamaker : wall_hamaker; }
 
   // The first field out of its range as "field = value: rule" (e.g.
   // "bond.radius = -1e-09: must be > 0"), or "" when all are valid.
@@ -74,13 +78,11 @@ struct EnergyLedger {
   double rolling_friction = 0;  // rolling torque
   double bond_damping = 0;      // viscous bond damping (bond.damping_ratio)
   double global_damping = 0;    // opt-in global drag
+  double local_damping = 0;     // opt-in local (Cundall) damping, MODEL.md §6a
   double bond_breakage = 0;     // strain energy lost in broken bonds
-  // The vdW potential a pair enters when its bond breaks (minus its value then, >= 0): bonded
-  // pairs have no vdW (MODEL.md §5), so breakage switches the well on.
-  double vdw_switch_on = 0;
   double dissipated() const {
     return contact_damping + friction + rolling_friction + bond_damping + global_damping +
-           bond_breakage + vdw_switch_on;
+           local_damping + bond_breakage;
   }
 };
 
@@ -100,7 +102,9 @@ class System {
   void add_motion(const WallMotion& motion) { motions_.push_back(motion); }
 
   // Chooses the time step, builds the neighbor list and computes the initial forces. Call
-  // once after particles and walls are in place; step() calls it if needed.
+  // after particles and walls are in place; step() calls it if needed. Called again (after
+  // create_bonds or set_damping) with the same particles and walls, it keeps the contacts'
+  // history and the summation order.
   void initialize();
   // One velocity-Verlet step. Throws SimulationDiverged on non-finite or runaway state.
   void step();
@@ -121,13 +125,21 @@ class System {
   double bond_time() const;
 
   // Bonds every pair within `create_gap` of touching (MODEL.md §3), loads zero. Call before
-  // the run; the time step is chosen again. Returns the number of bonds.
+  // the run or on a relaxed system; the time step is chosen again at the next initialize().
+  // Returns the number of bonds.
   std::size_t create_bonds(double create_gap);
   const BondTable& bonds() const { return bonds_; }
   BondTable& bonds() { return bonds_; }  // for tests and generators; call initialize() after
   const SolidBond& bond_law() const { return bond_law_; }
   const NeighborList& neighbors() const { return neighbors_; }
   const SystemOptions& options() const { return options_; }
+  // Replaces the integrator's damping terms for the following steps (the equilibrated start
+  // relaxes with other damping than the test's); their tallies so far are kept.
+  void set_damping(double global, double local);
+  // Replaces the contact coefficients for the following steps (contact histories are kept).
+  void set_interaction(const InteractionOptions& interaction);
+  // Sets every particle's velocity and spin to zero.
+  void stop_particles();
   // Threads for the following steps; results are bitwise independent of it.
   void set_threads(int threads) { options_.threads = threads < 1 ? 1 : threads; }
 
@@ -137,7 +149,8 @@ class System {
   double gravity_energy() const;  // -m g . x summed, J
   double bond_energy() const;     // strain energy of intact bonds, J
   double broken_bond_energy() const { return broken_bond_energy_; }  // released so far, J
-  double vdw_energy() const;  // van der Waals potential of unbonded pairs, J
+  // van der Waals potential of every pair within the cut-off and of particles near walls, J.
+  double vdw_energy() const;
   // Strain energy of contacts, bonds and vdW together, J.
   double potential_energy() const { return contact_energy() + bond_energy() + vdw_energy(); }
   // Work by walls and dissipation by channel since the system was built; summed in particle-ID
@@ -190,6 +203,7 @@ class System {
   // ID.
   std::vector<std::size_t> spatial_order(double cell) const;
   void check_finite() const;
+  void make_laws();  // laws_ from materials_ and options_.interaction
   // Gravity plus the centripetal pull on particle a: the first term of its force sum.
   Vec3 body_force(std::size_t a) const;
 
@@ -230,7 +244,6 @@ class System {
   std::vector<std::uint32_t> intact_list_;
   bool intact_list_valid_ = false;
   double broken_bond_energy_ = 0.0;
-  double vdw_switch_on_ = 0.0;
   // Per particle (storage index, permuted with the particles): energy dissipated so far in the
   // pairs it is the first of, its bonds as i and its walls.
   struct Losses {
@@ -254,6 +267,7 @@ class System {
   std::vector<Vec3> wall_reference_;
 
   bool initialized_ = false;
+  bool ever_initialized_ = false;  // contact states exist to carry over (initialize)
   double dt_ = 0.0;
   std::string dt_source_;
   double time_ = 0.0;

@@ -13,10 +13,13 @@ const BindingTable<SystemOptions>& system_binding() {
        "fraction of the bond limit 2/sqrt(k/m*) (the smaller step wins)"},
       {"damping.global", &O::global_damping, dim::kRate, Rule::nonnegative(),
        "viscous drag coefficient c in F = -c m v"},
+      {"damping.local", &O::local_damping, dim::kNone, Rule::closed_open(0.0, 1.0),
+       "local (Cundall) damping alpha: F_d = -alpha |F_unbalanced| sign(v) per component"},
       {"neighbor.skin", &O::skin, dim::kLength, Rule::positive(),
        "Verlet skin; the list is rebuilt after skin/2 of motion"},
-      {"vdw.wall_hamaker", &O::wall_hamaker, dim::kEnergy, Rule::nonnegative(),
-       "particle-wall Hamaker constant; 0 = no particle-wall vdW"},
+      // The sentinel < 0 is resolved by SystemOptions::resolved_wall_hamaker.
+      {"vdw.wall_hamaker", &O::wall_hamaker, dim::kEnergy, Rule::any(),
+       "particle-wall (substrate and punch) Hamaker constant; < 0 (-1) = vdw.hamaker, 0 = off"},
   };
   return table;
 }

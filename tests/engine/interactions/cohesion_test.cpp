@@ -1,6 +1,6 @@
-// The cohesion slot (engine/interactions/cohesion.hpp): its gate (MODEL.md §5: between unbonded
-// particles), its pair and wall laws kept apart, force = -dU/dgap through the slot, and the
-// energy the ledger books when a bond's breakage opens the gate.
+// The cohesion slot (engine/interactions/cohesion.hpp): on when its law is, its pair and wall
+// laws kept apart, force = -dU/dgap through the slot. (That it acts on bonded pairs too, so a
+// breakage changes nothing in it, is tested on a system: tests/engine/system/cohesion_system_test.)
 #include "engine/interactions/cohesion.hpp"
 
 #include <gtest/gtest.h>
@@ -16,17 +16,14 @@ VanDerWaals law(double hamaker) {
   return v;
 }
 
-TEST(Cohesion, TheGateOpensForUnbondedPairsOnly) {
+TEST(Cohesion, IsOnWhereItsLawIs) {
   const Cohesion c(law(6.5e-20), law(0.0));
   EXPECT_TRUE(c.on());
-  EXPECT_TRUE(c.acts(false));
-  EXPECT_FALSE(c.acts(true)) << "a bond replaces its pair's attraction";
   EXPECT_FALSE(c.acts_on_walls());
   EXPECT_EQ(c.pair_range(), 10e-9);
   EXPECT_EQ(c.wall_range(), 0.0) << "no wall cohesion: walls reach no further than contact";
   const Cohesion off(law(0.0), law(0.0));
   EXPECT_FALSE(off.on());
-  EXPECT_FALSE(off.acts(false));
   EXPECT_EQ(off.pair_range(), 0.0);
 }
 
@@ -51,16 +48,6 @@ TEST(Cohesion, ForceIsMinusTheGapDerivativeOfTheEnergy) {
     const double dw = -(c.wall_energy(r_eff, gap + h) - c.wall_energy(r_eff, gap - h)) / (2 * h);
     EXPECT_NEAR(dw, -c.wall_force(r_eff, gap), 1e-6 * c.wall_force(r_eff, gap)) << gap;
   }
-}
-
-TEST(Cohesion, BreakageSwitchesOnTheWellAtItsDepth) {
-  const Cohesion c(law(6.5e-20), law(0.0));
-  const double r_eff = 100e-9, gap = 2e-9;
-  EXPECT_GT(c.switch_on_energy(r_eff, gap), 0.0) << "the pair falls into the well";
-  EXPECT_EQ(c.switch_on_energy(r_eff, gap), -c.pair_energy(r_eff, gap));
-  EXPECT_EQ(c.switch_on_energy(r_eff, 20e-9), 0.0) << "beyond the cut-off there is no well";
-  const Cohesion off(law(0.0), law(0.0));
-  EXPECT_EQ(off.switch_on_energy(r_eff, gap), 0.0);
 }
 
 }  // namespace
