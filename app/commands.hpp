@@ -33,10 +33,11 @@ int run_simulate(const CommonOptions& options);
 int run_generate(const CommonOptions& options);
 // `aggregate_file` (--aggregate): an aggregate.h5 or particle table; empty = generate one.
 int run_indent(const CommonOptions& options, const std::string& aggregate_file);
-// The quasi-static study of MODEL.md §6: `levels` speeds halving from indentation.speed, for each
-// bond damping ratio (empty: the config's).
+// The quasi-static study of MODEL.md §6a: `levels` speeds (and kinetic limits) halving from the
+// config's, for each local damping and bond damping ratio (empty: the config's).
 int run_speed_study(const CommonOptions& options, const std::string& aggregate_file, int levels,
-                    const std::vector<double>& damping_ratios);
+                    const std::vector<double>& damping_ratios,
+                    const std::vector<double>& local_dampings);
 int run_import(const ImportCommandOptions& options);
 int run_synthesize(const CommonOptions& options);
 int run_calibrate(const CommonOptions& options);

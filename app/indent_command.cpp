@@ -58,6 +58,13 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
       wall_seconds > 0 ? static_cast<double>(r.steps) * r.structure.particle_count / wall_seconds
                        : 0.0;
   j["kinetic_to_work_ratio_max"] = r.kinetic_to_work_ratio_max;
+  j["quasi_static"] = {{"holds", r.holds},
+                       {"unrelaxed_holds", r.unrelaxed_holds},
+                       {"hold_time", r.hold_time},
+                       {"kinetic_limit", c.number("indentation.quasi_static.kinetic_limit")}};
+  j["equilibration"] = {{"steps", r.equilibration_steps},
+                        {"kinetic_over_cohesive_energy", r.equilibration_kinetic_ratio},
+                        {"converged", r.equilibration_converged}};
   const EnergyLedger& e = r.ledger;
   j["punch_work"] = e.wall_work;
   j["dissipation"] = {{"friction", e.friction},
@@ -148,6 +155,21 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
       std::printf("  no breakage\n");
     std::printf("  bonds intact %zu / %zu; energy balance error %.2g\n", r.intact_final,
                 r.bonds_initial, r.energy_balance_error);
+    std::printf("  equilibrated start %llu steps; %zu holds (%.3g s)%s; max kinetic / work %.2g\n",
+                static_cast<unsigned long long>(r.equilibration_steps), r.holds, r.hold_time,
+                r.unrelaxed_holds > 0 ? ", SOME DID NOT RELAX" : "", r.kinetic_to_work_ratio_max);
+    if (!r.equilibration_converged)
+      std::fprintf(stderr,
+                   "aggfit indent: warning: the equilibrated start stopped at "
+                   "indentation.equilibrate.max_steps with kinetic energy %.2g of the cohesive "
+                   "energy (tolerance %.2g): weak bonds may break before the punch arrives\n",
+                   r.equilibration_kinetic_ratio,
+                   config.number("indentation.equilibrate.kinetic_tolerance"));
+    if (r.unrelaxed_holds > 0)
+      std::fprintf(stderr,
+                   "aggfit indent: warning: %zu holds did not relax within "
+                   "indentation.quasi_static.max_hold: the curve is not quasi-static there\n",
+                   r.unrelaxed_holds);
     std::printf("  wrote %s/{run.h5, run.xdmf, config.resolved.yaml, summary.json}\n",
                 out.path().c_str());
   }

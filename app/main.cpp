@@ -69,6 +69,10 @@ int main(int argc, char** argv) {
   ind->add_option("--damping-ratios", damping_ratios,
                   "bond damping ratios to study (default: bond.damping_ratio)")
       ->delimiter(',');
+  std::vector<double> local_dampings;
+  ind->add_option("--local-damping", local_dampings,
+                  "local damping alphas to study (default: damping.local)")
+      ->delimiter(',');
 
   aggfit::cli::ImportCommandOptions import;
   CLI::App* imp = app.add_subcommand(
@@ -124,7 +128,8 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return aggfit::cli::run_simulate(simulate);
     if (gen->parsed()) return aggfit::cli::run_generate(generate);
     if (ind->parsed() && speed_study)
-      return aggfit::cli::run_speed_study(indent, aggregate_file, speed_levels, damping_ratios);
+      return aggfit::cli::run_speed_study(indent, aggregate_file, speed_levels, damping_ratios,
+                                          local_dampings);
     if (ind->parsed()) return aggfit::cli::run_indent(indent, aggregate_file);
     if (imp->parsed()) return aggfit::cli::run_import(import);
     if (syn->parsed()) return aggfit::cli::run_synthesize(synthesize);

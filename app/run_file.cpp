@@ -32,6 +32,8 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   column("kinetic_energy", "J", [](const IndentationSample& x) { return x.kinetic_energy; });
   column("work", "J", [](const IndentationSample& x) { return x.work; });
   column("unloading", "", [](const IndentationSample& x) { return x.unloading ? 1.0 : 0.0; });
+  // 0 moving, 1 a hold began (out of equilibrium), 2 a hold ended (relaxed): MODEL.md §6a.
+  column("hold", "", [](const IndentationSample& x) { return static_cast<double>(x.hold); });
 
   for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
     const Snapshot& sn = r.snapshots[k];
@@ -71,7 +73,9 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   f.write_attribute("/analysis", "E_el", r.energies.elastic);
   f.write_attribute("/analysis", "E_pl", r.energies.plastic);
   f.write_attribute("/analysis", "F_max", r.max_force);
-  f.write_attribute("/analysis", "breakage_force", r.breakage.found ? r.breakage.force : -1.0);
+  // No breakage: NaN, the one sentinel of every file (docs/file-formats.md; JSON writes null).
+  f.write_attribute("/analysis", "breakage_force",
+                    r.breakage.found ? r.breakage.force : std::nan(""));
   f.write_attribute("/analysis", "energy_balance_error", r.energy_balance_error);
   const BondTable& bt = r.bonds;
   f.create_group("/bonds");

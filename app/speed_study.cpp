@@ -1,9 +1,10 @@
-// aggfit indent CONFIG --speed-study: the quasi-static convergence study of MODEL.md §6. The
-// indentation runs at v, v/2, v/4, ... (v = indentation.speed), for each bond damping ratio
-// asked for; every run is a single-threaded deterministic simulation and the runs go in
-// parallel. Per speed: the max |F/F_max| difference to the next slower speed over the loading
-// and unloading branches (on a 201-point grid of h/h_max), Ep/Eel, n/n0 and the kinetic-to-work
-// ratio. The recommended speed is the fastest within 1 % of the next slower one.
+// aggfit indent CONFIG --speed-study: the quasi-static convergence study of MODEL.md §6a. The
+// indentation runs at v, v/2, v/4, ... (v = indentation.speed) with the kinetic limit halved
+// alongside, for each local damping and bond damping ratio asked for; every run is a
+// single-threaded deterministic simulation and the runs go in parallel. Per speed, against the
+// next slower one: the max |F/F_max| difference over the loading and unloading branches (on a
+// 201-point grid of h/h_max), the change of Ep/Eel and of n/n0; and the kinetic-to-work ratio
+// and the holds. The recommended speed is the fastest that meets MODEL.md §6a's criterion.
 #include <omp.h>
 
 #include <algorithm>
@@ -29,24 +30,32 @@
 namespace aggfit::cli {
 
 int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, int levels,
-                    const std::vector<double>& damping_ratios) {
+                    const std::vector<double>& damping_ratios,
+                    const std::vector<double>& local_dampings) {
   const Config base = load_config(o);
   if (levels < 2) throw ConfigError("--speed-levels: must be >= 2");
   const Aggregate aggregate =
       aggregate_file.empty() ? build_aggregate(base) : load_aggregate(aggregate_file);
   std::vector<double> zetas = damping_ratios;
   if (zetas.empty()) zetas.push_back(base.number("bond.damping_ratio"));
+  std::vector<double> alphas = local_dampings;
+  if (alphas.empty()) alphas.push_back(base.number("damping.local"));
+  const double limit = base.number("indentation.quasi_static.kinetic_limit");
   struct Case {
-    double speed, zeta;
+    double speed, kinetic_limit, zeta, alpha;
     IndentationResult result;
     std::string error;
     double wall = 0;
   };
   std::vector<Case> cases;
-  for (double z : zetas)
-    for (int k = 0; k < levels; ++k)
-      cases.push_back({base.number("indentation.speed") / std::pow(2.0, k), z, {}, {}, 0.0});
+  // Each level halves the speed and the kinetic limit together (MODEL.md §6a).
+  for (double a : alphas)
+    for (double z : zetas)
+      for (int k = 0; k < levels; ++k)
+        cases.push_back({base.number("indentation.speed") / std::pow(2.0, k),
+                         limit / std::pow(2.0, k), z, a, {}, {}, 0.0});
   for (double z : zetas) Config(base).set_number("bond.damping_ratio", z);  // reject bad values now
+  for (double a : alphas) Config(base).set_number("damping.local", a);
   OutputDir out(o.output);
   const int threads =
       o.threads > 0 ? o.threads : static_cast<int>(base.integer("parallel.threads"));
@@ -62,6 +71,8 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       Config cfg = base;
       cfg.set_number("indentation.speed", c.speed);
       cfg.set_number("bond.damping_ratio", c.zeta);
+      cfg.set_number("damping.local", c.alpha);
+      cfg.set_number("indentation.quasi_static.kinetic_limit", c.kinetic_limit);
       cfg.apply_override("parallel.threads=1");
       c.result = run_indentation(cfg, aggregate);
     } catch (const std::exception& e) {
@@ -82,8 +93,9 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   };
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::ostringstream table;
-  table << "damping_ratio,speed,max_curve_difference,Ep_over_Eel,intact_bond_fraction,"
-           "kinetic_to_work_ratio_max,steps,wall_seconds\n";
+  table << "local_damping,damping_ratio,speed,kinetic_limit,max_curve_difference,Ep_over_Eel,"
+           "Ep_over_Eel_change,intact_bond_fraction,intact_change,kinetic_to_work_ratio_max,holds,"
+           "unrelaxed_holds,local_damping_share,steps,wall_seconds\n";
   nlohmann::ordered_json recommended = nlohmann::ordered_json::object();
   {
     Hdf5File h5(out.stage("speed_study.h5"), Hdf5File::Mode::kCreate);
@@ -91,8 +103,10 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const Case& c = cases[k];
       nlohmann::ordered_json j;
+      j["local_damping"] = c.alpha;
       j["damping_ratio"] = c.zeta;
       j["speed"] = c.speed;
+      j["kinetic_limit"] = c.kinetic_limit;
       if (!c.error.empty()) {
         j["status"] = c.error;
         runs.push_back(j);
@@ -104,64 +118,88 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       h5.create_group(g);
       h5.write_attribute(g, "speed", c.speed);
       h5.write_attribute(g, "damping_ratio", c.zeta);
+      h5.write_attribute(g, "local_damping", c.alpha);
+      h5.write_attribute(g, "kinetic_limit", c.kinetic_limit);
       h5.write(g + "/normalized_force", mine, 1, "F / F_max (loading, then unloading)");
       const bool has_slower = (k + 1) % static_cast<std::size_t>(levels) != 0;
-      double diff = std::nan("");
+      double diff = std::nan(""), ratio_change = std::nan(""), n_change = std::nan("");
+      const double ratio = r.energies.plastic_over_elastic();
+      const double n_rel = features_of(r).intact_fraction;
       if (has_slower && cases[k + 1].error.empty()) {
-        const std::vector<double> slower = curve(cases[k + 1].result);
+        const IndentationResult& s = cases[k + 1].result;
+        const std::vector<double> slower = curve(s);
         diff = 0.0;
         for (std::size_t i = 0; i < mine.size(); ++i)
           diff = std::max(diff, std::fabs(mine[i] - slower[i]));
+        ratio_change = ratio / s.energies.plastic_over_elastic() - 1.0;
+        n_change = n_rel - features_of(s).intact_fraction;
       }
-      const double ratio = r.energies.plastic_over_elastic();
-      const double n_rel = features_of(r).intact_fraction;
+      const double local_share =
+          r.ledger.wall_work > 0 ? r.ledger.local_damping / r.ledger.wall_work : 0.0;
       j["status"] = "ok";
       j["max_curve_difference_to_slower"] =
           std::isfinite(diff) ? nlohmann::ordered_json(diff) : nlohmann::ordered_json(nullptr);
       j["Ep_over_Eel"] = std::isfinite(ratio) ? nlohmann::ordered_json(ratio) : nullptr;
+      j["Ep_over_Eel_change_to_slower"] =
+          std::isfinite(ratio_change) ? nlohmann::ordered_json(ratio_change) : nullptr;
       j["intact_bond_fraction"] = n_rel;
+      j["intact_change_to_slower"] =
+          std::isfinite(n_change) ? nlohmann::ordered_json(n_change) : nullptr;
       j["kinetic_to_work_ratio_max"] = r.kinetic_to_work_ratio_max;
+      j["holds"] = r.holds;
+      j["unrelaxed_holds"] = r.unrelaxed_holds;
+      j["local_damping_share_of_work"] = local_share;
       j["F_max"] = r.max_force;
       j["steps"] = r.steps;
       j["wall_seconds"] = c.wall;
       runs.push_back(j);
-      table << c.zeta << "," << c.speed << "," << diff << "," << ratio << "," << n_rel << ","
-            << r.kinetic_to_work_ratio_max << "," << r.steps << "," << c.wall << "\n";
-      const std::string key = shortest(c.zeta);  // "0.1", not "0.100000"
-      if (std::isfinite(diff) && diff <= 0.01 && !recommended.contains(key))
-        recommended[key] = c.speed;
+      table << c.alpha << "," << c.zeta << "," << c.speed << "," << c.kinetic_limit << "," << diff
+            << "," << ratio << "," << ratio_change << "," << n_rel << "," << n_change << ","
+            << r.kinetic_to_work_ratio_max << "," << r.holds << "," << r.unrelaxed_holds << ","
+            << local_share << "," << r.steps << "," << c.wall << "\n";
+      // "local 0.3, zeta 0", not "0.300000"
+      const std::string key = "local " + shortest(c.alpha) + ", zeta " + shortest(c.zeta);
+      const bool converged = std::isfinite(diff) && diff <= 0.02 &&
+                             std::fabs(ratio_change) <= 0.05 && std::fabs(n_change) <= 0.02 &&
+                             r.kinetic_to_work_ratio_max <= 0.01 && r.unrelaxed_holds == 0;
+      if (converged && !recommended.contains(key)) recommended[key] = c.speed;
     }
   }
   nlohmann::ordered_json j;
   j["command"] = "indent --speed-study";
-  j["criterion"] = "fastest speed whose normalized curve is within 0.01 of the next slower one";
-  j["recommended_speed"] = recommended;  // per damping ratio; absent = none converged
+  j["criterion"] =
+      "fastest speed whose run, against the next slower one (speed and kinetic limit halved), "
+      "moves the normalized curve by <= 0.02, Ep/Eel by <= 5 %, n/n0 by <= 0.02, with kinetic "
+      "energy <= 1 % of the work outside holds and every hold relaxed (MODEL.md 6a)";
+  j["recommended_speed"] = recommended;  // per damping; absent = none converged
   j["runs"] = runs;
   j["outputs"] = {"speed_study.json", "speed_study.csv", "speed_study.h5", "config.resolved.yaml"};
   out.write_text("speed_study.csv", table.str());
   out.write_text("config.resolved.yaml", base.to_yaml());
   if (commit_with_summary(out, j, "speed_study.json", o.json)) {
     std::printf("aggfit indent --speed-study: %zu runs on %d thread(s)\n", cases.size(), threads);
-    std::printf("  %-8s %-10s %-12s %-10s %-8s %-10s\n", "zeta", "speed", "max dF/Fmax", "Ep/Eel",
-                "n/n0", "Ek/W max");
+    std::printf("  %-6s %-6s %-8s %-11s %-10s %-8s %-9s %-6s\n", "alpha", "zeta", "speed",
+                "max dF/Fmax", "Ep/Eel", "n/n0", "Ek/W max", "holds");
     for (const auto& r : runs) {
       if (r["status"] != "ok") {
-        std::printf("  %-8g %-10g failed: %s\n", r["damping_ratio"].get<double>(),
-                    r["speed"].get<double>(), r["status"].get<std::string>().c_str());
+        std::printf("  %-6g %-6g %-8g failed: %s\n", r["local_damping"].get<double>(),
+                    r["damping_ratio"].get<double>(), r["speed"].get<double>(),
+                    r["status"].get<std::string>().c_str());
         continue;
       }
       const auto num = [](const nlohmann::ordered_json& v) {
         return v.is_null() ? std::nan("") : v.get<double>();
       };
-      std::printf("  %-8g %-10g %-12.4g %-10.4g %-8.4g %-10.3g\n", r["damping_ratio"].get<double>(),
+      std::printf("  %-6g %-6g %-8g %-11.4g %-10.4g %-8.4g %-9.3g %zu/%zu\n",
+                  r["local_damping"].get<double>(), r["damping_ratio"].get<double>(),
                   r["speed"].get<double>(), num(r["max_curve_difference_to_slower"]),
                   num(r["Ep_over_Eel"]), r["intact_bond_fraction"].get<double>(),
-                  r["kinetic_to_work_ratio_max"].get<double>());
+                  r["kinetic_to_work_ratio_max"].get<double>(), r["holds"].get<std::size_t>(),
+                  r["unrelaxed_holds"].get<std::size_t>());
     }
-    for (const auto& [zeta, v] : recommended.items())
-      std::printf("  recommended speed at damping ratio %s: %g m/s\n", zeta.c_str(),
-                  v.get<double>());
-    if (recommended.empty()) std::printf("  no speed converged to 1 %%\n");
+    for (const auto& [key, v] : recommended.items())
+      std::printf("  recommended speed at %s: %g m/s\n", key.c_str(), v.get<double>());
+    if (recommended.empty()) std::printf("  no speed met the criterion\n");
     std::printf("  wrote %s/{speed_study.json, speed_study.csv, speed_study.h5}\n",
                 out.path().c_str());
   }

@@ -64,7 +64,10 @@ std::string table_csv(const SweepResult& r) {
     for (double x : run.candidate.x) o << x << ",";
     for (std::size_t k = 0; k < kFeatureCount; ++k) {
       const double v = run.evaluation.ok() ? run.evaluation.features[k] : std::nan("");
-      if (std::isfinite(v)) o << v;
+      if (std::isfinite(v))
+        o << v;
+      else
+        o << "nan";  // no breakage, or a failed run (see status): the files' one sentinel
       o << ",";
     }
     o << "\"" << run.evaluation.status_text() << "\"\n";
@@ -283,7 +286,7 @@ int run_sweep(const CommonOptions& o) {
            {"Eel_over_Eel_ref", num(row.eel_ratio)},
            {"Ep_over_Eel", num(row.ep_over_eel)},
            {"Fbreakage_over_Fmax_ref",
-            row.breakage ? num(row.breakage_over_fmax_ref) : nlohmann::ordered_json("no breakage")},
+            row.breakage ? num(row.breakage_over_fmax_ref) : nlohmann::ordered_json(nullptr)},
            {"n_over_n0", num(row.intact)}});
     j["table2"] = t;
   }

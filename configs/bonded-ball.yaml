@@ -11,3 +11,6 @@ simulate:
        velocity: [0, 0, -0.2 m/s], travel: 150 nm, reverse: true}
   duration: 1.6 us        # 0.75 us in, 0.75 us out, 0.1 us at rest
   records: 120
+damping:
+  local: 0                # dynamics is the point here: no local damping (the default 0.3 is the
+                          # quasi-static indentation's, docs/quasi-static.md)

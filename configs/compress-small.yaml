@@ -20,3 +20,6 @@ simulate:
     - {name: y+, point: [0, 5 um, 0], normal: [0, -1, 0], material: substrate}
   duration: 2.6 us        # 1.25 us down, 1.25 us back, then 0.1 us at rest
   records: 260
+damping:
+  local: 0                # dynamics is the point here: no local damping (the default 0.3 is the
+                          # quasi-static indentation's, docs/quasi-static.md)

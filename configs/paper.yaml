@@ -38,7 +38,7 @@ time:
   bond_fraction: 0.2      # and at most 0.2 x the bond limit 2/sqrt(k/m*)
 damping:
   global: 0 1/s           # no artificial damping (MODEL.md §6)
-  local: 0                # local (Cundall) damping alpha, MODEL.md §6a
+  local: 0.3              # local (Cundall) damping alpha, MODEL.md §6a (docs/quasi-static.md)
 aggregate:                # the paper aggregate, MODEL.md §8 (aggfit generate)
   structure: random       # centripetal aggregation; fcc / hcp balls also available
   particle_count: 3300
@@ -57,9 +57,18 @@ aggregate:                # the paper aggregate, MODEL.md §8 (aggfit generate)
 indentation:              # flat punch, MODEL.md §9
   speed: 0.25 m/s         # docs/quasi-static.md
   max_displacement: 600 nm
-  record_interval: 2 nm
-  start_gap: 1 nm
+  record_interval: 1 nm
+  start_gap: 12 nm        # beyond the vdW cut-off: the approach starts with nothing acting
   ramp: 20 nm             # speed-up from rest and slow-down at the turn (limits the impact)
+  quasi_static:           # equilibrium-controlled loading, MODEL.md §6a (docs/quasi-static.md)
+    kinetic_limit: 0.01   # hold while KE > 0.01 max(punch work, 1/2 M v^2)
+    resume_fraction: 0.1  # move on below 0.1 of that limit
+    max_hold: 1 us        # a hold longer than this ends, flagged
+  equilibrate:            # the equilibrated start, MODEL.md §8
+    local_damping: 0.7    # during the relaxation only
+    kinetic_tolerance: 1e-14  # relaxed below this kinetic / cohesive energy
+    min_steps: 2000
+    max_steps: 200000     # then stops, reported as not converged
   layer_spacing: 0.1      # Fig. 8 slices, in aggregate radii
   layers: 5
 breakage:

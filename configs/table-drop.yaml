@@ -11,3 +11,6 @@ simulate:
        velocity: [0, 0, -2 m/s], travel: 1 um, reverse: true}
   duration: 2 us
   records: 100
+damping:
+  local: 0                # dynamics is the point here: no local damping (the default 0.3 is the
+                          # quasi-static indentation's, docs/quasi-static.md)

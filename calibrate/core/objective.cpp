@@ -221,7 +221,7 @@ SeedRun Objective::run_seed(const Candidate& cand, std::size_t k) const {
     s.e_el = f.elastic_energy;
     s.e_pl = f.plastic_energy;
     s.breakage_ratio = f.breakage_ratio();
-    s.breakage_force = f.breakage_force.value_or(0.0);
+    s.breakage_force = f.breakage_force.value_or(std::nan(""));  // NaN: no breakage
     s.intact = f.intact_fraction;
   } catch (const std::exception& ex) {
     s.error = ex.what();
@@ -247,7 +247,7 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
     return e;
   }
   const double n = static_cast<double>(cand.seeds.size());
-  double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0;
+  double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0, broke = 0;
   for (const SeedRun& s : runs) {
     for (std::size_t g = 0; g < G; ++g) {
       e.curve[g] += s.loading[g] / n;
@@ -257,13 +257,13 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
     e_el += s.e_el;
     e_pl += s.e_pl;
     br += s.breakage_ratio;
-    bf += s.breakage_force;
+    if (std::isfinite(s.breakage_force)) bf += s.breakage_force, ++broke;
     intact += s.intact;
   }
   e.features = {f_max / n, e_el / n,
                 e_pl / n,  e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
                 br / n,    intact / n,
-                bf / n};
+                broke > 0 ? bf / broke : std::nan("")};  // over the seeds that broke
   try {
     score(e, cand.seeds.size());
     e.set_status(RunStatus::kOk);

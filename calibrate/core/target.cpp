@@ -1,5 +1,6 @@
 #include "calibrate/core/target.hpp"
 
+#include <cmath>
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -18,6 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 double breakage_ratio(double breakage_force, double f_max) {
+  // NaN (and the 0 or -1 of files before version 0.10) read as "no breakage".
   return breakage_force > 0 && f_max > 0 ? breakage_force / f_max : 1.0;
 }
 
@@ -102,8 +104,11 @@ void write_target_file(const std::string& path, const MeasuredTarget& t) {
       f.write_attribute(g, "F_max", t.f_max[k]);
       f.write_attribute(g, "E_el", t.e_el[k]);
       f.write_attribute(g, "E_pl", t.e_pl[k]);
-      // Ratio 1 stands for "no breakage"; 0 is what data.h5 writes then: both read back as 1.
-      f.write_attribute(g, "breakage_force", t.breakage_ratio[k] * t.f_max[k]);
+      // Ratio 1 stands for "no breakage" (a breakage at F_max itself scores the same), written
+      // as NaN, the files' one sentinel for it (docs/file-formats.md).
+      f.write_attribute(g, "breakage_force", t.breakage_ratio[k] < 1.0
+                                                 ? t.breakage_ratio[k] * t.f_max[k]
+                                                 : std::nan(""));
     }
     f.write_attribute("/mean", "curves", names);
   }

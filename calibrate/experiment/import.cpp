@@ -1,5 +1,6 @@
 #include "calibrate/experiment/import.hpp"
 
+#include <cmath>
 #include <algorithm>
 #include <cstdint>
 #include <optional>
@@ -172,7 +173,8 @@ void write_data_file(const std::string& path, const ImportResult& r) {
     f.write_attribute(g + "/clean", "E_el", c.energies.elastic);
     f.write_attribute(g + "/clean", "E_pl", c.energies.plastic);
     f.write_attribute(g + "/clean", "E_tot", c.energies.total);
-    f.write_attribute(g + "/clean", "breakage_force", c.breakage.found ? c.breakage.force : 0.0);
+    f.write_attribute(g + "/clean", "breakage_force",
+                      c.breakage.found ? c.breakage.force : std::nan(""));  // NaN: none
     f.create_group(g + "/branches");
     f.write(g + "/branches/loading", pairs(c.loading), 2, "m, N");
     if (c.hold.size() > 0) f.write(g + "/branches/hold", pairs(c.hold), 2, "m, N");

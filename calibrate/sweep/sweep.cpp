@@ -200,7 +200,7 @@ SweepResult Sweep::run(const std::function<void(long, std::size_t)>& progress) {
         row.ep_ratio = output_value(ev, "E_pl") / output_value(re, "E_pl");
         row.eel_ratio = output_value(ev, "E_el") / output_value(re, "E_el");
         row.ep_over_eel = output_value(ev, "E_pl") / output_value(ev, "E_el");
-        row.breakage = output_value(ev, "breakage_force") > 0;
+        row.breakage = std::isfinite(output_value(ev, "breakage_force"));  // NaN: none
         row.breakage_over_fmax_ref = output_value(ev, "breakage_force") / output_value(re, "F_max");
         row.intact = output_value(ev, "intact_bond_fraction");
         r.table.push_back(row);

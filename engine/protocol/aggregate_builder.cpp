@@ -120,6 +120,7 @@ Aggregate random_aggregate(const Config& c, const BuildProgress& progress) {
   o.wall_hamaker = 0.0;
   o.gravity = {};
   o.global_damping = c.number("aggregate.damping");
+  o.local_damping = 0.0;  // the aggregation has its own drag; damping.local is the test's
   o.pull_acceleration = c.number("aggregate.drift_speed") * o.global_damping;
   o.pull_centre = {};
   const double density = c.number("material.density");

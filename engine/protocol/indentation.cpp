@@ -135,6 +135,7 @@ void analyse(IndentationResult& r, double drop_fraction) {
 struct Equilibration {
   std::uint64_t steps = 0;
   double kinetic_ratio = 0;  // kinetic over cohesive energy at the end
+  bool converged = true;     // false: max_steps ran out above the tolerance
 };
 
 Equilibration equilibrate(System& s, const Config& c, const IndentationProgress& progress,
@@ -147,8 +148,8 @@ Equilibration equilibrate(System& s, const Config& c, const IndentationProgress&
   InteractionOptions relax = test;
   relax.rolling_friction = 0.0;
   s.set_interaction(relax);
-  s.set_damping(0.0, c.number("indentation.equilibrate.local_damping"));
   s.initialize();
+  s.set_damping(0.0, c.number("indentation.equilibrate.local_damping"));
   const double tolerance = c.number("indentation.equilibrate.kinetic_tolerance");
   const auto min_steps = static_cast<std::uint64_t>(c.integer("indentation.equilibrate.min_steps"));
   const auto max_steps = static_cast<std::uint64_t>(c.integer("indentation.equilibrate.max_steps"));
@@ -158,7 +159,11 @@ Equilibration equilibrate(System& s, const Config& c, const IndentationProgress&
   const std::uint64_t start = s.step_count();
   Equilibration e;
   constexpr std::uint64_t kChunk = 200;
-  while (true) {
+  // Local damping settles what forces drive; modes that cost nothing (an unbonded aggregate
+  // rolling on the substrate, a rattler nothing pulls) it cannot stop, so every tenth chunk
+  // starts from rest (a quench).
+  for (std::uint64_t chunk = 0;; ++chunk) {
+    if (chunk % 10 == 0) s.stop_particles();
     s.run(kChunk);
     e.steps = s.step_count() - start;
     e_ref = std::max(e_ref, std::fabs(s.vdw_energy()) + s.contact_energy());
@@ -169,11 +174,10 @@ Equilibration equilibrate(System& s, const Config& c, const IndentationProgress&
       progress(0.0, r);
     }
     if (e.steps >= min_steps && !(e.kinetic_ratio > tolerance)) break;
-    if (e.steps >= max_steps)
-      throw SimulationDiverged(
-          "the equilibrated start did not relax within indentation.equilibrate.max_steps = " +
-          std::to_string(max_steps) + " steps (kinetic energy " + std::to_string(e.kinetic_ratio) +
-          " of the cohesive energy)");
+    if (e.steps >= max_steps) {  // reported (converged = false), not fatal: see the docs
+      e.converged = false;
+      break;
+    }
   }
   s.stop_particles();
   s.set_interaction(test);
@@ -236,6 +240,7 @@ PreparedIndentation prepare_indentation(const Config& c, const Aggregate& aggreg
   const Equilibration relaxed = equilibrate(s, c, progress, r);
   r.equilibration_steps = relaxed.steps;
   r.equilibration_kinetic_ratio = relaxed.kinetic_ratio;
+  r.equilibration_converged = relaxed.converged;
   std::vector<Vec3> placed;
   top = -std::numeric_limits<double>::infinity();
   for (const std::size_t a : s.particles().id_order()) {

@@ -43,6 +43,7 @@ struct IndentationResult {
   // The equilibrated start (MODEL.md §8): its steps and its final kinetic / cohesive energy.
   std::uint64_t equilibration_steps = 0;
   double equilibration_kinetic_ratio = 0;
+  bool equilibration_converged = true;  // false: it stopped at max_steps above the tolerance
   // Equilibrium control (MODEL.md §6a): holds, those that ended unrelaxed, their total time (s).
   std::size_t holds = 0, unrelaxed_holds = 0;
   double hold_time = 0;

@@ -31,7 +31,9 @@ class PunchProtocol {
     double ramp = 0;              // travel over which the speed ramps up or down, m (0 = none)
     double start_gap = 0;         // punch face above the aggregate's top at the start, m
     // Equilibrium control (MODEL.md §6a): the punch holds when the kinetic energy exceeds
-    // kinetic_limit x max(punch work so far, 1/2 M v^2) and moves on (from rest, with the ramp)
+    // kinetic_limit x max(punch work so far, 1/2 M v^2) (the floor, the aggregate moving at the
+    // punch's speed, keeps the first touch from counting as an event) and moves on (from rest,
+    // with the ramp)
     // once it is below resume_fraction of that limit; a hold longer than max_hold ends unrelaxed
     // and is counted. kinetic_limit = 0: no holds.
     double kinetic_limit = 0;

@@ -2,6 +2,8 @@
 // back from aggregate.h5 and from a text table, bad input, and a killed run that leaves a
 // readable partial HDF5 file.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -84,6 +86,11 @@ TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {
   EXPECT_EQ(j["bond_count_initial"], g["bond_count"]);
   Hdf5File h5((run / "run.h5").string(), Hdf5File::Mode::kRead);
   EXPECT_GT(h5.read_doubles("/series/punch_force").size(), 10u);
+  EXPECT_EQ(h5.read_doubles("/series/hold").size(), h5.read_doubles("/series/h").size());
+  // "No breakage" is NaN in every file (JSON: null above), docs/file-formats.md.
+  EXPECT_TRUE(std::isnan(h5.read_double_attribute("/analysis", "breakage_force")));
+  for (const char* key : {"quasi_static", "equilibration"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["equilibration"]["converged"].get<bool>());
   EXPECT_TRUE(h5.exists("/snapshots/2/position")) << "h=0.5, max and end";
   EXPECT_TRUE(h5.exists("/analysis/layers/0/force"));
   std::ifstream x(run / "run.xdmf");

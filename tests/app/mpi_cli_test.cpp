@@ -16,6 +16,7 @@
 
 #include "engine/io/hdf5_file.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/close.hpp"
 #include "tests/support/study.hpp"
 
 namespace aggfit::testing {
@@ -50,13 +51,13 @@ void expect_same_journal(const fs::path& a, const fs::path& b) {
   Hdf5File fb((b / "journal.h5").string(), Hdf5File::Mode::kRead);
   EXPECT_EQ(fa.read_integers("/key"), fb.read_integers("/key"));
   for (const char* d : {"/x", "/objective", "/features", "/curve"})
-    EXPECT_EQ(fa.read_doubles(d), fb.read_doubles(d)) << d;
+    EXPECT_TRUE(BitwiseEqual(fa.read_doubles(d), fb.read_doubles(d))) << d;
 }
 
 // 60-particle models: about 0.1 s a candidate.
 const char* kModel =
     "aggregate: {structure: random, particle_count: 60}\n"
-    "indentation: {speed: 0.5 m/s, max_displacement: 50 nm}\n";
+    "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0}, equilibrate: {kinetic_tolerance: 1e-10}}\n";
 
 // `seeds` aggregate seeds per run: each is a unit of work of its own.
 std::string sweep_config(const std::string& name, int samples, int seeds = 1) {

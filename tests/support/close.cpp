@@ -1,6 +1,7 @@
 #include "tests/support/close.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace aggfit::testing {
 
@@ -12,6 +13,18 @@ namespace aggfit::testing {
   return ::testing::AssertionFailure()
          << "actual " << actual << " vs expected " << expected << ": |diff| = " << diff
          << " > tolerance " << tol << " (rel " << rel << ", abs " << abs_floor << ")";
+}
+
+::testing::AssertionResult BitwiseEqual(const std::vector<double>& actual,
+                                        const std::vector<double>& expected) {
+  if (actual.size() != expected.size())
+    return ::testing::AssertionFailure()
+           << "sizes " << actual.size() << " vs " << expected.size();
+  for (std::size_t k = 0; k < actual.size(); ++k)
+    if (std::memcmp(&actual[k], &expected[k], sizeof(double)) != 0)
+      return ::testing::AssertionFailure()
+             << "element " << k << ": " << actual[k] << " vs " << expected[k];
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace aggfit::testing

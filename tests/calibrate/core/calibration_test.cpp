@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "engine/config/config.hpp"
@@ -16,14 +17,16 @@
 namespace aggfit::testing {
 namespace {
 
-// 200 particles pressed 80 nm, two aggregates per candidate (common random numbers): a
-// candidate takes ~0.8 s. Truth N = 8 (a sixth of the bonds break), Nsf = 0.5,
+// 200 particles pressed 80 nm, two aggregates per candidate (common random numbers). These tests
+// are about the drivers, not the quasi-static physics (tests/engine/protocol has those): the
+// free-running punch (no holds) and a looser equilibrated start keep a candidate near a second. Truth N = 8 (a sixth of the bonds break), Nsf = 0.5,
 // A_H = 6.5e-20 J. Smaller aggregates break in all-or-nothing cascades: their objective is
 // too rough for any local driver (docs/calibration.md).
 const char* kTwin = R"(
 aggregate: {structure: random, particle_count: 200}
 bond: {strength_factor: 8, stiffness_factor: 0.5}
-indentation: {speed: 0.5 m/s, max_displacement: 80 nm}
+indentation: {speed: 0.5 m/s, max_displacement: 80 nm, quasi_static: {kinetic_limit: 0},
+              equilibrate: {kinetic_tolerance: 1e-10}}
 calibration:
   parameters:
     - {path: bond.strength_factor, lower: 2, upper: 50, scale: log, initial: 7}
@@ -127,7 +130,8 @@ TEST(Calibration, OtherSeedTruthInsideTheIntervalOrFlagged) {
 const char* kSmall = R"(
 aggregate: {structure: random, particle_count: 60}
 bond: {strength_factor: 8, stiffness_factor: 0.5}
-indentation: {speed: 0.5 m/s, max_displacement: 50 nm}
+indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0},
+              equilibrate: {kinetic_tolerance: 1e-10}}
 calibration:
   parameters:
     - {path: bond.strength_factor, lower: 2, upper: 50, scale: log}
@@ -182,7 +186,7 @@ TEST(Evaluator, SeedsInParallelGiveTheBitsOfOneAfterTheOther) {
       EXPECT_EQ(parallel[i].objective, one.objective);
       EXPECT_EQ(parallel[i].residuals, one.residuals);
       EXPECT_EQ(parallel[i].curve, one.curve);
-      EXPECT_EQ(parallel[i].features, one.features);
+      EXPECT_TRUE(BitwiseEqual(parallel[i].features, one.features));
     }
   }
 }

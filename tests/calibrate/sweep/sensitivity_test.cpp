@@ -112,7 +112,8 @@ TEST(Sobol, LinearModelIndices) {
 
 const char* kSmall = R"(
 aggregate: {structure: random, particle_count: 60}
-indentation: {speed: 0.5 m/s, max_displacement: 50 nm}
+indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0},
+              equilibrate: {kinetic_tolerance: 1e-10}}
 bond: {strength_factor: 20}
 )";
 
@@ -185,7 +186,8 @@ TEST(Sweep, ResumesAndExtendsWithoutRerunning) {
   const SweepResult more = Sweep(c, journal, 2).run();
   EXPECT_EQ(more.simulated, 3);  // only the new points
   for (std::size_t i = 0; i < 4; ++i)
-    EXPECT_EQ(more.runs[i].evaluation.features, first.runs[i].evaluation.features) << i;
+    EXPECT_TRUE(BitwiseEqual(more.runs[i].evaluation.features, first.runs[i].evaluation.features))
+        << i;
 }
 
 }  // namespace

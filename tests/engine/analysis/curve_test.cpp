@@ -70,6 +70,22 @@ TEST(Breakage, NoiseBelowTheThresholdIsIgnored) {
   EXPECT_TRUE(detect_breakage(b, 0.05).found);
 }
 
+TEST(Breakage, ADropWithEveryBondIntactIsRearrangementNotBreakage) {
+  // MODEL.md §10: with the simulated curve's broken-bond counts, a drop counts only if bonds
+  // broke during it (from the running maximum to the drop).
+  Branch b;
+  b.h = {0, 1, 2, 3, 4, 5, 6};
+  b.f = {0, 1, 2, 1.5, 2.5, 3, 2};
+  const std::vector<std::int64_t> rearranged = {0, 0, 0, 0, 0, 0, 4};
+  const Breakage r = detect_breakage(b, 0.05, rearranged);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.force, 3.0) << "the first drop (at h = 3) broke nothing; the second did";
+  EXPECT_EQ(r.displacement, 5.0);
+  const std::vector<std::int64_t> none = {0, 0, 0, 0, 0, 0, 0};
+  EXPECT_FALSE(detect_breakage(b, 0.05, none).found) << "no bond ever broke";
+  EXPECT_EQ(detect_breakage(b, 0.05).force, 2.0) << "a measured curve: every drop counts";
+}
+
 TEST(Structure, IntersectionVolumesAgainstClosedForms) {
   const double pi = 3.141592653589793;
   EXPECT_EQ(sphere_intersection_volume(1, 1, 2.5), 0.0);

@@ -55,28 +55,37 @@ TEST(BondedDimer, OscillatesWithThePeriodOfItsAxialSpring) {
   EXPECT_EQ(s->contact_count(), 0u) << "the gap stayed open";
 }
 
-TEST(BondedDimer, BreaksWhenPulledApartThenFeelsOnlyVanDerWaals) {
+TEST(BondedDimer, BreakageReleasesTheBondsLoadAndNothingElse) {
+  // MODEL.md §4–5 (decision 8): vdW acts between bonded particles too, so when the bond breaks
+  // the pair's force changes by the bond's own load and nothing else: continuous up to it.
   SystemOptions o = options_with(0.85, 0.4, 0.01);
   o.vdw.hamaker = 6.5e-20;
   o.bond.strength_factor = 0.1;
-  auto s = bonded_dimer(o, 2e-9, 2.0);
+  auto s = bonded_dimer(o, 2e-9, 0.1);  // ~0.4 pm a step: the bond takes a few steps
   ASSERT_EQ(s->bonds().intact_count(), 1u);
-  // Bonded: no vdW even at a 2 nm gap, and at rest the bond exerts nothing.
-  EXPECT_EQ(norm(s->particles().force[0]), 0.0) << "vdW never acts between bonded particles";
-  while (s->bonds().intact_count() == 1 && s->step_count() < 100000) s->step();
+  const Particles& p = s->particles();
+  // Bonded, at the creation gap, the bond unloaded: the force is the vdW attraction (+x on 0).
+  const double f0 = o.vdw.force(0.5 * kR, 2e-9);
+  EXPECT_TRUE(IsClose(p.force[p.index_of(0)].x, f0, 1e-12)) << "vdW acts on bonded pairs";
+  double before = 0.0, bond_load = 0.0, gap_before = 0.0;
+  while (s->bonds().intact_count() == 1 && s->step_count() < 100000) {
+    before = p.force[p.index_of(0)].x;
+    bond_load = s->bonds().state[0].normal_force;  // tension > 0 pulls 0 towards +x
+    gap_before = separation(*s) - 2 * kR;
+    s->step();
+  }
   ASSERT_EQ(s->bonds().intact_count(), 0u);
   EXPECT_EQ(s->bonds().mode[0], BondBreakMode::kTension);
-  EXPECT_EQ(s->bonds().broken_step[0], s->step_count() - 1);
   EXPECT_GT(s->broken_bond_energy(), 0.0);
-  // From the next step on the pair feels vdW only (it is apart: no Hertz contact).
-  s->step();
-  const Particles& p = s->particles();
-  const std::size_t a = p.index_of(0), b = p.index_of(1);
+  // The step the bond broke: the force is the vdW at the new gap, and it differs from the step
+  // before by the bond's load plus the vdW change over one step's motion.
   const double gap = separation(*s) - 2 * kR;
   ASSERT_LT(gap, o.vdw.cutoff);
-  const double expected = o.vdw.force(0.5 * kR, gap);
-  EXPECT_TRUE(IsClose(p.force[a].x, expected, 1e-12)) << "attraction pulls 0 towards +x";
-  EXPECT_TRUE(IsClose(p.force[b].x, -expected, 1e-12));
+  const double after = p.force[p.index_of(0)].x;
+  EXPECT_TRUE(IsClose(after, o.vdw.force(0.5 * kR, gap), 1e-12));
+  const double vdw_change = o.vdw.force(0.5 * kR, gap) - o.vdw.force(0.5 * kR, gap_before);
+  EXPECT_NEAR(after, before - bond_load + vdw_change, 1e-9 * bond_load);
+  EXPECT_GT(bond_load, 100.0 * std::fabs(vdw_change)) << "the bond's load is the step";
   EXPECT_EQ(s->contact_count(), 0u);
 }
 

@@ -108,11 +108,21 @@ TEST(Indentation, BitwiseTheSameAtOneAndTwoThreads) {
 // unscaled run and one scaled by s.
 struct Similarity {
   double curve = 0, ratio = 0, force = 0;
-  std::size_t intact_plain = 0, intact_scaled = 0;
+  std::size_t intact_plain = 0, intact_scaled = 0, bonds = 0;
 };
-Similarity compare_scaled(double s, bool ramp = false) {
+Similarity compare_scaled(double s, bool ramp = false, bool breaking = false) {
   Config c = indent_config(100.0);
   c.apply_override("indentation.max_displacement=20 nm");
+  if (breaking) {
+    // MODEL.md §7: a random aggregate (unbonded pairs inside the vdW cut-off), the walls' vdW
+    // (on by default), the equilibrated start, holds and bond breakage.
+    c.apply_override("aggregate.structure=random");
+    c.apply_override("aggregate.particle_count=120");
+    c.apply_override("aggregate.seed=3");
+    c.apply_override("bond.strength_factor=3");
+    c.apply_override("indentation.max_displacement=40 nm");
+    c.apply_override("indentation.speed=0.5 m/s");
+  }
   if (!ramp) c.apply_override("indentation.ramp=0 nm");  // 3x fewer steps for rounding to grow in
   const Aggregate a = build_aggregate(c);
   const IndentationResult plain = run_indentation(c, a);
@@ -123,13 +133,15 @@ Similarity compare_scaled(double s, bool ramp = false) {
   for (std::size_t k = 0; k < std::min(plain.series.size(), scaled.series.size()); ++k) {
     out.curve = std::max(out.curve, std::fabs(plain.series[k].punch_force / plain.max_force -
                                               scaled.series[k].punch_force / scaled.max_force));
-    out.curve = std::max(out.curve, std::fabs(plain.series[k].h - scaled.series[k].h) / 20e-9);
+    out.curve = std::max(out.curve, std::fabs(plain.series[k].h - scaled.series[k].h) /
+                                        plain.max_displacement);
   }
   const double r = plain.energies.plastic_over_elastic();
   out.ratio = std::fabs(scaled.energies.plastic_over_elastic() - r) / r;
   out.force = std::fabs(scaled.max_force - plain.max_force) / plain.max_force;
   out.intact_plain = plain.intact_final;
   out.intact_scaled = scaled.intact_final;
+  out.bonds = plain.bonds_initial;
   return out;
 }
 
@@ -142,6 +154,19 @@ TEST(Indentation, SimilarityTransformLeavesDimensionlessResultsUnchanged) {
   EXPECT_LT(exact.ratio, 1e-9);
   EXPECT_LT(exact.force, 1e-9);
   EXPECT_EQ(exact.intact_plain, exact.intact_scaled);
+}
+
+TEST(Indentation, SimilarityHoldsWithVdwBetweenUnbondedPairsWallVdwAndBreakage) {
+  // The same with everything that scales in more than one way: vdW between unbonded pairs
+  // within the cut-off and with both walls (A_H x s^4 against lengths x s), the equilibrated
+  // start and holds (kinetic energies against the cohesive energy and the work), bonds that
+  // break (strengths x s), the speed ramp. s = 4^10: agreement to 1e-9 (observed: 0).
+  const Similarity exact = compare_scaled(1048576.0, true, true);
+  EXPECT_LT(exact.curve, 1e-9);
+  EXPECT_LT(exact.ratio, 1e-9);
+  EXPECT_LT(exact.force, 1e-9);
+  EXPECT_EQ(exact.intact_plain, exact.intact_scaled);
+  EXPECT_LT(exact.intact_plain, exact.bonds) << "bonds must break for this to mean much";
 }
 
 TEST(Indentation, SimilarityTransformScalesTheSpeedRampToo) {

@@ -1,0 +1,136 @@
+// The quasi-static devices of MODEL.md §6a and the adhesion of §4: local damping (its force law
+// and its ledger entry), the equilibrium-controlled punch (holds begin over the kinetic limit,
+// end once relaxed, are marked in the curve, and a hold that cannot relax is flagged), and an
+// aggregate held by the substrate's vdW.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/protocol/aggregate_builder.hpp"
+#include "engine/protocol/indentation.hpp"
+#include "engine/protocol/punch_protocol.hpp"
+#include "tests/support/close.hpp"
+#include "tests/support/scenarios.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+TEST(LocalDamping, TakesAlphaOfTheUnbalancedForceAndBooksWhatItTakes) {
+  // One sphere under a constant force F (gravity g) starting at rest: with local damping the
+  // net force is (1 - alpha) F along the motion, so v(t) = (1 - alpha) g t exactly (Verlet is
+  // exact for constant acceleration), and the damping takes alpha F . dx, its ledger entry.
+  SystemOptions o = options_with(1.0, 0.0, 0.0);
+  o.gravity = {0, 0, -9.81e6};
+  o.local_damping = 0.3;
+  auto s = make_system(o);
+  s->particles().add(0, {0, 0, 0}, 200e-9, silica().density);
+  s->initialize();
+  // The first step starts at rest: no damping until it moves (sign(0) = 0).
+  s->run(1000);
+  const Particles& p = s->particles();
+  const double t = s->time(), dt = s->time_step();
+  const double g = 9.81e6;
+  // The first kick is undamped (v = 0 at the start): v = g dt/2 + (1 - alpha) g (t - dt/2).
+  EXPECT_TRUE(IsClose(p.velocity[0].z, -(g * 0.5 * dt + 0.7 * g * (t - 0.5 * dt)), 1e-12));
+  const double drop = -p.position[0].z;
+  const double work_by_gravity = p.mass[0] * g * drop;
+  const double ke = s->kinetic_energy();
+  const EnergyLedger e = s->energy_ledger();
+  EXPECT_GT(e.local_damping, 0.0);
+  // Energy: W_gravity = KE + local damping loss, to the trapezoid rule's accuracy (1e-3 here:
+  // the damping force switches on after the first half step).
+  EXPECT_TRUE(IsClose(work_by_gravity, ke + e.local_damping, 1e-3));
+  EXPECT_TRUE(IsClose(e.local_damping / work_by_gravity, 0.3, 2e-3));
+}
+
+Config small_indentation() {
+  Config c;
+  c.apply_override("aggregate.particle_count=120");
+  c.apply_override("aggregate.seed=3");
+  c.apply_override("bond.strength_factor=3");
+  c.apply_override("indentation.max_displacement=40 nm");
+  c.apply_override("indentation.speed=0.5 m/s");
+  return c;
+}
+
+TEST(EquilibriumControl, HoldsBeginOverTheLimitEndRelaxedAndAreMarked) {
+  Config c = small_indentation();
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult r = run_indentation(c, a);
+  ASSERT_GT(r.holds, 0u) << "bonds break here: the punch must have held";
+  EXPECT_EQ(r.unrelaxed_holds, 0u);
+  std::size_t began = 0, ended = 0;
+  for (std::size_t k = 0; k < r.series.size(); ++k) {
+    const IndentationSample& x = r.series[k];
+    if (x.hold == HoldMark::kBegan) {
+      ++began;
+      // The next sample closes the hold at the same punch position (it stood still).
+      ASSERT_LT(k + 1, r.series.size());
+      const IndentationSample& y = r.series[k + 1];
+      if (y.hold == HoldMark::kEnded) {
+        EXPECT_EQ(y.h, x.h);
+      }
+    }
+    ended += x.hold == HoldMark::kEnded;
+  }
+  EXPECT_EQ(began, r.holds);
+  EXPECT_GE(ended + 1, began) << "every hold ends (the last may end in the turn)";
+  // Outside holds the kinetic energy stays under the limit of 1 % of the punch work (after the
+  // first per cent of the work, where the floor 1/2 M v^2 rules).
+  EXPECT_LT(r.kinetic_to_work_ratio_max, 0.0101);
+  EXPECT_LT(r.energy_balance_error, 0.01) << "the ledger closes with local damping in it";
+  EXPECT_GT(r.ledger.local_damping, 0.0);
+}
+
+TEST(EquilibriumControl, AHoldThatCannotRelaxEndsFlagged) {
+  // No local damping and a hold limit of a few steps: holds time out, and are counted.
+  Config c = small_indentation();
+  c.apply_override("damping.local=0");
+  c.apply_override("indentation.quasi_static.max_hold=1 ns");
+  c.apply_override("indentation.quasi_static.kinetic_limit=1e-4");
+  const IndentationResult r = run_indentation(c, build_aggregate(c));
+  EXPECT_GT(r.unrelaxed_holds, 0u);
+  EXPECT_LE(r.unrelaxed_holds, r.holds);
+}
+
+TEST(EquilibriumControl, OffMeansNoHolds) {
+  Config c = small_indentation();
+  c.apply_override("indentation.quasi_static.kinetic_limit=0");
+  const IndentationResult r = run_indentation(c, build_aggregate(c));
+  EXPECT_EQ(r.holds, 0u);
+  for (const IndentationSample& x : r.series) EXPECT_EQ(x.hold, HoldMark::kNone);
+}
+
+// A bonded 19-particle cluster resting on the substrate, pushed sideways: with the substrate's
+// vdW it stays (adhesion holds it: friction needs a normal force, and only vdW gives one); with
+// wall vdW off the same push slides or rolls it away.
+double sideways_travel(double wall_hamaker) {
+  Config c;
+  c.apply_override("aggregate.structure=fcc");
+  c.apply_override("aggregate.particle_count=19");
+  c.apply_override("vdw.wall_hamaker=" + std::to_string(wall_hamaker) + " J");
+  c.apply_override("damping.local=0");
+  PreparedIndentation t = prepare_indentation(c, build_aggregate(c));
+  System& s = *t.system;
+  Particles& p = s.particles();
+  Vec3 start;
+  for (std::size_t a = 0; a < p.size(); ++a) start += p.position[a];
+  // The nudge: every particle at 0.05 m/s along x (kinetic energy 1e-2 of the cohesive energy
+  // with the substrate).
+  for (std::size_t a = 0; a < p.size(); ++a) p.velocity[a] = {0.05, 0, 0};
+  s.run(20000);
+  Vec3 end;
+  for (std::size_t a = 0; a < p.size(); ++a) end += p.position[a];
+  return (end.x - start.x) / static_cast<double>(p.size());
+}
+
+TEST(SubstrateAdhesion, AnAdheringAggregateDoesNotRollOffWhereANonAdheringOneDoes) {
+  const double held = sideways_travel(-1.0);  // default: vdw.wall_hamaker follows vdw.hamaker
+  const double free = sideways_travel(0.0);
+  std::printf("sideways travel: adhering %.3g nm, not adhering %.3g nm\n", held * 1e9, free * 1e9);
+  EXPECT_LT(std::fabs(held), 5e-9) << "held within a few nm by the substrate";
+  EXPECT_GT(std::fabs(free), 10.0 * std::fabs(held));
+}
+
+}  // namespace
+}  // namespace aggfit::testing
