@@ -56,9 +56,37 @@ indentation: {max_displacement: 40 nm, snapshots: [{at: 0.5}]}
 bond: {strength_factor: 100}
 )";
 
-nlohmann::json summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
+nlohmann::json summary_named(const fs::path& dir, const std::string& name) {
+  std::ifstream in(dir / name);
   return nlohmann::json::parse(in);
+}
+nlohmann::json summary(const fs::path& dir) { return summary_named(dir, "summary.json"); }
+
+TEST(IndentCli, SpeedStudyHalvesSpeedAndKineticLimitPerLocalDamping) {
+  // MODEL.md §6a: each level halves the speed and the kinetic limit; one series per alpha.
+  const std::string cfg = config_file(
+      "aggregate: {structure: random, particle_count: 60}\n"
+      "bond: {strength_factor: 3}\n"
+      "indentation: {speed: 0.5 m/s, max_displacement: 30 nm}\n");
+  const fs::path out = temp("study");
+  ASSERT_EQ(aggfit("indent " + cfg + " --speed-study --speed-levels 2 --local-damping 0,0.3 -o " +
+                   out.string()),
+            0);
+  const nlohmann::json j = summary_named(out, "speed_study.json");
+  ASSERT_EQ(j["runs"].size(), 4u);
+  EXPECT_EQ(j["runs"][0]["local_damping"], 0.0);
+  EXPECT_EQ(j["runs"][2]["local_damping"], 0.3);
+  EXPECT_EQ(j["runs"][1]["speed"].get<double>(), 0.5 * j["runs"][0]["speed"].get<double>());
+  EXPECT_EQ(j["runs"][1]["kinetic_limit"].get<double>(),
+            0.5 * j["runs"][0]["kinetic_limit"].get<double>());
+  for (int k : {0, 2}) {
+    ASSERT_EQ(j["runs"][k]["status"], "ok");
+    EXPECT_TRUE(j["runs"][k]["max_curve_difference_to_slower"].is_number());
+    EXPECT_TRUE(j["runs"][k].contains("unrelaxed_holds"));
+  }
+  EXPECT_TRUE(j["runs"][1]["max_curve_difference_to_slower"].is_null()) << "the slowest";
+  EXPECT_EQ(j["runs"][0]["local_damping_share_of_work"], 0.0);
+  EXPECT_GT(j["runs"][2]["local_damping_share_of_work"].get<double>(), 0.0);
 }
 
 TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {

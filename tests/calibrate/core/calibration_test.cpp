@@ -63,13 +63,17 @@ void expect_recovered(const CalibrationResult& r) {
     std::printf("  %s = %.4g [%.4g, %.4g]\n", e.path.c_str(), e.value, e.ci_low, e.ci_high);
   EXPECT_TRUE(IsClose(r.parameters[0].value, 8.0, 0.10)) << r.parameters[0].value;
   EXPECT_TRUE(IsClose(r.parameters[1].value, 0.5, 0.05)) << r.parameters[1].value;
-  // A_H barely changes a bonded aggregate's curve (vdW acts between unbonded pairs only):
-  // recovered, or reported as poorly identified.
+  // A_H moves a bonded aggregate's curve little (since step 10 it acts on bonded pairs and the
+  // walls too, and its interval has shrunk from the whole box to about a decade): recovered,
+  // or inside its interval, or reported as poorly identified.
   bool flagged = false;
   for (const auto& f : r.flags)
     flagged |=
         f.find("vdw.hamaker") != std::string::npos || f.find("flat direction") != std::string::npos;
-  EXPECT_TRUE(IsClose(r.parameters[2].value, 6.5e-20, 0.02) || flagged) << r.parameters[2].value;
+  const ParameterEstimate& ah = r.parameters[2];
+  EXPECT_TRUE(IsClose(ah.value, 6.5e-20, 0.02) || (ah.ci_low <= 6.5e-20 && 6.5e-20 <= ah.ci_high) ||
+              flagged)
+      << ah.value << " [" << ah.ci_low << ", " << ah.ci_high << "]";
 }
 
 TEST(Calibration, CeresRecoversTheTruth) {
@@ -82,7 +86,7 @@ TEST(Calibration, CeresRecoversTheTruth) {
 
 TEST(Calibration, BobyqaRecoversTheTruth) {
   const CalibrationResult r =
-      calibrate(twin("  driver: nlopt:LN_BOBYQA\n  max_evaluations: 40\n  nlopt: {starts: 2}\n"));
+      calibrate(twin("  driver: nlopt:LN_BOBYQA\n  max_evaluations: 50\n  nlopt: {starts: 1}\n"));
   expect_recovered(r);
   std::printf("bobyqa: %d evaluations, objective %.3g, N %.4g Nsf %.4g AH %.3g\n", r.evaluations,
               r.objective, r.parameters[0].value, r.parameters[1].value, r.parameters[2].value);
