@@ -107,6 +107,7 @@ int run_simulate(const CommonOptions& o) {
   j["particle_steps_per_second"] = wall_seconds > 0 ? ps / wall_seconds : 0.0;
   j["neighbor_builds"] = system->neighbors().builds();
   j["global_damping"] = system->options().global_damping;
+  j["local_damping"] = system->options().local_damping;
   j["contact_count"] = system->contact_count();
   j["wall_contact_count"] = system->wall_contact_count();
   j["coordination_number"] = system->coordination_number();

@@ -53,7 +53,12 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     for (double z : zetas)
       for (int k = 0; k < levels; ++k)
         cases.push_back({base.number("indentation.speed") / std::pow(2.0, k),
-                         limit / std::pow(2.0, k), z, a, {}, {}, 0.0});
+                         limit / std::pow(2.0, k),
+                         z,
+                         a,
+                         {},
+                         {},
+                         0.0});
   for (double z : zetas) Config(base).set_number("bond.damping_ratio", z);  // reject bad values now
   for (double a : alphas) Config(base).set_number("damping.local", a);
   OutputDir out(o.output);

@@ -278,16 +278,15 @@ int run_sweep(const CommonOptions& o) {
   if (!r.table.empty()) {
     nlohmann::ordered_json t = nlohmann::ordered_json::array();
     for (const Table2Row& row : r.table)
-      t.push_back(
-          {{"parameter", row.path},
-           {"value", row.value},
-           {"reference", row.reference},
-           {"Ep_over_Ep_ref", num(row.ep_ratio)},
-           {"Eel_over_Eel_ref", num(row.eel_ratio)},
-           {"Ep_over_Eel", num(row.ep_over_eel)},
-           {"Fbreakage_over_Fmax_ref",
-            row.breakage ? num(row.breakage_over_fmax_ref) : nlohmann::ordered_json(nullptr)},
-           {"n_over_n0", num(row.intact)}});
+      t.push_back({{"parameter", row.path},
+                   {"value", row.value},
+                   {"reference", row.reference},
+                   {"Ep_over_Ep_ref", num(row.ep_ratio)},
+                   {"Eel_over_Eel_ref", num(row.eel_ratio)},
+                   {"Ep_over_Eel", num(row.ep_over_eel)},
+                   {"Fbreakage_over_Fmax_ref", row.breakage ? num(row.breakage_over_fmax_ref)
+                                                            : nlohmann::ordered_json(nullptr)},
+                   {"n_over_n0", num(row.intact)}});
     j["table2"] = t;
   }
   auto indices = [&](const std::vector<double>& v) {

@@ -260,9 +260,12 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
     if (std::isfinite(s.breakage_force)) bf += s.breakage_force, ++broke;
     intact += s.intact;
   }
-  e.features = {f_max / n, e_el / n,
-                e_pl / n,  e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
-                br / n,    intact / n,
+  e.features = {f_max / n,
+                e_el / n,
+                e_pl / n,
+                e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
+                br / n,
+                intact / n,
                 broke > 0 ? bf / broke : std::nan("")};  // over the seeds that broke
   try {
     score(e, cand.seeds.size());

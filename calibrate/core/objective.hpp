@@ -73,7 +73,8 @@ MeasuredTarget no_data_target(double h_max, int grid_intervals = 100);
 struct SeedRun {
   std::string error;  // empty: ok
   std::vector<double> loading, unloading;
-  double f_max = 0, e_el = 0, e_pl = 0, breakage_ratio = 1, breakage_force = 0, intact = 1;  // breakage_force NaN: none
+  double f_max = 0, e_el = 0, e_pl = 0, breakage_ratio = 1, breakage_force = 0,
+         intact = 1;  // breakage_force NaN: none
   double wall_seconds = 0;
 };
 

@@ -1,7 +1,7 @@
 #include "calibrate/core/target.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -106,9 +106,9 @@ void write_target_file(const std::string& path, const MeasuredTarget& t) {
       f.write_attribute(g, "E_pl", t.e_pl[k]);
       // Ratio 1 stands for "no breakage" (a breakage at F_max itself scores the same), written
       // as NaN, the files' one sentinel for it (docs/file-formats.md).
-      f.write_attribute(g, "breakage_force", t.breakage_ratio[k] < 1.0
-                                                 ? t.breakage_ratio[k] * t.f_max[k]
-                                                 : std::nan(""));
+      f.write_attribute(
+          g, "breakage_force",
+          t.breakage_ratio[k] < 1.0 ? t.breakage_ratio[k] * t.f_max[k] : std::nan(""));
     }
     f.write_attribute("/mean", "curves", names);
   }

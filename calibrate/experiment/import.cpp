@@ -1,7 +1,7 @@
 #include "calibrate/experiment/import.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 

@@ -135,53 +135,52 @@ SchemaNode aggregate_section() {
 }
 
 SchemaNode indentation_section() {
-  return section("indentation", "flat-punch indentation, MODEL.md §9 (paper §2.2)",
-                 {
-                     number("speed", dim::kVelocity, 0.25, Rule::positive(),
-                            "punch speed, loading and unloading (docs/quasi-static.md chose it)"),
-                     number("max_displacement", dim::kLength, 600e-9, Rule::positive(),
-                            "h_max, displacement after first contact"),
-                     number("record_interval", dim::kLength, 1e-9, Rule::positive(),
-                            "punch travel between recorded samples"),
-                     number("start_gap", dim::kLength, 12e-9, Rule::nonnegative(),
-                            "gap between punch and aggregate top at the start (beyond the vdW "
-                            "cut-off: the approach begins with nothing acting)"),
-                     number("ramp", dim::kLength, 20e-9, Rule::nonnegative(),
-                            "punch travel over which it speeds up from rest (start, turn) and "
-                            "slows down before h_max; 0 = instant start (a shock)"),
-                     section(
-                         "quasi_static",
-                         "equilibrium-controlled loading, MODEL.md §6a (docs/quasi-static.md)",
-                         {
-                             number("kinetic_limit", dim::kNone, 1e-2, Rule::closed(0.0, 1.0),
-                                    "the punch holds while the kinetic energy exceeds this "
-                                    "fraction of max(punch work, 1/2 M v^2); 0 = never holds"),
-                             number("resume_fraction", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
-                                    "and moves on once it is below this fraction of the limit"),
-                             number("max_hold", dim::kTime, 1e-6, Rule::positive(),
-                                    "a hold that has not relaxed after this long ends, flagged"),
-                         }),
-                     section("equilibrate",
-                             "the equilibrated start, MODEL.md §8: relax on the substrate with "
-                             "every interaction on, then bond",
-                             {
-                                 number("local_damping", dim::kNone, 0.7, Rule::closed_open(0.0, 1.0),
-                                        "local damping alpha during the relaxation only"),
-                                 number("kinetic_tolerance", dim::kNone, 1e-14,
-                                        Rule::open_closed(0.0, 1.0),
-                                        "relaxed when the kinetic energy is below this fraction of "
-                                        "the cohesive energy"),
-                                 integer("min_steps", 2000, Rule::closed(0, 1e9),
-                                         "relax at least this many steps"),
-                                 integer("max_steps", 200000, Rule::closed(1, 1e9),
-                                         "stop there, reported as not converged"),
-                             }),
-                     list("snapshots", "extra snapshots on the loading branch (max and end always)",
-                          {number("at", dim::kNone, 0.5, Rule::closed(0.0, 1.0), "h / h_max")}),
-                     number("layer_spacing", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
-                            "layer force distribution: slice spacing in aggregate radii (Fig. 8)"),
-                     integer("layers", 5, Rule::closed(1, 100), "number of slices below the punch"),
-                 });
+  return section(
+      "indentation", "flat-punch indentation, MODEL.md §9 (paper §2.2)",
+      {
+          number("speed", dim::kVelocity, 0.25, Rule::positive(),
+                 "punch speed, loading and unloading (docs/quasi-static.md chose it)"),
+          number("max_displacement", dim::kLength, 600e-9, Rule::positive(),
+                 "h_max, displacement after first contact"),
+          number("record_interval", dim::kLength, 1e-9, Rule::positive(),
+                 "punch travel between recorded samples"),
+          number("start_gap", dim::kLength, 12e-9, Rule::nonnegative(),
+                 "gap between punch and aggregate top at the start (beyond the vdW "
+                 "cut-off: the approach begins with nothing acting)"),
+          number("ramp", dim::kLength, 20e-9, Rule::nonnegative(),
+                 "punch travel over which it speeds up from rest (start, turn) and "
+                 "slows down before h_max; 0 = instant start (a shock)"),
+          section("quasi_static",
+                  "equilibrium-controlled loading, MODEL.md §6a (docs/quasi-static.md)",
+                  {
+                      number("kinetic_limit", dim::kNone, 1e-2, Rule::closed(0.0, 1.0),
+                             "the punch holds while the kinetic energy exceeds this "
+                             "fraction of max(punch work, 1/2 M v^2); 0 = never holds"),
+                      number("resume_fraction", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
+                             "and moves on once it is below this fraction of the limit"),
+                      number("max_hold", dim::kTime, 1e-6, Rule::positive(),
+                             "a hold that has not relaxed after this long ends, flagged"),
+                  }),
+          section("equilibrate",
+                  "the equilibrated start, MODEL.md §8: relax on the substrate with "
+                  "every interaction on, then bond",
+                  {
+                      number("local_damping", dim::kNone, 0.7, Rule::closed_open(0.0, 1.0),
+                             "local damping alpha during the relaxation only"),
+                      number("kinetic_tolerance", dim::kNone, 1e-14, Rule::open_closed(0.0, 1.0),
+                             "relaxed when the kinetic energy is below this fraction of "
+                             "the cohesive energy"),
+                      integer("min_steps", 2000, Rule::closed(0, 1e9),
+                              "relax at least this many steps"),
+                      integer("max_steps", 200000, Rule::closed(1, 1e9),
+                              "stop there, reported as not converged"),
+                  }),
+          list("snapshots", "extra snapshots on the loading branch (max and end always)",
+               {number("at", dim::kNone, 0.5, Rule::closed(0.0, 1.0), "h / h_max")}),
+          number("layer_spacing", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
+                 "layer force distribution: slice spacing in aggregate radii (Fig. 8)"),
+          integer("layers", 5, Rule::closed(1, 100), "number of slices below the punch"),
+      });
 }
 
 SchemaNode import_section() {

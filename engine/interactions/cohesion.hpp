@@ -59,6 +59,7 @@ class Cohesion {
   double wall_energy(double r, double gap) const {
     return std::visit([&](const auto& l) { return l.energy(r, gap); }, wall_);
   }
+
  private:
   CohesionLaw pair_, wall_;
   bool pair_on_, wall_on_;

@@ -58,9 +58,9 @@ void Snapshotter::take(const System& s, const PunchProtocol& punch, const std::s
 }
 
 void Snapshotter::observe(const System& s, const PunchProtocol& punch, PunchEvent event) {
-  const bool loading_step = event == PunchEvent::kTurned ||
-                            ((event == PunchEvent::kMoving || event == PunchEvent::kHoldEnded) &&
-                             !punch.unloading());
+  const bool loading_step =
+      event == PunchEvent::kTurned ||
+      ((event == PunchEvent::kMoving || event == PunchEvent::kHoldEnded) && !punch.unloading());
   if (!loading_step) return;
   const double h = punch.h(s);
   while (next_ < marks_.size() && h >= marks_[next_]) {

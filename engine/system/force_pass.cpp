@@ -22,8 +22,8 @@ namespace aggfit {
 [[gnu::always_inline]] inline bool System::classify_pair(std::size_t q, ContactLane& lane,
                                                          PairLoad& load) {
   // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), cohesion within its slot's
-  // range (bonded or not). Overlapping pairs are handed back as a lane for the batched contact kernel; a
-  // separated pair is evaluated here (its history released, cohesion) and is true when it
+  // range (bonded or not). Overlapping pairs are handed back as a lane for the batched contact
+  // kernel; a separated pair is evaluated here (its history released, cohesion) and is true when it
   // exerts a load.
   const Particles& p = particles_;
   const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);

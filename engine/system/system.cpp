@@ -163,8 +163,8 @@ void System::initialize() {
   // Initialized before with the same particles and walls (bonds made on a relaxed aggregate, or
   // new damping): the contact states carry over, and the ranks stay (a rank change could turn a
   // pair round, and its history with it).
-  const bool carry = ever_initialized_ && wall_contact_.size() == n * walls_.size() &&
-                     losses_.size() == n;
+  const bool carry =
+      ever_initialized_ && wall_contact_.size() == n * walls_.size() && losses_.size() == n;
   if (!carry) {
     // Ranks (the summation order) in spatial order, ties by ID: neighbors get nearby ranks.
     // The cell is the particle diameter, not the interaction range: ranks, and so every bit

@@ -41,15 +41,15 @@ struct SystemOptions {
   double pull_acceleration = 0.0;  // m/s^2, >= 0
   Vec3 pull_centre;                // m
   double global_damping = 0.0;     // 1/s, >= 0; opt-in drag -c m v and -c I w, reported
-  double local_damping = 0.0;      // alpha in [0, 1); opt-in local damping (MODEL.md §6a), reported
-  double skin = 40e-9;             // m, > 0, neighbor-list skin
-  int threads = 1;                 // >= 1; results do not depend on it
-  bool sort_particles = true;      // re-sort storage spatially at each neighbor rebuild
-                                   // (locality); results do not depend on it either
-  double bond_fraction = 0.2;      // (0, 1]: time step <= bond_fraction x bond limit
+  double local_damping = 0.0;  // alpha in [0, 1); opt-in local damping (MODEL.md §6a), reported
+  double skin = 40e-9;         // m, > 0, neighbor-list skin
+  int threads = 1;             // >= 1; results do not depend on it
+  bool sort_particles = true;  // re-sort storage spatially at each neighbor rebuild
+                               // (locality); results do not depend on it either
+  double bond_fraction = 0.2;  // (0, 1]: time step <= bond_fraction x bond limit
   InteractionOptions interaction;
-  SolidBond::Params bond;     // MODEL.md §3
-  VanDerWaals vdw;  // MODEL.md §4, the cohesion law between particles (bonded or not)
+  SolidBond::Params bond;  // MODEL.md §3
+  VanDerWaals vdw;         // MODEL.md §4, the cohesion law between particles (bonded or not)
   // J: particle–wall vdW, the same law otherwise; 0 = off, < 0 = vdw.hamaker (the default, so
   // a calibration of A_H moves both).
   double wall_hamaker = -1.0;

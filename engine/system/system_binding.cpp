@@ -16,8 +16,7 @@ const BindingTable<SystemOptions>& system_binding() {
       // The engine's default is no damping (SystemOptions); the config's is the quasi-static
       // protocol's choice (docs/quasi-static.md).
       {"damping.local", &O::local_damping, dim::kNone, Rule::closed_open(0.0, 1.0),
-       "local (Cundall) damping alpha: F_d = -alpha |F_unbalanced| sign(v) per component",
-       0.3},
+       "local (Cundall) damping alpha: F_d = -alpha |F_unbalanced| sign(v) per component", 0.3},
       {"neighbor.skin", &O::skin, dim::kLength, Rule::positive(),
        "Verlet skin; the list is rebuilt after skin/2 of motion"},
       // The sentinel < 0 is resolved by SystemOptions::resolved_wall_hamaker.

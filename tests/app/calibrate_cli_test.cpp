@@ -27,7 +27,8 @@ fs::path temp(const std::string& name) { return test_temp("aggfit_calibrate_", n
 std::string config(const std::string& extra = "") {
   const fs::path p = temp("cal.yaml");
   std::ofstream(p) << "aggregate: {structure: random, particle_count: 60}\n"
-                      "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0}, equilibrate: {kinetic_tolerance: 1e-10}}\n"
+                      "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: "
+                      "{kinetic_limit: 0}, equilibrate: {kinetic_tolerance: 1e-10}}\n"
                       "calibration:\n"
                       "  data: "
                    << AGGFIT_SOURCE_DIR

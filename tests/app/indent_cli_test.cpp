@@ -2,14 +2,13 @@
 // back from aggregate.h5 and from a text table, bad input, and a killed run that leaves a
 // readable partial HDF5 file.
 #include <gtest/gtest.h>
-
-#include <cmath>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

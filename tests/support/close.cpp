@@ -18,8 +18,7 @@ namespace aggfit::testing {
 ::testing::AssertionResult BitwiseEqual(const std::vector<double>& actual,
                                         const std::vector<double>& expected) {
   if (actual.size() != expected.size())
-    return ::testing::AssertionFailure()
-           << "sizes " << actual.size() << " vs " << expected.size();
+    return ::testing::AssertionFailure() << "sizes " << actual.size() << " vs " << expected.size();
   for (std::size_t k = 0; k < actual.size(); ++k)
     if (std::memcmp(&actual[k], &expected[k], sizeof(double)) != 0)
       return ::testing::AssertionFailure()

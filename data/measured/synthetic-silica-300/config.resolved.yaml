@@ -22,7 +22,7 @@ vdw:
   hamaker: 6.5e-20 J
   min_separation: 4e-10 m
   cutoff: 1e-08 m
-  wall_hamaker: 0 J
+  wall_hamaker: -1 J
 substrate:
   youngs_modulus: 6.3e+10 Pa
   poisson_ratio: 0.22
@@ -37,10 +37,11 @@ time:
 gravity: [0 m/s^2, 0 m/s^2, 0 m/s^2]
 damping:
   global: 0 1/s
+  local: 0.3
 neighbor:
   skin: 4e-08 m
 parallel:
-  threads: 2
+  threads: 1
 simulate:
   source: "packing"
   table: ""
@@ -81,8 +82,17 @@ indentation:
   speed: 0.25 m/s
   max_displacement: 1.5e-07 m
   record_interval: 1e-09 m
-  start_gap: 1e-09 m
+  start_gap: 1.2e-08 m
   ramp: 2e-08 m
+  quasi_static:
+    kinetic_limit: 0.01
+    resume_fraction: 0.1
+    max_hold: 1e-06 s
+  equilibrate:
+    local_damping: 0.7
+    kinetic_tolerance: 1e-14
+    min_steps: 2000
+    max_steps: 200000
   snapshots:
     []
   layer_spacing: 0.1
@@ -132,5 +142,52 @@ synthetic:
   force_offset: 5e-07 N
   contact_scatter: 3e-09 m
   drift_rate: 5e-11 m/s
+calibration:
+  data: ""
+  parameters:
+    []
+  driver: "global+local"
+  aggregate_seeds: 1
+  first_seed: 1
+  fresh_seeds: 3
+  max_evaluations: 200
+  threads: 0
+  profile_points: 7
+  objective:
+    loading_weight: 1
+    unloading_weight: 1
+    use_sd: true
+    sd_floor: 0.01
+    ep_over_eel_weight: 0
+    breakage_weight: 0
+    fmax_weight: 0
+  nlopt:
+    starts: 2
+    xtol_rel: 0.001
+    ftol_rel: 1e-04
+    initial_step: 0.1
+  ceres:
+    step: 0.02
+    central: false
+    max_iterations: 30
+    starts: 1
+  global:
+    design: "sobol"
+    points: 12
+    refine: 1
+    local: "ceres"
+    seed: 1
+sweep:
+  design: "one-at-a-time"
+  parameters:
+    []
+  outputs: "F_max, E_el, E_pl, Ep_over_Eel, breakage_force, intact_bond_fraction"
+  samples: 16
+  levels: 4
+  seed: 1
+  bootstrap: 200
+  aggregate_seeds: 1
+  first_seed: 1
+  threads: 0
 similarity:
   scale: 1

@@ -19,9 +19,9 @@ namespace {
 
 // 200 particles pressed 80 nm, two aggregates per candidate (common random numbers). These tests
 // are about the drivers, not the quasi-static physics (tests/engine/protocol has those): the
-// free-running punch (no holds) and a looser equilibrated start keep a candidate near a second. Truth N = 8 (a sixth of the bonds break), Nsf = 0.5,
-// A_H = 6.5e-20 J. Smaller aggregates break in all-or-nothing cascades: their objective is
-// too rough for any local driver (docs/calibration.md).
+// free-running punch (no holds) and a looser equilibrated start keep a candidate near a second.
+// Truth N = 8 (a sixth of the bonds break), Nsf = 0.5, A_H = 6.5e-20 J. Smaller aggregates break in
+// all-or-nothing cascades: their objective is too rough for any local driver (docs/calibration.md).
 const char* kTwin = R"(
 aggregate: {structure: random, particle_count: 200}
 bond: {strength_factor: 8, stiffness_factor: 0.5}

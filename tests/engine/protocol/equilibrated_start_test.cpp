@@ -40,7 +40,8 @@ TEST_P(EquilibratedStart, PunchFarAwayNothingBreaksAndNothingMoves) {
   ASSERT_GT(t.result.bonds_initial, 300u);
   // The steps of a 100 nm indentation at the default speed (the punch does not move here).
   const double travel = c.number("indentation.start_gap") + 2.0 * 100e-9;
-  const auto steps = static_cast<std::uint64_t>(travel / c.number("indentation.speed") / s.time_step());
+  const auto steps =
+      static_cast<std::uint64_t>(travel / c.number("indentation.speed") / s.time_step());
   // Round-off level: the relaxation stops below kinetic_tolerance (1e-12) of the cohesive
   // energy; the bonded aggregate must stay there (an aggregate that starts to fall apart
   // reaches 1e-6 and more within a few hundred steps).

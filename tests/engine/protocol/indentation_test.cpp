@@ -133,8 +133,8 @@ Similarity compare_scaled(double s, bool ramp = false, bool breaking = false) {
   for (std::size_t k = 0; k < std::min(plain.series.size(), scaled.series.size()); ++k) {
     out.curve = std::max(out.curve, std::fabs(plain.series[k].punch_force / plain.max_force -
                                               scaled.series[k].punch_force / scaled.max_force));
-    out.curve = std::max(out.curve, std::fabs(plain.series[k].h - scaled.series[k].h) /
-                                        plain.max_displacement);
+    out.curve = std::max(
+        out.curve, std::fabs(plain.series[k].h - scaled.series[k].h) / plain.max_displacement);
   }
   const double r = plain.energies.plastic_over_elastic();
   out.ratio = std::fabs(scaled.energies.plastic_over_elastic() - r) / r;
