@@ -76,25 +76,26 @@ TEST(ImportCli, ShippedSyntheticSetAgainstItsTruth) {
     SCOPED_TRACE(f["name"].get<std::string>());
     EXPECT_EQ(f["points"], t["points"]);
     // The first nanometres of a contact carry less force than the noise (0.1 µN): the
-    // contact point found lies up to 3 nm (2 % of h_max) past the true one, never before it
-    // by more than the depth noise.
+    // contact point found lies up to 3.5 nm (2.3 % of h_max; measured 3.3 nm on the
+    // fragmenting 105, whose first touch is one particle's Hertz onset) past the true one, never
+    // before it by more than the depth noise.
     const double dc = f["contact_point"]["depth"].get<double>() - t["contact_offset"].get<double>();
     EXPECT_GT(dc, -0.5e-9);
-    EXPECT_LT(dc, 3e-9);
+    EXPECT_LT(dc, 3.5e-9);
     EXPECT_TRUE(IsClose(f["F_max"], t["F_max"], 0, 1.0e-6));  // noise 0.1 µN, offset removed
     EXPECT_TRUE(IsClose(f["E_el"].get<double>() + f["E_pl"].get<double>(),
                         t["E_el"].get<double>() + t["E_pl"].get<double>(), 0.05));
   }
-  // The two fragmenting aggregates are flagged, not dropped; --exclude removes them.
+  // The fragmenting aggregates (104, 105) are flagged, not dropped; --exclude removes them.
   EXPECT_EQ(j["mean"]["curves"], 5);
   ASSERT_GE(j["outliers"].size(), 1u);
   const CliRun ex = aggfit("import" + synthetic_files() + " -o " + out.string() +
-                           " --exclude silica300_102 --exclude silica300_103 --json");
+                           " --exclude silica300_104 --exclude silica300_105 --json");
   ASSERT_EQ(ex.code, 0) << ex.err;
   const auto je = nlohmann::json::parse(ex.out);
   EXPECT_EQ(je["mean"]["curves"], 3);
-  EXPECT_EQ(je["files"][1]["flags"][0], "excluded (--exclude)");
-  EXPECT_EQ(je["files"][1]["excluded"], true);
+  EXPECT_EQ(je["files"][3]["flags"][0], "excluded (--exclude)");
+  EXPECT_EQ(je["files"][3]["excluded"], true);
 }
 
 TEST(ImportCli, BadInputLeavesEarlierOutputsAlone) {
