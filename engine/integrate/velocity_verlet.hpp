@@ -41,7 +41,6 @@ class VelocityVerlet {
   double global_dissipation(const std::vector<std::size_t>& id_order) const;
   double local_dissipation(const std::vector<std::size_t>& id_order) const;
 
-  const Damping& damping() const { return damping_; }
   void set_damping(const Damping& d) { damping_ = d; }
 
  private:

@@ -184,20 +184,6 @@ Equilibration equilibrate(System& s, const Config& c, const IndentationProgress&
   return e;
 }
 
-// Ledger entries since `start`.
-EnergyLedger since(const EnergyLedger& now, const EnergyLedger& start) {
-  EnergyLedger e = now;
-  e.wall_work -= start.wall_work;
-  e.contact_damping -= start.contact_damping;
-  e.friction -= start.friction;
-  e.rolling_friction -= start.rolling_friction;
-  e.bond_damping -= start.bond_damping;
-  e.global_damping -= start.global_damping;
-  e.local_damping -= start.local_damping;
-  e.bond_breakage -= start.bond_breakage;
-  return e;
-}
-
 }  // namespace
 
 PreparedIndentation prepare_indentation(const Config& c, const Aggregate& aggregate,
@@ -308,7 +294,7 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   r.unrelaxed_holds = protocol.unrelaxed_holds();
   r.hold_time = protocol.hold_time();
   r.bonds = s.bonds();
-  r.ledger = since(s.energy_ledger(), ledger_start);
+  r.ledger = s.energy_ledger().since(ledger_start);
   r.kinetic_end = s.kinetic_energy();
   r.strain_end = s.potential_energy();
   return r;

@@ -126,12 +126,16 @@ void System::make_laws() {
   }
 }
 
-void System::set_interaction(const InteractionOptions& interaction) {
-  SystemOptions o = options_;
-  o.interaction = interaction;
+void System::replace_options(const SystemOptions& o) {
   if (const std::string error = o.validate(); !error.empty())
     throw std::invalid_argument("SystemOptions." + error);
   options_ = o;
+}
+
+void System::set_interaction(const InteractionOptions& interaction) {
+  SystemOptions o = options_;
+  o.interaction = interaction;
+  replace_options(o);
   make_laws();
 }
 
@@ -139,9 +143,7 @@ void System::set_damping(double global, double local) {
   SystemOptions o = options_;
   o.global_damping = global;
   o.local_damping = local;
-  if (const std::string error = o.validate(); !error.empty())
-    throw std::invalid_argument("SystemOptions." + error);
-  options_ = o;
+  replace_options(o);
   integrator_.set_damping({global, local});
 }
 
@@ -237,19 +239,6 @@ void System::rebuild_neighbors() {
   pair_load_.assign(pairs, PairLoad{});
   pair_contact_.assign(pairs);
   pair_loaded_.assign(pairs, 0);
-  pair_bond_.assign(pairs, -1);
-  if (bonds_.intact_count() > 0) {
-    std::unordered_map<std::uint64_t, std::int32_t> bonded;
-    bonded.reserve(bonds_.intact_count());
-    for (std::size_t b = 0; b < bonds_.size(); ++b)
-      if (bonds_.intact[b])
-        bonded.emplace(pair_key(bonds_.id_i[b], bonds_.id_j[b]), static_cast<std::int32_t>(b));
-    for (std::size_t q = 0; q < pairs; ++q) {
-      auto it = bonded.find(
-          pair_key(particles_.id[neighbors_.first(q)], particles_.id[neighbors_.second(q)]));
-      if (it != bonded.end()) pair_bond_[q] = it->second;
-    }
-  }
   if (carried.empty()) return;
   for (std::size_t q = 0; q < pairs; ++q) {
     auto it = carried.find(

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/bonds/bond_table.hpp"
@@ -83,6 +84,20 @@ struct EnergyLedger {
   double dissipated() const {
     return contact_damping + friction + rolling_friction + bond_damping + global_damping +
            local_damping + bond_breakage;
+  }
+  // Every entry of this ledger minus `start`'s: the budget since `start` was taken.
+  EnergyLedger since(const EnergyLedger& start) const {
+    EnergyLedger e = *this;
+    for (auto [entry, before] : {std::pair{&e.wall_work, start.wall_work},
+                                 {&e.contact_damping, start.contact_damping},
+                                 {&e.friction, start.friction},
+                                 {&e.rolling_friction, start.rolling_friction},
+                                 {&e.bond_damping, start.bond_damping},
+                                 {&e.global_damping, start.global_damping},
+                                 {&e.local_damping, start.local_damping},
+                                 {&e.bond_breakage, start.bond_breakage}})
+      *entry -= before;
+    return e;
   }
 };
 
@@ -189,10 +204,6 @@ class System {
   template <class Emit>
   void bond_batch(const std::uint32_t* list, int count, BondResult* results, Emit&& emit);
   void refresh_intact_list();
-  bool pair_bonded(std::size_t q) const {
-    const std::int32_t b = pair_bond_[q];
-    return b >= 0 && bonds_.intact[static_cast<std::size_t>(b)];
-  }
   ContactBatchContext contact_context();
   void break_bond(std::size_t b, const BondResult& r);
   // Adds particle a's wall contacts and wall cohesion (recording each wall's share).
@@ -204,6 +215,8 @@ class System {
   std::vector<std::size_t> spatial_order(double cell) const;
   void check_finite() const;
   void make_laws();  // laws_ from materials_ and options_.interaction
+  // Validates `o` (throwing std::invalid_argument naming the field) and makes it the options.
+  void replace_options(const SystemOptions& o);
   // Gravity plus the centripetal pull on particle a: the first term of its force sum.
   Vec3 body_force(std::size_t a) const;
 
@@ -221,10 +234,9 @@ class System {
   std::vector<std::size_t> id_order_;    // storage indices by ID (outputs, energy sums)
   std::vector<std::size_t> rank_order_;  // storage indices by rank (the force pass)
 
-  // Per listed pair (indexed like the neighbor list): the contact slot's state, the bond of the
-  // pair (or -1) and, with several threads, the pair's load and whether it is valid this step.
+  // Per listed pair (indexed like the neighbor list): the contact slot's state and, with several
+  // threads, the pair's load and whether it is valid this step.
   ContactStates pair_contact_;
-  std::vector<std::int32_t> pair_bond_;
   std::vector<PairLoad> pair_load_;
   std::vector<std::uint8_t> pair_loaded_;
   // Bonds: the table (the bond slot's per-pair state).
