@@ -61,7 +61,8 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
   j["quasi_static"] = {{"holds", r.holds},
                        {"unrelaxed_holds", r.unrelaxed_holds},
                        {"hold_time", r.hold_time},
-                       {"kinetic_limit", c.number("indentation.quasi_static.kinetic_limit")}};
+                       {"kinetic_limit", c.number("indentation.quasi_static.kinetic_limit")},
+                       {"kinetic_floor", c.number("indentation.quasi_static.kinetic_floor")}};
   j["equilibration"] = {{"steps", r.equilibration_steps},
                         {"kinetic_over_cohesive_energy", r.equilibration_kinetic_ratio},
                         {"converged", r.equilibration_converged}};

@@ -41,19 +41,21 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   std::vector<double> alphas = local_dampings;
   if (alphas.empty()) alphas.push_back(base.number("damping.local"));
   const double limit = base.number("indentation.quasi_static.kinetic_limit");
+  const double floor = base.number("indentation.quasi_static.kinetic_floor");
   struct Case {
-    double speed, kinetic_limit, zeta, alpha;
+    double speed, kinetic_limit, kinetic_floor, zeta, alpha;
     IndentationResult result;
     std::string error;
     double wall = 0;
   };
   std::vector<Case> cases;
-  // Each level halves the speed and the kinetic limit together (MODEL.md §6a).
+  // Each level halves the speed and the kinetic limit (and its floor) together (MODEL.md §6a).
   for (double a : alphas)
     for (double z : zetas)
       for (int k = 0; k < levels; ++k)
         cases.push_back({base.number("indentation.speed") / std::pow(2.0, k),
                          limit / std::pow(2.0, k),
+                         floor / std::pow(2.0, k),
                          z,
                          a,
                          {},
@@ -78,6 +80,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       cfg.set_number("bond.damping_ratio", c.zeta);
       cfg.set_number("damping.local", c.alpha);
       cfg.set_number("indentation.quasi_static.kinetic_limit", c.kinetic_limit);
+      cfg.set_number("indentation.quasi_static.kinetic_floor", c.kinetic_floor);
       cfg.apply_override("parallel.threads=1");
       c.result = run_indentation(cfg, aggregate);
     } catch (const std::exception& e) {

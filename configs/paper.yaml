@@ -61,7 +61,8 @@ indentation:              # flat punch, MODEL.md §9
   start_gap: 12 nm        # beyond the vdW cut-off: the approach starts with nothing acting
   ramp: 20 nm             # speed-up from rest and slow-down at the turn (limits the impact)
   quasi_static:           # equilibrium-controlled loading, MODEL.md §6a (docs/quasi-static.md)
-    kinetic_limit: 0.01   # hold while KE > 0.01 max(punch work, 1/2 M v^2)
+    kinetic_limit: 0.01   # hold while KE > max(0.01 punch work, 0.01 x 1/2 M v^2)
+    kinetic_floor: 0.01   # the second 0.01: M the aggregate's mass, v the punch speed
     resume_fraction: 0.1  # move on below 0.1 of that limit
     max_hold: 1 us        # a hold longer than this ends, flagged
   equilibrate:            # the equilibrated start, MODEL.md §8

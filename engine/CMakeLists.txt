@@ -31,6 +31,7 @@ add_library(aggfit_engine STATIC
   analysis/curve.cpp
   analysis/resample.cpp
   protocol/indentation.cpp
+  protocol/relaxed_start.cpp
   protocol/punch_protocol.cpp
   protocol/indentation_recorders.cpp
   protocol/indentation_summary.cpp

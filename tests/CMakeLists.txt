@@ -32,7 +32,7 @@ aggfit_test(bond_test engine/bonds/solid_bond_test.cpp engine/bonds/bonded_syste
 aggfit_test(analysis_test engine/analysis/curve_test.cpp engine/analysis/force_analysis_test.cpp)
 aggfit_test(protocol_test engine/protocol/indentation_test.cpp
   engine/protocol/indentation_summary_test.cpp engine/protocol/equilibrated_start_test.cpp
-  engine/protocol/quasi_static_test.cpp)
+  engine/protocol/quasi_static_test.cpp engine/protocol/relaxed_start_test.cpp)
 aggfit_test(indent_cli_test app/indent_cli_test.cpp)
 target_link_libraries(indent_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(indent_cli_test aggfit)

@@ -155,7 +155,10 @@ SchemaNode indentation_section() {
                   {
                       number("kinetic_limit", dim::kNone, 1e-2, Rule::closed(0.0, 1.0),
                              "the punch holds while the kinetic energy exceeds this "
-                             "fraction of max(punch work, 1/2 M v^2); 0 = never holds"),
+                             "fraction of the punch work (and the floor); 0 = never holds"),
+                      number("kinetic_floor", dim::kNone, 1e-2, Rule::closed(0.0, 1e3),
+                             "the limit is at least this fraction of 1/2 M v^2, the "
+                             "aggregate moving at the punch's speed (docs/decisions.md 47)"),
                       number("resume_fraction", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
                              "and moves on once it is below this fraction of the limit"),
                       number("max_hold", dim::kTime, 1e-6, Rule::positive(),

@@ -7,6 +7,7 @@
 #include "engine/config/system_from_config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/protocol/punch_protocol.hpp"
+#include "engine/protocol/relaxed_start.hpp"
 
 namespace aggfit {
 namespace {
@@ -128,107 +129,29 @@ void analyse(IndentationResult& r, double drop_fraction) {
   r.energy_balance_error = w != 0.0 ? std::fabs(imbalance) / std::fabs(w) : 0.0;
 }
 
-// The equilibrated start (MODEL.md §8, decision 10): the unbonded aggregate relaxes on the
-// substrate with every interaction of the test on (contacts, vdW between all pairs and with the
-// substrate, gravity) under local damping, until its kinetic energy is below the tolerance;
-// then it is stopped and bonded, so the bonds start stress-free in a state of equilibrium.
-struct Equilibration {
-  std::uint64_t steps = 0;
-  double kinetic_ratio = 0;  // kinetic over cohesive energy at the end
-  bool converged = true;     // false: max_steps ran out above the tolerance
-};
-
-Equilibration equilibrate(System& s, const Config& c, const IndentationProgress& progress,
-                          IndentationResult& r) {
-  // Rolling friction (EDEM's constant directional torque) acts on spinning particles only: at
-  // rest it holds nothing, so a state it holds while creeping is no equilibrium of the test's
-  // model, and the bonds would inherit its torques the moment the particles stop. The
-  // relaxation runs without it and ends where the contact forces alone balance every torque.
-  const InteractionOptions test = s.options().interaction;
-  InteractionOptions relax = test;
-  relax.rolling_friction = 0.0;
-  s.set_interaction(relax);
-  s.initialize();
-  s.set_damping(0.0, c.number("indentation.equilibrate.local_damping"));
-  const double tolerance = c.number("indentation.equilibrate.kinetic_tolerance");
-  const auto min_steps = static_cast<std::uint64_t>(c.integer("indentation.equilibrate.min_steps"));
-  const auto max_steps = static_cast<std::uint64_t>(c.integer("indentation.equilibrate.max_steps"));
-  // The energy scale: the cohesive energy of the aggregate (its vdW wells) plus the strain its
-  // contacts take from them; without cohesion nothing pulls, and a floor of round-off size.
-  double e_ref = std::fabs(s.vdw_energy()) + s.contact_energy();
-  const std::uint64_t start = s.step_count();
-  Equilibration e;
-  constexpr std::uint64_t kChunk = 200;
-  // Local damping settles what forces drive; modes that cost nothing (an unbonded aggregate
-  // rolling on the substrate, a rattler nothing pulls) it cannot stop, so every tenth chunk
-  // starts from rest (a quench).
-  for (std::uint64_t chunk = 0;; ++chunk) {
-    if (chunk % 10 == 0) s.stop_particles();
-    s.run(kChunk);
-    e.steps = s.step_count() - start;
-    e_ref = std::max(e_ref, std::fabs(s.vdw_energy()) + s.contact_energy());
-    const double ke = s.kinetic_energy();
-    e.kinetic_ratio = e_ref > 0.0 ? ke / e_ref : 0.0;
-    if (progress) {
-      r.steps = e.steps;
-      progress(0.0, r);
-    }
-    if (e.steps >= min_steps && !(e.kinetic_ratio > tolerance)) break;
-    if (e.steps >= max_steps) {  // reported (converged = false), not fatal: see the docs
-      e.converged = false;
-      break;
-    }
-  }
-  s.stop_particles();
-  s.set_interaction(test);
-  return e;
-}
-
 }  // namespace
 
 PreparedIndentation prepare_indentation(const Config& c, const Aggregate& aggregate,
                                         const IndentationProgress& progress) {
-  PreparedIndentation t;
-  IndentationResult& r = t.result;
-  const SystemOptions options = system_options(c);
-  t.system = std::make_unique<System>(options, materials(c));
-  System& s = *t.system;
-  const double density = c.number("material.density");
-  // Place the aggregate: centred on the load axis (x = y = 0), resting on the substrate z = 0.
-  Vec3 centroid;
-  double bottom = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < aggregate.size(); ++k) {
-    centroid += aggregate.position[k];
-    bottom = std::min(bottom, aggregate.position[k].z - aggregate.radius[k]);
-  }
-  centroid *= 1.0 / static_cast<double>(aggregate.size());
-  const Vec3 shift{-centroid.x, -centroid.y, -bottom};
-  double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < aggregate.size(); ++k) {
-    const Vec3 x = aggregate.position[k] + shift;
-    top = std::max(top, x.z + aggregate.radius[k]);
-    s.particles().add(static_cast<ParticleId>(k), x, aggregate.radius[k], density,
-                      kParticleMaterial);
-  }
-
-  PlaneWall substrate, punch;
-  substrate.name = "substrate";
-  substrate.material = kSubstrateMaterial;
-  punch.name = "punch";
-  punch.material = kPunchMaterial;
-  punch.normal = {0, 0, -1};
-  const double gap = c.number("indentation.start_gap");
-  // Out of reach while the aggregate relaxes; placed `gap` above its relaxed top afterwards.
-  punch.point = {0, 0, top + gap + options.vdw.cutoff + 2.0 * options.skin};
-  t.substrate = s.add_wall(substrate);
-  t.punch = s.add_wall(punch);
-
-  const Equilibration relaxed = equilibrate(s, c, progress, r);
+  IndentationResult r;
+  RelaxedStart relaxed = relaxed_start(c, aggregate, [&](std::uint64_t steps) {
+    if (!progress) return;
+    r.steps = steps;
+    progress(0.0, r);
+  });
   r.equilibration_steps = relaxed.steps;
   r.equilibration_kinetic_ratio = relaxed.kinetic_ratio;
   r.equilibration_converged = relaxed.converged;
+  PreparedIndentation t;
+  t.system = std::make_unique<System>(std::move(relaxed.system));
+  t.substrate = relaxed.substrate;
+  t.punch = relaxed.punch;
+  System& s = *t.system;
+  const SystemOptions options = system_options(c);  // the test's damping, not the relaxation's
+  const double gap = c.number("indentation.start_gap");
+  // The punch start_gap above the relaxed top; bonds made in the relaxed state.
   std::vector<Vec3> placed;
-  top = -std::numeric_limits<double>::infinity();
+  double top = -std::numeric_limits<double>::infinity();
   for (const std::size_t a : s.particles().id_order()) {
     placed.push_back(s.particles().position[a]);
     top = std::max(top, placed.back().z + s.particles().radius[a]);
@@ -244,6 +167,7 @@ PreparedIndentation prepare_indentation(const Config& c, const Aggregate& aggreg
   r.time_step_source = s.time_step_source();
   r.kinetic_start = s.kinetic_energy();
   r.strain_start = s.potential_energy();
+  t.result = std::move(r);
   return t;
 }
 
@@ -267,6 +191,7 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.ramp = c.number("indentation.ramp");
   po.start_gap = gap;
   po.kinetic_limit = c.number("indentation.quasi_static.kinetic_limit");
+  po.kinetic_floor = c.number("indentation.quasi_static.kinetic_floor");
   po.resume_fraction = c.number("indentation.quasi_static.resume_fraction");
   po.max_hold = c.number("indentation.quasi_static.max_hold");
   PunchProtocol protocol(po, pw, top);

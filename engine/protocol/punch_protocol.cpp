@@ -55,7 +55,7 @@ void PunchProtocol::start(System& s) {
 PunchEvent PunchProtocol::control(System& s) {
   if (!(o_.kinetic_limit > 0.0)) return PunchEvent::kMoving;
   const double work = s.walls()[punch_].work;
-  const double limit = o_.kinetic_limit * std::max(work, kinetic_floor_);
+  const double limit = std::max(o_.kinetic_limit * work, o_.kinetic_floor * kinetic_floor_);
   const double ke = s.kinetic_energy();
   if (holding_) {
     const double held = s.time() - hold_began_;

@@ -30,13 +30,14 @@ class PunchProtocol {
     double max_displacement = 0;  // h_max, m, > 0
     double ramp = 0;              // travel over which the speed ramps up or down, m (0 = none)
     double start_gap = 0;         // punch face above the aggregate's top at the start, m
-    // Equilibrium control (MODEL.md §6a): the punch holds when the kinetic energy exceeds
-    // kinetic_limit x max(punch work so far, 1/2 M v^2) (the floor, the aggregate moving at the
-    // punch's speed, keeps the first touch from counting as an event) and moves on (from rest,
-    // with the ramp)
-    // once it is below resume_fraction of that limit; a hold longer than max_hold ends unrelaxed
-    // and is counted. kinetic_limit = 0: no holds.
+    // Equilibrium control (MODEL.md §6a, docs/decisions.md 43 and 47): the punch holds when
+    // the kinetic energy exceeds max(kinetic_limit x punch work so far, kinetic_floor x 1/2 M
+    // v^2) and moves on (from rest, with the ramp) once it is below resume_fraction of that
+    // limit; a hold longer than max_hold ends unrelaxed and is counted. The floor (the
+    // aggregate moving as a whole at the punch's speed, M its mass) keeps the first touch, when
+    // the work is still nearly zero, from counting as an event. kinetic_limit = 0: no holds.
     double kinetic_limit = 0;
+    double kinetic_floor = 0;      // >= 0, in units of 1/2 M v^2
     double resume_fraction = 0.1;  // (0, 1]
     double max_hold = 0;           // s, > 0 when kinetic_limit > 0
   };

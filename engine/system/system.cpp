@@ -49,10 +49,7 @@ System::System(const SystemOptions& options, std::vector<Material> materials)
   if (const std::string error = options_.validate(); !error.empty())
     throw std::invalid_argument("SystemOptions." + error);
   if (materials_.empty()) throw std::invalid_argument("System: no materials");
-  // bond.youngs_modulus = 0: the particles' E (bond_binding()).
-  if (options_.bond.youngs_modulus == 0.0)
-    options_.bond.youngs_modulus = materials_[0].youngs_modulus;
-  bond_law_ = SolidBond(options_.bond);
+  set_bond_law(options_.bond);
   make_laws();
   VanDerWaals wall = options_.vdw;  // the same law against walls, with its own strength
   wall.hamaker = options_.resolved_wall_hamaker();
@@ -145,6 +142,16 @@ void System::set_damping(double global, double local) {
   o.local_damping = local;
   replace_options(o);
   integrator_.set_damping({global, local});
+}
+
+void System::set_bond_law(const SolidBond::Params& bond) {
+  if (bonds_.size() != 0) throw std::logic_error("System::set_bond_law: bonds exist");
+  SystemOptions o = options_;
+  o.bond = bond;
+  // bond.youngs_modulus = 0: the particles' E (bond_binding()).
+  if (o.bond.youngs_modulus == 0.0) o.bond.youngs_modulus = materials_[0].youngs_modulus;
+  replace_options(o);
+  bond_law_ = SolidBond(options_.bond);
 }
 
 void System::stop_particles() {

@@ -153,6 +153,9 @@ class System {
   void set_damping(double global, double local);
   // Replaces the contact coefficients for the following steps (contact histories are kept).
   void set_interaction(const InteractionOptions& interaction);
+  // Replaces the bond law of the bonds to be created (youngs_modulus 0: the particles' E).
+  // Throws std::logic_error once bonds exist: their stiffness and strength are made with them.
+  void set_bond_law(const SolidBond::Params& bond);
   // Sets every particle's velocity and spin to zero.
   void stop_particles();
   // Threads for the following steps; results are bitwise independent of it.

@@ -10,6 +10,7 @@
 
 #include "engine/analysis/structure.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
+#include "engine/protocol/relaxed_start.hpp"
 
 namespace aggfit {
 namespace {
@@ -92,6 +93,7 @@ TEST(Indentation, BitwiseTheSameAtOneAndTwoThreads) {
   const Aggregate a = build_aggregate(c);
   const IndentationResult one = run_indentation(c, a);
   c.apply_override("parallel.threads=2");
+  clear_relaxed_start_cache();  // the relaxation too runs at two threads
   const IndentationResult two = run_indentation(c, a);
   ASSERT_EQ(one.series.size(), two.series.size());
   for (std::size_t k = 0; k < one.series.size(); ++k) {

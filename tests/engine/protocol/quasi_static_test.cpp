@@ -88,9 +88,31 @@ TEST(EquilibriumControl, AHoldThatCannotRelaxEndsFlagged) {
   c.apply_override("damping.local=0");
   c.apply_override("indentation.quasi_static.max_hold=1 ns");
   c.apply_override("indentation.quasi_static.kinetic_limit=1e-4");
+  c.apply_override("indentation.quasi_static.kinetic_floor=1e-4");
   const IndentationResult r = run_indentation(c, build_aggregate(c));
   EXPECT_GT(r.unrelaxed_holds, 0u);
   EXPECT_LE(r.unrelaxed_holds, r.holds);
+}
+
+TEST(EquilibriumControl, NoHoldBeginsBelowTheFloor) {
+  // kinetic_floor = 1: the limit is at least 1/2 M v^2 (the aggregate moving as a whole at the
+  // punch's speed). Every hold must begin above it, and there are fewer holds than at 0.01.
+  Config c = small_indentation();
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult low = run_indentation(c, a);
+  c.apply_override("indentation.quasi_static.kinetic_floor=1");
+  const IndentationResult high = run_indentation(c, a);
+  double mass = 0.0;
+  for (const double r : a.radius)
+    mass += c.number("material.density") * 4.0 / 3.0 * M_PI * r * r * r;
+  const double v = c.number("indentation.speed"), floor = 0.5 * mass * v * v;
+  for (const IndentationSample& x : high.series) {
+    if (x.hold == HoldMark::kBegan) {
+      EXPECT_GT(x.kinetic_energy, floor) << "at h = " << x.h;
+    }
+  }
+  EXPECT_LT(high.holds, low.holds);
+  ASSERT_GT(low.holds, 0u);
 }
 
 TEST(EquilibriumControl, OffMeansNoHolds) {

@@ -1,0 +1,82 @@
+// The relaxed-start cache (engine/protocol/relaxed_start.hpp): the equilibrated start does not
+// depend on the bonds, so runs that differ only in N or Nsf reuse one relaxation. A reused start
+// must change no result: the run from the cache is bitwise the run that relaxed by itself.
+#include "engine/protocol/relaxed_start.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <stdexcept>
+
+#include "engine/protocol/aggregate_builder.hpp"
+#include "engine/protocol/indentation.hpp"
+
+namespace aggfit {
+namespace {
+
+Config small_random() {
+  Config c;
+  c.apply_override("aggregate.particle_count=80");
+  c.apply_override("aggregate.seed=5");
+  c.apply_override("indentation.max_displacement=15 nm");
+  c.apply_override("bond.strength_factor=0.02");  // some bonds break: the bond law matters
+  return c;
+}
+
+bool same_run(const IndentationResult& a, const IndentationResult& b) {
+  if (a.series.size() != b.series.size()) return false;
+  for (std::size_t k = 0; k < a.series.size(); ++k)
+    if (std::memcmp(&a.series[k].punch_force, &b.series[k].punch_force, sizeof(double)) != 0 ||
+        a.series[k].intact_bonds != b.series[k].intact_bonds)
+      return false;
+  return std::memcmp(&a.ledger, &b.ledger, sizeof(EnergyLedger)) == 0 &&
+         a.bonds.broken_step == b.bonds.broken_step;
+}
+
+TEST(RelaxedStartCache, AnotherBondLawReusesTheStartAndGivesBitwiseTheFreshRun) {
+  Config c = small_random();
+  const Aggregate a = build_aggregate(c);
+  clear_relaxed_start_cache();
+  const IndentationResult first = run_indentation(c, a);
+  c.apply_override("bond.strength_factor=0.01");
+  c.apply_override("bond.stiffness_factor=0.5");
+  c.apply_override("damping.local=0.2");
+  const IndentationResult reused = run_indentation(c, a);
+  RelaxedStartCacheStats stats = relaxed_start_cache_stats();
+  EXPECT_EQ(stats.misses, 1u);
+  EXPECT_EQ(stats.hits, 1u);
+  clear_relaxed_start_cache();
+  const IndentationResult fresh = run_indentation(c, a);
+  EXPECT_EQ(relaxed_start_cache_stats().misses, 1u);
+  EXPECT_TRUE(same_run(reused, fresh)) << "a cached start must not change the run";
+  EXPECT_FALSE(same_run(first, fresh)) << "the bond law must reach the reused system";
+  EXPECT_LT(fresh.intact_final, fresh.bonds_initial) << "bonds must break for this to mean much";
+  EXPECT_EQ(reused.equilibration_steps, fresh.equilibration_steps);
+}
+
+TEST(RelaxedStartCache, WhatTheRelaxationReadsIsPartOfTheKey) {
+  Config c = small_random();
+  const Aggregate a = build_aggregate(c);
+  clear_relaxed_start_cache();
+  (void)relaxed_start(c, a);
+  c.apply_override("vdw.hamaker=8e-20 J");
+  (void)relaxed_start(c, a);
+  c.apply_override("material.friction=0.3");
+  (void)relaxed_start(c, a);
+  Aggregate moved = a;
+  moved.position[7].x += 1e-12;
+  (void)relaxed_start(c, moved);
+  EXPECT_EQ(relaxed_start_cache_stats().misses, 4u);
+  EXPECT_EQ(relaxed_start_cache_stats().hits, 0u);
+  (void)relaxed_start(c, moved);
+  EXPECT_EQ(relaxed_start_cache_stats().hits, 1u);
+}
+
+TEST(RelaxedStartCache, TheBondLawIsFixedOnceBondsExist) {
+  Config c = small_random();
+  PreparedIndentation t = prepare_indentation(c, build_aggregate(c));
+  EXPECT_THROW(t.system->set_bond_law(t.system->options().bond), std::logic_error);
+}
+
+}  // namespace
+}  // namespace aggfit
