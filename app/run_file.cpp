@@ -31,6 +31,7 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   column("broken_bonds", "", [](const IndentationSample& x) { return double(x.broken_bonds); });
   column("kinetic_energy", "J", [](const IndentationSample& x) { return x.kinetic_energy; });
   column("work", "J", [](const IndentationSample& x) { return x.work; });
+  column("drift", "m", [](const IndentationSample& x) { return x.drift; });
   column("unloading", "", [](const IndentationSample& x) { return x.unloading ? 1.0 : 0.0; });
   // 0 moving, 1 a hold began (out of equilibrium), 2 a hold ended (relaxed): MODEL.md §6a.
   column("hold", "", [](const IndentationSample& x) { return static_cast<double>(x.hold); });

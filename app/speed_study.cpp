@@ -103,7 +103,8 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   std::ostringstream table;
   table << "local_damping,damping_ratio,speed,kinetic_limit,max_curve_difference,Ep_over_Eel,"
            "Ep_over_Eel_change,intact_bond_fraction,intact_change,kinetic_to_work_ratio_max,holds,"
-           "unrelaxed_holds,local_damping_share,steps,wall_seconds\n";
+           "unrelaxed_holds,local_damping_share,kinetic_above_one_percent,quasi_static_from,"
+           "max_drift_over_diameter,unsupported_samples,steps,wall_seconds\n";
   nlohmann::ordered_json recommended = nlohmann::ordered_json::object();
   {
     Hdf5File h5(out.stage("speed_study.h5"), Hdf5File::Mode::kCreate);
@@ -157,6 +158,11 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       j["holds"] = r.holds;
       j["unrelaxed_holds"] = r.unrelaxed_holds;
       j["local_damping_share_of_work"] = local_share;
+      const double drift = r.structure.diameter > 0 ? r.max_drift / r.structure.diameter : 0.0;
+      j["kinetic_above_one_percent_of_work"] = r.kinetic_exceedance_fraction;
+      j["quasi_static_from"] = r.quasi_static_from;
+      j["max_centre_drift_over_diameter"] = drift;
+      j["unsupported_samples"] = r.unsupported_samples;
       j["F_max"] = r.max_force;
       j["steps"] = r.steps;
       j["wall_seconds"] = c.wall;
@@ -164,7 +170,9 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       table << c.alpha << "," << c.zeta << "," << c.speed << "," << c.kinetic_limit << "," << diff
             << "," << ratio << "," << ratio_change << "," << n_rel << "," << n_change << ","
             << r.kinetic_to_work_ratio_max << "," << r.holds << "," << r.unrelaxed_holds << ","
-            << local_share << "," << r.steps << "," << c.wall << "\n";
+            << local_share << "," << r.kinetic_exceedance_fraction << "," << r.quasi_static_from
+            << "," << drift << "," << r.unsupported_samples << "," << r.steps << "," << c.wall
+            << "\n";
       // "local 0.3, zeta 0", not "0.300000"
       const std::string key = "local " + shortest(c.alpha) + ", zeta " + shortest(c.zeta);
       const bool converged = std::isfinite(diff) && diff <= 0.02 &&

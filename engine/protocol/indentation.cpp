@@ -39,6 +39,7 @@ void unscale(IndentationResult& r, double s) {
     x.substrate_force *= k.force;
     x.kinetic_energy *= k.energy;
     x.work *= k.energy;
+    x.drift *= k.length;
   }
   for (Snapshot& sn : r.snapshots) {
     sn.h *= k.length;
@@ -113,10 +114,28 @@ void analyse(IndentationResult& r, double drop_fraction) {
   r.kinetic_to_work_ratio_max = 0.0;
   // Over the samples after the punch has done 1 % of its largest work (the first touch of a
   // resting aggregate is all kinetic and says nothing about the loading rate).
-  for (const IndentationSample& x : r.series)
-    if (in_branches(x) && x.work > 1e-2 * work_max && x.work > 0.0)
-      r.kinetic_to_work_ratio_max =
-          std::max(r.kinetic_to_work_ratio_max, x.kinetic_energy / x.work);
+  std::size_t counted = 0, exceeding = 0;
+  r.quasi_static_from = 0.0;
+  for (const IndentationSample& x : r.series) {
+    if (!(in_branches(x) && x.work > 1e-2 * work_max && x.work > 0.0)) continue;
+    const double ratio = x.kinetic_energy / x.work;
+    r.kinetic_to_work_ratio_max = std::max(r.kinetic_to_work_ratio_max, ratio);
+    ++counted;
+    if (ratio > 1e-2) {  // MODEL.md §6a's 1 %, whatever the configured kinetic limit
+      ++exceeding;
+      if (!x.unloading) r.quasi_static_from = std::max(r.quasi_static_from, x.h);
+    }
+  }
+  r.kinetic_exceedance_fraction =
+      counted ? static_cast<double>(exceeding) / static_cast<double>(counted) : 0.0;
+  r.max_drift = 0.0;
+  r.unsupported_samples = 0;
+  for (const IndentationSample& x : r.series) {
+    r.max_drift = std::max(r.max_drift, x.drift);
+    if (!x.unloading && in_branches(x) && x.punch_force > 0.05 * r.max_force &&
+        !(x.substrate_force > 0.0))
+      ++r.unsupported_samples;
+  }
   r.intact_final = r.bonds.intact_count();
   r.broken_tension = r.broken_shear = 0;
   for (std::size_t b = 0; b < r.bonds.size(); ++b) {

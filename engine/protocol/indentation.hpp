@@ -39,6 +39,15 @@ struct IndentationResult {
   double kinetic_start = 0, kinetic_end = 0, strain_start = 0, strain_end = 0;
   double energy_balance_error = 0;  // |imbalance| / punch work
   double kinetic_to_work_ratio_max = 0;
+  // MODEL.md §6a's checks of a quasi-static test, over the samples kinetic_to_work_ratio_max
+  // looks at: the share with kinetic energy above 1 % of the work, and the displacement of the
+  // last such sample on the loading branch (0: none), m; the largest lateral drift of the mass
+  // centre, m; loading samples where the punch pushes (F > 0.05 F_max) and the substrate does
+  // not (the aggregate in the air).
+  double kinetic_exceedance_fraction = 0;
+  double quasi_static_from = 0;
+  double max_drift = 0;
+  std::size_t unsupported_samples = 0;
   std::uint64_t steps = 0;  // of the test, after the equilibrated start
   // The equilibrated start (MODEL.md §8): its steps and its final kinetic / cohesive energy.
   std::uint64_t equilibration_steps = 0;

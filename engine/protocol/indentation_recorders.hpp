@@ -32,6 +32,7 @@ struct IndentationSample {
   std::int64_t intact_bonds = 0, broken_bonds = 0;
   double kinetic_energy = 0;  // J
   double work = 0;            // J, done by the punch on the particles
+  double drift = 0;  // m, lateral distance of the mass centre from where it was at the start
   bool unloading = false;
   HoldMark hold = HoldMark::kNone;
 };
@@ -55,7 +56,8 @@ class CurveRecorder {
   std::size_t substrate_;
   double interval_;
   double time0_;
-  double last_record_ = 0.0;  // punch travel at the last sample, m
+  double last_record_ = 0.0;                  // punch travel at the last sample, m
+  double centre0_x_ = 0.0, centre0_y_ = 0.0;  // mass centre at the first sample, m
   std::vector<IndentationSample>& series_;
 };
 

@@ -94,6 +94,26 @@ TEST(EquilibriumControl, AHoldThatCannotRelaxEndsFlagged) {
   EXPECT_LE(r.unrelaxed_holds, r.holds);
 }
 
+TEST(EquilibriumControl, TheChecksOfAQuasiStaticTestTellHoldsFromAFreeRunningPunch) {
+  // MODEL.md §6a's checks as every run reports them: the share of samples with kinetic energy
+  // over 1 % of the work, the last loading displacement where that happened, the mass centre's
+  // drift and samples where the punch pushes an aggregate the substrate does not hold.
+  Config c = small_indentation();
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult held = run_indentation(c, a);
+  c.apply_override("indentation.quasi_static.kinetic_limit=0");
+  const IndentationResult free = run_indentation(c, a);
+  EXPECT_GT(free.kinetic_exceedance_fraction, 0.0) << "0.5 m/s without holds is not quasi-static";
+  EXPECT_GT(free.quasi_static_from, 0.0);
+  EXPECT_LT(held.kinetic_exceedance_fraction, free.kinetic_exceedance_fraction);
+  for (const IndentationResult* r : {&held, &free}) {
+    EXPECT_LE(r->quasi_static_from, r->max_displacement);
+    EXPECT_GT(r->max_drift, 0.0) << "a random aggregate pushed down moves a little sideways";
+    EXPECT_LT(r->max_drift, 0.1 * r->structure.diameter);
+  }
+  EXPECT_EQ(held.unsupported_samples, 0u) << "the substrate carries what the punch pushes";
+}
+
 TEST(EquilibriumControl, NoHoldBeginsBelowTheFloor) {
   // kinetic_floor = 1: the limit is at least 1/2 M v^2 (the aggregate moving as a whole at the
   // punch's speed). Every hold must begin above it, and there are fewer holds than at 0.01.
