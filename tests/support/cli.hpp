@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -20,10 +21,15 @@ struct CliRun {
 };
 
 // A path in a directory of the current test's own (ctest runs tests in parallel processes).
+// The directory is emptied the first time a process asks for it, so what an earlier run (or an
+// earlier build, with another schema) left there cannot change this one.
 inline std::filesystem::path test_temp(const std::string& prefix, const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / (prefix + std::string(info->name()));
+      std::filesystem::temp_directory_path() /
+      (prefix + std::string(info->test_suite_name()) + "." + std::string(info->name()));
+  static std::set<std::string> emptied;
+  if (emptied.insert(dir.string()).second) std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir / name;
 }
