@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
@@ -94,15 +95,28 @@ TEST(EquilibriumControl, AHoldThatCannotRelaxEndsFlagged) {
   EXPECT_LE(r.unrelaxed_holds, r.holds);
 }
 
+// small_indentation() run as it is and with one override, on the same aggregate.
+struct TwoRuns {
+  Config config;
+  Aggregate aggregate;
+  IndentationResult base, changed;
+};
+TwoRuns default_and(const std::string& override) {
+  TwoRuns t;
+  t.config = small_indentation();
+  t.aggregate = build_aggregate(t.config);
+  t.base = run_indentation(t.config, t.aggregate);
+  t.config.apply_override(override);
+  t.changed = run_indentation(t.config, t.aggregate);
+  return t;
+}
+
 TEST(EquilibriumControl, TheChecksOfAQuasiStaticTestTellHoldsFromAFreeRunningPunch) {
   // MODEL.md §6a's checks as every run reports them: the share of samples with kinetic energy
   // over 1 % of the work, the last loading displacement where that happened, the mass centre's
   // drift and samples where the punch pushes an aggregate the substrate does not hold.
-  Config c = small_indentation();
-  const Aggregate a = build_aggregate(c);
-  const IndentationResult held = run_indentation(c, a);
-  c.apply_override("indentation.quasi_static.kinetic_limit=0");
-  const IndentationResult free = run_indentation(c, a);
+  const TwoRuns runs = default_and("indentation.quasi_static.kinetic_limit=0");
+  const IndentationResult &held = runs.base, &free = runs.changed;
   EXPECT_GT(free.kinetic_exceedance_fraction, 0.0) << "0.5 m/s without holds is not quasi-static";
   EXPECT_GT(free.quasi_static_from, 0.0);
   EXPECT_LT(held.kinetic_exceedance_fraction, free.kinetic_exceedance_fraction);
@@ -117,13 +131,11 @@ TEST(EquilibriumControl, TheChecksOfAQuasiStaticTestTellHoldsFromAFreeRunningPun
 TEST(EquilibriumControl, NoHoldBeginsBelowTheFloor) {
   // kinetic_floor = 1: the limit is at least 1/2 M v^2 (the aggregate moving as a whole at the
   // punch's speed). Every hold must begin above it, and there are fewer holds than at 0.01.
-  Config c = small_indentation();
-  const Aggregate a = build_aggregate(c);
-  const IndentationResult low = run_indentation(c, a);
-  c.apply_override("indentation.quasi_static.kinetic_floor=1");
-  const IndentationResult high = run_indentation(c, a);
+  const TwoRuns runs = default_and("indentation.quasi_static.kinetic_floor=1");
+  const IndentationResult &low = runs.base, &high = runs.changed;
+  const Config& c = runs.config;
   double mass = 0.0;
-  for (const double r : a.radius)
+  for (const double r : runs.aggregate.radius)
     mass += c.number("material.density") * 4.0 / 3.0 * M_PI * r * r * r;
   const double v = c.number("indentation.speed"), floor = 0.5 * mass * v * v;
   for (const IndentationSample& x : high.series) {
