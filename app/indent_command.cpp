@@ -65,8 +65,7 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
                        {"kinetic_floor", c.number("indentation.quasi_static.kinetic_floor")},
                        {"kinetic_above_one_percent_of_work", r.kinetic_exceedance_fraction},
                        {"quasi_static_from", r.quasi_static_from},
-                       {"max_centre_drift_over_diameter",
-                        r.structure.diameter > 0 ? r.max_drift / r.structure.diameter : 0.0},
+                       {"max_centre_drift_over_diameter", r.max_drift_over_diameter()},
                        {"unsupported_samples", r.unsupported_samples}};
   j["equilibration"] = {{"steps", r.equilibration_steps},
                         {"kinetic_over_cohesive_energy", r.equilibration_kinetic_ratio},

@@ -158,7 +158,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       j["holds"] = r.holds;
       j["unrelaxed_holds"] = r.unrelaxed_holds;
       j["local_damping_share_of_work"] = local_share;
-      const double drift = r.structure.diameter > 0 ? r.max_drift / r.structure.diameter : 0.0;
+      const double drift = r.max_drift_over_diameter();
       j["kinetic_above_one_percent_of_work"] = r.kinetic_exceedance_fraction;
       j["quasi_static_from"] = r.quasi_static_from;
       j["max_centre_drift_over_diameter"] = drift;

@@ -48,6 +48,9 @@ struct IndentationResult {
   double quasi_static_from = 0;
   double max_drift = 0;
   std::size_t unsupported_samples = 0;
+  double max_drift_over_diameter() const {
+    return structure.diameter > 0 ? max_drift / structure.diameter : 0.0;
+  }
   std::uint64_t steps = 0;  // of the test, after the equilibrated start
   // The equilibrated start (MODEL.md §8): its steps and its final kinetic / cohesive energy.
   std::uint64_t equilibration_steps = 0;

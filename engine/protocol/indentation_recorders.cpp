@@ -20,23 +20,9 @@ void CurveRecorder::record(const System& s, const PunchProtocol& punch, bool unl
   x.broken_bonds = static_cast<std::int64_t>(s.bonds().size() - s.bonds().intact_count());
   x.kinetic_energy = s.kinetic_energy();
   x.work = punch_wall.work;
-  // The mass centre in ID order (the same at any thread count and storage order).
-  const Particles& p = s.particles();
-  double m = 0.0, cx = 0.0, cy = 0.0;
-  for (const std::size_t a : p.id_order()) {
-    m += p.mass[a];
-    cx += p.mass[a] * p.position[a].x;
-    cy += p.mass[a] * p.position[a].y;
-  }
-  if (m > 0.0) {
-    cx /= m;
-    cy /= m;
-  }
-  if (series_.empty()) {
-    centre0_x_ = cx;
-    centre0_y_ = cy;
-  }
-  x.drift = std::hypot(cx - centre0_x_, cy - centre0_y_);
+  const Vec3 centre = s.mass_centre();
+  if (series_.empty()) centre0_ = centre;
+  x.drift = std::hypot(centre.x - centre0_.x, centre.y - centre0_.y);
   x.unloading = unloading;
   x.hold = hold;
   series_.push_back(x);

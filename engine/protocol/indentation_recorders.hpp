@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/analysis/force_analysis.hpp"
+#include "engine/core/vec3.hpp"
 #include "engine/protocol/punch_protocol.hpp"
 
 namespace aggfit {
@@ -56,8 +57,8 @@ class CurveRecorder {
   std::size_t substrate_;
   double interval_;
   double time0_;
-  double last_record_ = 0.0;                  // punch travel at the last sample, m
-  double centre0_x_ = 0.0, centre0_y_ = 0.0;  // mass centre at the first sample, m
+  double last_record_ = 0.0;  // punch travel at the last sample, m
+  Vec3 centre0_;              // mass centre at the first sample, m
   std::vector<IndentationSample>& series_;
 };
 

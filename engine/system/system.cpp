@@ -387,6 +387,16 @@ double System::kinetic_energy() const {
   return e;
 }
 
+Vec3 System::mass_centre() const {
+  double m = 0.0;
+  Vec3 c;
+  for (std::size_t a : id_order_) {
+    m += particles_.mass[a];
+    c += particles_.mass[a] * particles_.position[a];
+  }
+  return m > 0.0 ? c * (1.0 / m) : Vec3{};
+}
+
 double System::gravity_energy() const {
   double e = 0.0;
   for (std::size_t a : id_order_)

@@ -163,6 +163,7 @@ class System {
 
   // Computes (read only), each summed in particle-ID order.
   double kinetic_energy() const;  // translational + rotational, J
+  Vec3 mass_centre() const;       // m (the origin when there are no particles)
   double contact_energy() const;  // strain energy in Hertz–Mindlin contacts, J
   double gravity_energy() const;  // -m g . x summed, J
   double bond_energy() const;     // strain energy of intact bonds, J
