@@ -213,6 +213,8 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.kinetic_floor = c.number("indentation.quasi_static.kinetic_floor");
   po.resume_fraction = c.number("indentation.quasi_static.resume_fraction");
   po.max_hold = c.number("indentation.quasi_static.max_hold");
+  po.hold_damping = c.number("indentation.quasi_static.hold_damping");
+  po.hold_drag = c.number("indentation.quasi_static.hold_drag");
   PunchProtocol protocol(po, pw, top);
   CurveRecorder curve(t.substrate, c.number("indentation.record_interval"), s.time(), r.series);
   std::vector<double> marks;  // snapshot displacements on the loading branch

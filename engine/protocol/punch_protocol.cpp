@@ -63,6 +63,7 @@ PunchEvent PunchProtocol::control(System& s) {
     if (!relaxed && held < o_.max_hold) return PunchEvent::kHolding;
     holding_ = false;
     hold_time_ += held;
+    if (changes_damping()) s.set_damping(moving_global_, moving_local_);
     if (!relaxed) {
       ++unrelaxed_;
       armed_ = false;  // no new hold until the kinetic energy has been below its limit once
@@ -79,6 +80,12 @@ PunchEvent PunchProtocol::control(System& s) {
     holding_ = true;
     ++holds_;
     hold_began_ = s.time();
+    if (changes_damping()) {
+      moving_global_ = s.options().global_damping;
+      moving_local_ = s.options().local_damping;
+      s.set_damping(moving_global_ + o_.hold_drag,
+                    o_.hold_damping >= 0.0 ? o_.hold_damping : moving_local_);
+    }
     vp_ = 0.0;
     set_velocity(s);
     return PunchEvent::kHoldBegan;

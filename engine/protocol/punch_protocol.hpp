@@ -40,6 +40,14 @@ class PunchProtocol {
     double kinetic_floor = 0;      // >= 0, in units of 1/2 M v^2
     double resume_fraction = 0.1;  // (0, 1]
     double max_hold = 0;           // s, > 0 when kinetic_limit > 0
+    // Local damping alpha while the punch holds (docs/decisions.md 48): a hold is a relaxation
+    // at fixed punch position, and a stronger damping only shortens it. < 0: the test's own
+    // damping.local throughout.
+    double hold_damping = -1;
+    // Global viscous drag c (1/s) while the punch holds, on top of the test's: it damps the
+    // slow modes (the aggregate rocking on its few substrate contacts) that local damping,
+    // which takes a fixed share per cycle, leaves for microseconds. 0: none.
+    double hold_drag = 0;
   };
 
   // `punch` is the punch wall's index in `s`; `top_z` the aggregate's top (h = top_z - punch z).
@@ -69,6 +77,7 @@ class PunchProtocol {
   // leg's end. A punch that hits at full speed sends a shock through the stiff bonded network.
   double speed(double into_leg, double left_in_leg) const;
   void set_velocity(System& s) const;
+  bool changes_damping() const { return o_.hold_damping >= 0.0 || o_.hold_drag > 0.0; }
   // The hold logic after a step; kMoving when the punch is free to move on.
   PunchEvent control(System& s);
 
@@ -82,8 +91,9 @@ class PunchProtocol {
   double resumed_at_ = -1e300;  // travel when the punch last moved on after a hold
   double kinetic_floor_ = 0;    // 1/2 M v^2, J
   bool unloading_ = false, finished_ = false;
-  bool holding_ = false, armed_ = true;  // armed: a new hold may begin
-  double hold_began_ = 0;                // s
+  bool holding_ = false, armed_ = true;          // armed: a new hold may begin
+  double hold_began_ = 0;                        // s
+  double moving_local_ = 0, moving_global_ = 0;  // the test's damping, restored after a hold
   std::size_t holds_ = 0, unrelaxed_ = 0;
   double hold_time_ = 0;
   std::uint64_t moving_steps_ = 0, max_steps_ = 0;

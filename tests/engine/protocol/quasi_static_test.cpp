@@ -147,6 +147,74 @@ TEST(EquilibriumControl, NoHoldBeginsBelowTheFloor) {
   ASSERT_GT(low.holds, 0u);
 }
 
+TEST(EquilibriumControl, HoldDampingActsWhileThePunchHoldsAndOnlyThen) {
+  // The protocol on a relaxed, bonded aggregate with the punch already "in contact" (top_z
+  // above it, so h > 0): a kick over the limit begins a hold, which swaps in the hold damping;
+  // once relaxed, the test's own damping is back.
+  Config c = small_indentation();
+  PreparedIndentation t = prepare_indentation(c, build_aggregate(c));
+  System& s = *t.system;
+  PunchProtocol::Options o;
+  o.speed = 0.5;
+  o.max_displacement = 40e-9;
+  o.kinetic_limit = 0.01;
+  o.kinetic_floor = 0.01;
+  o.resume_fraction = 0.1;
+  o.max_hold = 1e-6;
+  o.hold_damping = 0.9;
+  o.hold_drag = 1e9;
+  const double top = s.walls()[t.punch].point.z + 1e-9;
+  PunchProtocol p(o, t.punch, top);
+  p.start(s);
+  const double local = s.options().local_damping, global = s.options().global_damping;
+  ASSERT_EQ(local, 0.3);
+  ASSERT_EQ(global, 0.0);
+  for (Vec3& v : s.particles().velocity) v = {0.3, 0, 0};  // KE = 0.36 x 1/2 M v^2
+  s.step();
+  ASSERT_EQ(p.advance(s), PunchEvent::kHoldBegan);
+  EXPECT_EQ(s.options().local_damping, 0.9);
+  EXPECT_EQ(s.options().global_damping, 1e9);
+  const double z = s.walls()[t.punch].point.z;
+  PunchEvent e = PunchEvent::kHolding;
+  int steps = 0;
+  while (e == PunchEvent::kHolding && steps < 200000) {
+    s.step();
+    e = p.advance(s);
+    ++steps;
+    if (e == PunchEvent::kHolding) {
+      ASSERT_EQ(s.walls()[t.punch].point.z, z) << "the punch stands still during a hold";
+    }
+  }
+  ASSERT_EQ(e, PunchEvent::kHoldEnded);
+  EXPECT_EQ(p.unrelaxed_holds(), 0u);
+  EXPECT_EQ(s.options().local_damping, local);
+  EXPECT_EQ(s.options().global_damping, global);
+  // A drag c alone takes KE down as e^(-2ct): from 0.36 to 0.001 x 1/2 M v^2 (the resume
+  // level) in ln(360)/(2c) = 2.9 ns. The aggregate's elastic energy feeds some back; a bound
+  // of 3x that (with local damping 0.3 alone this hold takes hundreds of ns on the paper
+  // aggregate: docs/quasi-static.md).
+  EXPECT_LT(p.hold_time(), 3.0 * std::log(360.0) / (2.0 * 1e9));
+}
+
+TEST(EquilibriumControl, HoldDampingChangesNothingWithoutHolds) {
+  // With the control off there are no holds, so the hold damping must leave the run bitwise
+  // as it is.
+  Config c = small_indentation();
+  c.apply_override("indentation.quasi_static.kinetic_limit=0");
+  c.apply_override("indentation.max_displacement=10 nm");
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult plain = run_indentation(c, a);
+  c.apply_override("indentation.quasi_static.hold_damping=0.9");
+  c.apply_override("indentation.quasi_static.hold_drag=1e9");
+  const IndentationResult with = run_indentation(c, a);
+  ASSERT_EQ(plain.series.size(), with.series.size());
+  for (std::size_t k = 0; k < plain.series.size(); ++k) {
+    ASSERT_EQ(plain.series[k].punch_force, with.series[k].punch_force) << k;
+    ASSERT_EQ(plain.series[k].kinetic_energy, with.series[k].kinetic_energy) << k;
+  }
+  EXPECT_EQ(with.ledger.global_damping, 0.0);
+}
+
 TEST(EquilibriumControl, OffMeansNoHolds) {
   Config c = small_indentation();
   c.apply_override("indentation.quasi_static.kinetic_limit=0");
