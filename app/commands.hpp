@@ -34,10 +34,11 @@ int run_generate(const CommonOptions& options);
 // `aggregate_file` (--aggregate): an aggregate.h5 or particle table; empty = generate one.
 int run_indent(const CommonOptions& options, const std::string& aggregate_file);
 // The quasi-static study of MODEL.md §6a: `levels` speeds (and kinetic limits) halving from the
-// config's, for each local damping and bond damping ratio (empty: the config's).
+// config's, for each local damping and bond damping ratio (empty: the config's), `replicas`
+// runs each (bond.stiffness_factor x (1 + k 1e-12), k = 0 .. replicas - 1; docs/decisions.md 49).
 int run_speed_study(const CommonOptions& options, const std::string& aggregate_file, int levels,
                     const std::vector<double>& damping_ratios,
-                    const std::vector<double>& local_dampings);
+                    const std::vector<double>& local_dampings, int replicas = 1);
 int run_import(const ImportCommandOptions& options);
 int run_synthesize(const CommonOptions& options);
 int run_calibrate(const CommonOptions& options);

@@ -63,6 +63,8 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
                        {"hold_time", r.hold_time},
                        {"kinetic_limit", c.number("indentation.quasi_static.kinetic_limit")},
                        {"kinetic_floor", c.number("indentation.quasi_static.kinetic_floor")},
+                       {"hold_damping", c.number("indentation.quasi_static.hold_damping")},
+                       {"hold_drag", c.number("indentation.quasi_static.hold_drag")},
                        {"kinetic_above_one_percent_of_work", r.kinetic_exceedance_fraction},
                        {"quasi_static_from", r.quasi_static_from},
                        {"max_centre_drift_over_diameter", r.max_drift_over_diameter()},

@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
   ind->add_option("--local-damping", local_dampings,
                   "local damping alphas to study (default: damping.local)")
       ->delimiter(',');
+  int replicas = 1;
+  ind->add_option("--replicas", replicas,
+                  "runs per speed, bond.stiffness_factor x (1 + k 1e-12): compares the "
+                  "distributions of a chaotic (breaking) run (default 1)")
+      ->check(CLI::Range(1, 64));
 
   aggfit::cli::ImportCommandOptions import;
   CLI::App* imp = app.add_subcommand(
@@ -129,7 +134,7 @@ int main(int argc, char** argv) {
     if (gen->parsed()) return aggfit::cli::run_generate(generate);
     if (ind->parsed() && speed_study)
       return aggfit::cli::run_speed_study(indent, aggregate_file, speed_levels, damping_ratios,
-                                          local_dampings);
+                                          local_dampings, replicas);
     if (ind->parsed()) return aggfit::cli::run_indent(indent, aggregate_file);
     if (imp->parsed()) return aggfit::cli::run_import(import);
     if (syn->parsed()) return aggfit::cli::run_synthesize(synthesize);

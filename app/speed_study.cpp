@@ -4,7 +4,12 @@
 // single-threaded deterministic simulation and the runs go in parallel. Per speed, against the
 // next slower one: the max |F/F_max| difference over the loading and unloading branches (on a
 // 201-point grid of h/h_max), the change of Ep/Eel and of n/n0; and the kinetic-to-work ratio
-// and the holds. The recommended speed is the fastest that meets MODEL.md §6a's criterion.
+// and the holds. With --replicas K every run is made K times with bond.stiffness_factor x
+// (1 + k 1e-12): a breaking aggregate is chaotic, and such a change at round-off level gives
+// another sawtooth, so the speeds are compared as distributions (docs/decisions.md 49): means
+// and standard deviations per speed, and a difference counts only beyond two standard errors.
+// The recommended speed is the fastest that meets MODEL.md §6a's criterion in that sense (for
+// K = 1, the plain criterion).
 #include <omp.h>
 
 #include <algorithm>
@@ -19,6 +24,7 @@
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
 #include "app/summary.hpp"
+#include "engine/analysis/ensemble.hpp"
 #include "engine/analysis/resample.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/format.hpp"
@@ -31,9 +37,10 @@ namespace aggfit::cli {
 
 int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, int levels,
                     const std::vector<double>& damping_ratios,
-                    const std::vector<double>& local_dampings) {
+                    const std::vector<double>& local_dampings, int replicas) {
   const Config base = load_config(o);
   if (levels < 2) throw ConfigError("--speed-levels: must be >= 2");
+  if (replicas < 1) throw ConfigError("--replicas: must be >= 1");
   const Aggregate aggregate =
       aggregate_file.empty() ? build_aggregate(base) : load_aggregate(aggregate_file);
   std::vector<double> zetas = damping_ratios;
@@ -42,8 +49,10 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   if (alphas.empty()) alphas.push_back(base.number("damping.local"));
   const double limit = base.number("indentation.quasi_static.kinetic_limit");
   const double floor = base.number("indentation.quasi_static.kinetic_floor");
+  const double stiffness = base.number("bond.stiffness_factor");
   struct Case {
     double speed, kinetic_limit, kinetic_floor, zeta, alpha;
+    int level, replica;
     IndentationResult result;
     std::string error;
     double wall = 0;
@@ -53,14 +62,17 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   for (double a : alphas)
     for (double z : zetas)
       for (int k = 0; k < levels; ++k)
-        cases.push_back({base.number("indentation.speed") / std::pow(2.0, k),
-                         limit / std::pow(2.0, k),
-                         floor / std::pow(2.0, k),
-                         z,
-                         a,
-                         {},
-                         {},
-                         0.0});
+        for (int rep = 0; rep < replicas; ++rep)
+          cases.push_back({base.number("indentation.speed") / std::pow(2.0, k),
+                           limit / std::pow(2.0, k),
+                           floor / std::pow(2.0, k),
+                           z,
+                           a,
+                           k,
+                           rep,
+                           {},
+                           {},
+                           0.0});
   for (double z : zetas) Config(base).set_number("bond.damping_ratio", z);  // reject bad values now
   for (double a : alphas) Config(base).set_number("damping.local", a);
   OutputDir out(o.output);
@@ -81,6 +93,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       cfg.set_number("damping.local", c.alpha);
       cfg.set_number("indentation.quasi_static.kinetic_limit", c.kinetic_limit);
       cfg.set_number("indentation.quasi_static.kinetic_floor", c.kinetic_floor);
+      cfg.set_number("bond.stiffness_factor", stiffness * (1.0 + 1e-12 * c.replica));
       cfg.apply_override("parallel.threads=1");
       c.result = run_indentation(cfg, aggregate);
     } catch (const std::exception& e) {
@@ -104,8 +117,9 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   table << "local_damping,damping_ratio,speed,kinetic_limit,max_curve_difference,Ep_over_Eel,"
            "Ep_over_Eel_change,intact_bond_fraction,intact_change,kinetic_to_work_ratio_max,holds,"
            "unrelaxed_holds,local_damping_share,kinetic_above_one_percent,quasi_static_from,"
-           "max_drift_over_diameter,unsupported_samples,steps,wall_seconds\n";
+           "max_drift_over_diameter,unsupported_samples,steps,wall_seconds,replica\n";
   nlohmann::ordered_json recommended = nlohmann::ordered_json::object();
+  nlohmann::ordered_json ensembles = nlohmann::ordered_json::array();
   {
     Hdf5File h5(out.stage("speed_study.h5"), Hdf5File::Mode::kCreate);
     h5.write("/grid", grid, 1, "h / h_max");
@@ -116,6 +130,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       j["damping_ratio"] = c.zeta;
       j["speed"] = c.speed;
       j["kinetic_limit"] = c.kinetic_limit;
+      j["replica"] = c.replica;
       if (!c.error.empty()) {
         j["status"] = c.error;
         runs.push_back(j);
@@ -129,13 +144,16 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       h5.write_attribute(g, "damping_ratio", c.zeta);
       h5.write_attribute(g, "local_damping", c.alpha);
       h5.write_attribute(g, "kinetic_limit", c.kinetic_limit);
+      h5.write_attribute(g, "replica", static_cast<double>(c.replica));
       h5.write(g + "/normalized_force", mine, 1, "F / F_max (loading, then unloading)");
-      const bool has_slower = (k + 1) % static_cast<std::size_t>(levels) != 0;
+      // The same replica at the next slower speed.
+      const std::size_t slower_k = k + static_cast<std::size_t>(replicas);
+      const bool has_slower = c.level + 1 < levels;
       double diff = std::nan(""), ratio_change = std::nan(""), n_change = std::nan("");
       const double ratio = r.energies.plastic_over_elastic();
       const double n_rel = features_of(r).intact_fraction;
-      if (has_slower && cases[k + 1].error.empty()) {
-        const IndentationResult& s = cases[k + 1].result;
+      if (has_slower && cases[slower_k].error.empty()) {
+        const IndentationResult& s = cases[slower_k].result;
         const std::vector<double> slower = curve(s);
         diff = 0.0;
         for (std::size_t i = 0; i < mine.size(); ++i)
@@ -172,22 +190,116 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
             << r.kinetic_to_work_ratio_max << "," << r.holds << "," << r.unrelaxed_holds << ","
             << local_share << "," << r.kinetic_exceedance_fraction << "," << r.quasi_static_from
             << "," << drift << "," << r.unsupported_samples << "," << r.steps << "," << c.wall
-            << "\n";
+            << "," << c.replica << "\n";
+    }
+
+    // Per speed, the replicas as a distribution; against the next slower speed, a difference
+    // of means counts beyond the tolerance plus two standard errors (decision 49).
+    struct Speed {
+      std::vector<Spread> curve;
+      Spread ratio, intact, fmax;
+      double kinetic_max = 0;
+      std::size_t unrelaxed = 0, ok = 0;
+      bool finite_ratio = true;
+    };
+    const std::size_t groups = cases.size() / static_cast<std::size_t>(replicas);
+    std::vector<Speed> speeds(groups);
+    for (std::size_t gi = 0; gi < groups; ++gi) {
+      std::vector<std::vector<double>> curves;
+      std::vector<double> ratios, intacts, fmaxes;
+      Speed& e = speeds[gi];
+      for (int rep = 0; rep < replicas; ++rep) {
+        const Case& c = cases[gi * static_cast<std::size_t>(replicas) + rep];
+        if (!c.error.empty()) continue;
+        ++e.ok;
+        curves.push_back(curve(c.result));
+        const double ratio = c.result.energies.plastic_over_elastic();
+        e.finite_ratio = e.finite_ratio && std::isfinite(ratio);
+        ratios.push_back(ratio);
+        intacts.push_back(features_of(c.result).intact_fraction);
+        fmaxes.push_back(c.result.max_force);
+        e.kinetic_max = std::max(e.kinetic_max, c.result.kinetic_to_work_ratio_max);
+        e.unrelaxed += c.result.unrelaxed_holds;
+      }
+      e.curve = pointwise_spread(curves);
+      e.ratio = spread_of(ratios);
+      e.intact = spread_of(intacts);
+      e.fmax = spread_of(fmaxes);
+    }
+    const auto spread_json = [](const Spread& x) {
+      return nlohmann::ordered_json{{"mean", x.mean}, {"sd", x.sd}};
+    };
+    for (std::size_t gi = 0; gi < groups; ++gi) {
+      const Case& c = cases[gi * static_cast<std::size_t>(replicas)];
+      const Speed& e = speeds[gi];
+      nlohmann::ordered_json j;
+      j["local_damping"] = c.alpha;
+      j["damping_ratio"] = c.zeta;
+      j["speed"] = c.speed;
+      j["kinetic_limit"] = c.kinetic_limit;
+      j["replicas"] = e.ok;
+      j["F_max"] = spread_json(e.fmax);
+      j["Ep_over_Eel"] = e.finite_ratio ? spread_json(e.ratio) : nlohmann::ordered_json(nullptr);
+      j["intact_bond_fraction"] = spread_json(e.intact);
+      j["kinetic_to_work_ratio_max"] = e.kinetic_max;
+      j["unrelaxed_holds"] = e.unrelaxed;
+      const bool has_slower = c.level + 1 < levels && e.ok == static_cast<std::size_t>(replicas) &&
+                              speeds[gi + 1].ok == static_cast<std::size_t>(replicas);
+      bool converged = false;
+      if (has_slower) {
+        const Speed& f = speeds[gi + 1];
+        double mean_diff = 0.0;
+        for (std::size_t i = 0; i < e.curve.size(); ++i)
+          mean_diff = std::max(mean_diff, std::fabs(e.curve[i].mean - f.curve[i].mean));
+        const double unexplained = largest_unexplained_difference(e.curve, f.curve);
+        // Ep/Eel relative: the ratio of means, its standard error by propagation.
+        const double q = e.ratio.mean / f.ratio.mean;
+        const auto relative = [](const Spread& x) {
+          return x.standard_error() > 0.0 ? x.standard_error() / x.mean : 0.0;
+        };
+        const double q_se = std::fabs(q) * std::hypot(relative(e.ratio), relative(f.ratio));
+        const bool finite = e.finite_ratio && f.finite_ratio && std::isfinite(q);
+        nlohmann::ordered_json d;
+        d["mean_curve_difference"] = mean_diff;
+        d["curve_difference_beyond_two_se"] = unexplained;
+        d["Ep_over_Eel_change"] = finite ? nlohmann::ordered_json(q - 1.0) : nullptr;
+        d["Ep_over_Eel_change_se"] = finite ? nlohmann::ordered_json(q_se) : nullptr;
+        d["intact_change"] = e.intact.mean - f.intact.mean;
+        d["intact_change_se"] = difference_standard_error(e.intact, f.intact);
+        j["to_slower"] = d;
+        converged = unexplained <= 0.02 && finite && std::fabs(q - 1.0) <= 0.05 + 2.0 * q_se &&
+                    agree(e.intact, f.intact, 0.02) && e.kinetic_max <= 0.01 && e.unrelaxed == 0;
+      }
+      j["converged"] = converged;
+      ensembles.push_back(j);
+      const std::string g = "/speeds/" + std::to_string(gi);
+      h5.create_group(g);
+      h5.write_attribute(g, "speed", c.speed);
+      h5.write_attribute(g, "local_damping", c.alpha);
+      h5.write_attribute(g, "damping_ratio", c.zeta);
+      h5.write_attribute(g, "replicas", static_cast<double>(e.ok));
+      std::vector<double> mean, sd;
+      for (const Spread& x : e.curve) {
+        mean.push_back(x.mean);
+        sd.push_back(x.sd);
+      }
+      h5.write(g + "/mean_normalized_force", mean, 1, "mean F / F_max over the replicas");
+      h5.write(g + "/sd_normalized_force", sd, 1, "its standard deviation");
       // "local 0.3, zeta 0", not "0.300000"
       const std::string key = "local " + shortest(c.alpha) + ", zeta " + shortest(c.zeta);
-      const bool converged = std::isfinite(diff) && diff <= 0.02 &&
-                             std::fabs(ratio_change) <= 0.05 && std::fabs(n_change) <= 0.02 &&
-                             r.kinetic_to_work_ratio_max <= 0.01 && r.unrelaxed_holds == 0;
       if (converged && !recommended.contains(key)) recommended[key] = c.speed;
     }
   }
   nlohmann::ordered_json j;
   j["command"] = "indent --speed-study";
   j["criterion"] =
-      "fastest speed whose run, against the next slower one (speed and kinetic limit halved), "
-      "moves the normalized curve by <= 0.02, Ep/Eel by <= 5 %, n/n0 by <= 0.02, with kinetic "
-      "energy <= 1 % of the work outside holds and every hold relaxed (MODEL.md 6a)";
+      "fastest speed whose runs, against the next slower ones (speed and kinetic limit halved), "
+      "move the normalized curve by <= 0.02, Ep/Eel by <= 5 %, n/n0 by <= 0.02, with kinetic "
+      "energy <= 1 % of the work outside holds and every hold relaxed (MODEL.md 6a); with "
+      "replicas, each difference of means beyond two standard errors (docs/decisions.md 49)";
+  j["replicas"] = replicas;
   j["recommended_speed"] = recommended;  // per damping; absent = none converged
+  j["speeds"] = ensembles;
   j["runs"] = runs;
   j["outputs"] = {"speed_study.json", "speed_study.csv", "speed_study.h5", "config.resolved.yaml"};
   out.write_text("speed_study.csv", table.str());
@@ -212,6 +324,32 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
                   num(r["Ep_over_Eel"]), r["intact_bond_fraction"].get<double>(),
                   r["kinetic_to_work_ratio_max"].get<double>(), r["holds"].get<std::size_t>(),
                   r["unrelaxed_holds"].get<std::size_t>());
+    }
+    if (replicas > 1) {
+      std::printf(
+          "  per speed, %d replicas: mean (sd); against the slower speed, the largest mean "
+          "curve difference and what of it exceeds 2 SE\n",
+          replicas);
+      std::printf("  %-6s %-6s %-8s %-19s %-21s %-17s %-8s %-8s %s\n", "alpha", "zeta", "speed",
+                  "F_max (uN)", "Ep/Eel", "n/n0", "dF", "dF-2SE", "converged");
+      for (const auto& e : ensembles) {
+        const auto ms = [](const nlohmann::ordered_json& v, double scale) {
+          if (v.is_null()) return std::string("-");
+          char b[64];
+          std::snprintf(b, sizeof b, "%.4g (%.2g)", v["mean"].get<double>() * scale,
+                        v["sd"].get<double>() * scale);
+          return std::string(b);
+        };
+        const bool slower = e.contains("to_slower");
+        std::printf(
+            "  %-6g %-6g %-8g %-19s %-21s %-17s %-8.3g %-8.3g %s\n",
+            e["local_damping"].get<double>(), e["damping_ratio"].get<double>(),
+            e["speed"].get<double>(), ms(e["F_max"], 1e6).c_str(),
+            ms(e["Ep_over_Eel"], 1.0).c_str(), ms(e["intact_bond_fraction"], 1.0).c_str(),
+            slower ? e["to_slower"]["mean_curve_difference"].get<double>() : std::nan(""),
+            slower ? e["to_slower"]["curve_difference_beyond_two_se"].get<double>() : std::nan(""),
+            slower ? (e["converged"].get<bool>() ? "yes" : "no") : "-");
+      }
     }
     for (const auto& [key, v] : recommended.items())
       std::printf("  recommended speed at %s: %g m/s\n", key.c_str(), v.get<double>());

@@ -65,6 +65,8 @@ indentation:              # flat punch, MODEL.md §9
     kinetic_floor: 0.01   # the second 0.01: M the aggregate's mass, v the punch speed
     resume_fraction: 0.1  # move on below 0.1 of that limit
     max_hold: 1 us        # a hold longer than this ends, flagged
+    hold_damping: 0.9     # local damping alpha while the punch holds (docs/decisions.md 48)
+    hold_drag: 1e8 1/s    # and a viscous drag: the slow modes relax in ~10 ns, not ~1 us
   equilibrate:            # the equilibrated start, MODEL.md §8
     local_damping: 0.7    # during the relaxation only
     kinetic_tolerance: 1e-14  # relaxed below this kinetic / cohesive energy

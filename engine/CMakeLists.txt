@@ -30,6 +30,7 @@ add_library(aggfit_engine STATIC
   analysis/structure.cpp
   analysis/curve.cpp
   analysis/resample.cpp
+  analysis/ensemble.cpp
   protocol/indentation.cpp
   protocol/relaxed_start.cpp
   protocol/punch_protocol.cpp

@@ -29,7 +29,8 @@ aggfit_test(cli_test app/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(cli_test aggfit)
 aggfit_test(bond_test engine/bonds/solid_bond_test.cpp engine/bonds/bonded_system_test.cpp)
-aggfit_test(analysis_test engine/analysis/curve_test.cpp engine/analysis/force_analysis_test.cpp)
+aggfit_test(analysis_test engine/analysis/curve_test.cpp engine/analysis/force_analysis_test.cpp
+            engine/analysis/ensemble_test.cpp)
 aggfit_test(protocol_test engine/protocol/indentation_test.cpp
   engine/protocol/indentation_summary_test.cpp engine/protocol/equilibrated_start_test.cpp
   engine/protocol/quasi_static_test.cpp engine/protocol/relaxed_start_test.cpp)

@@ -163,10 +163,10 @@ SchemaNode indentation_section() {
                              "and moves on once it is below this fraction of the limit"),
                       number("max_hold", dim::kTime, 1e-6, Rule::positive(),
                              "a hold that has not relaxed after this long ends, flagged"),
-                      number("hold_damping", dim::kNone, -1.0, Rule::closed_open(-1.0, 1.0),
+                      number("hold_damping", dim::kNone, 0.9, Rule::closed_open(-1.0, 1.0),
                              "local damping alpha while the punch holds; < 0: damping.local "
                              "throughout (docs/decisions.md 48)"),
-                      number("hold_drag", dim::kRate, 0.0, Rule::nonnegative(),
+                      number("hold_drag", dim::kRate, 1e8, Rule::nonnegative(),
                              "global viscous drag added while the punch holds, 1/s "
                              "(docs/decisions.md 48)"),
                   }),

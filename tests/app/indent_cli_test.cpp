@@ -62,11 +62,13 @@ nlohmann::json summary_named(const fs::path& dir, const std::string& name) {
 nlohmann::json summary(const fs::path& dir) { return summary_named(dir, "summary.json"); }
 
 TEST(IndentCli, SpeedStudyHalvesSpeedAndKineticLimitPerLocalDamping) {
-  // MODEL.md §6a: each level halves the speed and the kinetic limit; one series per alpha.
+  // MODEL.md §6a: each level halves the speed and the kinetic limit; one series per alpha
+  // (hold_damping -1: the alpha studied applies during holds too, so alpha = 0 is no local
+  // damping at all).
   const std::string cfg = config_file(
       "aggregate: {structure: random, particle_count: 60}\n"
       "bond: {strength_factor: 3}\n"
-      "indentation: {speed: 0.5 m/s, max_displacement: 30 nm}\n");
+      "indentation: {speed: 0.5 m/s, max_displacement: 30 nm, quasi_static: {hold_damping: -1}}\n");
   const fs::path out = temp("study");
   ASSERT_EQ(aggfit("indent " + cfg + " --speed-study --speed-levels 2 --local-damping 0,0.3 -o " +
                    out.string()),
@@ -86,6 +88,45 @@ TEST(IndentCli, SpeedStudyHalvesSpeedAndKineticLimitPerLocalDamping) {
   EXPECT_TRUE(j["runs"][1]["max_curve_difference_to_slower"].is_null()) << "the slowest";
   EXPECT_EQ(j["runs"][0]["local_damping_share_of_work"], 0.0);
   EXPECT_GT(j["runs"][2]["local_damping_share_of_work"].get<double>(), 0.0);
+}
+
+TEST(IndentCli, SpeedStudyReplicasCompareDistributions) {
+  // --replicas 2: each speed twice, the second with Nsf x (1 + 1e-12); per speed the mean and
+  // sd of the replicas, and against the slower speed the mean-curve difference and what of it
+  // exceeds two standard errors (decision 49). Replica 0 is the plain run.
+  const std::string cfg = config_file(
+      "aggregate: {structure: random, particle_count: 60}\n"
+      "bond: {strength_factor: 3}\n"
+      "indentation: {speed: 0.5 m/s, max_displacement: 30 nm}\n");
+  const fs::path plain = temp("plain"), twice = temp("twice");
+  ASSERT_EQ(aggfit("indent " + cfg + " --speed-study --speed-levels 2 -o " + plain.string()), 0);
+  ASSERT_EQ(
+      aggfit("indent " + cfg + " --speed-study --speed-levels 2 --replicas 2 -o " + twice.string()),
+      0);
+  const nlohmann::json p = summary_named(plain, "speed_study.json");
+  const nlohmann::json j = summary_named(twice, "speed_study.json");
+  EXPECT_EQ(j["replicas"], 2);
+  ASSERT_EQ(j["runs"].size(), 4u);
+  ASSERT_EQ(j["speeds"].size(), 2u);
+  EXPECT_EQ(j["runs"][1]["replica"], 1);
+  EXPECT_EQ(j["runs"][2]["speed"], p["runs"][1]["speed"]);
+  // Replica 0 of each speed is the run without replicas, bit for bit.
+  EXPECT_EQ(j["runs"][0]["F_max"], p["runs"][0]["F_max"]);
+  EXPECT_EQ(j["runs"][2]["F_max"], p["runs"][1]["F_max"]);
+  const nlohmann::json& fast = j["speeds"][0];
+  EXPECT_EQ(fast["replicas"], 2);
+  const double f0 = j["runs"][0]["F_max"], f1 = j["runs"][1]["F_max"];
+  EXPECT_DOUBLE_EQ(fast["F_max"]["mean"].get<double>(), 0.5 * (f0 + f1));
+  EXPECT_NEAR(fast["F_max"]["sd"].get<double>(), std::fabs(f0 - f1) / std::sqrt(2.0), 1e-12 * f0);
+  ASSERT_TRUE(fast.contains("to_slower"));
+  EXPECT_LE(fast["to_slower"]["curve_difference_beyond_two_se"].get<double>(),
+            fast["to_slower"]["mean_curve_difference"].get<double>());
+  EXPECT_FALSE(j["speeds"][1].contains("to_slower")) << "the slowest";
+  // Without replicas the speeds are the single runs, and the criterion the plain one.
+  ASSERT_EQ(p["speeds"].size(), 2u);
+  EXPECT_EQ(p["speeds"][0]["F_max"]["sd"], 0.0);
+  EXPECT_EQ(p["speeds"][0]["to_slower"]["mean_curve_difference"],
+            p["runs"][0]["max_curve_difference_to_slower"]);
 }
 
 TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {

@@ -86,8 +86,11 @@ indentation:
   ramp: 2e-08 m
   quasi_static:
     kinetic_limit: 0.01
+    kinetic_floor: 0.01
     resume_fraction: 0.1
     max_hold: 1e-06 s
+    hold_damping: 0.9
+    hold_drag: 1e+08 1/s
   equilibrate:
     local_damping: 0.7
     kinetic_tolerance: 1e-14

@@ -201,11 +201,15 @@ TEST(Indentation, SimilarityFactorsFollowEachKeysDimension) {
 }
 
 TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {
-  // s = 1e6 (the paper's): rounding differs in the last bit, and contact dynamics amplify it
-  // over thousands of steps (observed 4e-5 after 20 nm without the speed ramp; with the ramp's
-  // 3x more steps, 3e-2), so the bound is 1e-3.
+  // s = 1e6 (the paper's): rounding differs in the last bit, and a run in which bonds break
+  // amplifies it (docs/decisions.md 49: a change in the twelfth digit moves a breaking paper
+  // aggregate's curve by 0.69). Observed here: 4e-5 in the curve before the hold damping of
+  // decision 48, 5.3e-3 with it (its holds end sooner, so more of them begin); with the speed
+  // ramp's 3x more steps, 3e-2. The bound is 1e-2 on the curve; the Ep/Eel bound stays 1e-3.
+  // A transform that misses a dimension is far outside both (the unscaled ramp: 17 % in
+  // Ep/Eel), and the power-of-two scale above checks the transform to 1e-9.
   const Similarity paper = compare_scaled(1e6);
-  EXPECT_LT(paper.curve, 1e-3);
+  EXPECT_LT(paper.curve, 1e-2);
   EXPECT_LT(paper.ratio, 1e-3);
   EXPECT_EQ(paper.intact_plain, paper.intact_scaled);
 }

@@ -84,12 +84,14 @@ TEST(EquilibriumControl, HoldsBeginOverTheLimitEndRelaxedAndAreMarked) {
 }
 
 TEST(EquilibriumControl, AHoldThatCannotRelaxEndsFlagged) {
-  // No local damping and a hold limit of a few steps: holds time out, and are counted.
+  // No damping at all and a hold limit of a few steps: holds time out, and are counted.
   Config c = small_indentation();
   c.apply_override("damping.local=0");
   c.apply_override("indentation.quasi_static.max_hold=1 ns");
   c.apply_override("indentation.quasi_static.kinetic_limit=1e-4");
   c.apply_override("indentation.quasi_static.kinetic_floor=1e-4");
+  c.apply_override("indentation.quasi_static.hold_damping=-1");  // nothing to speed holds up
+  c.apply_override("indentation.quasi_static.hold_drag=0");
   const IndentationResult r = run_indentation(c, build_aggregate(c));
   EXPECT_GT(r.unrelaxed_holds, 0u);
   EXPECT_LE(r.unrelaxed_holds, r.holds);
