@@ -112,6 +112,13 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     v.insert(v.end(), u.begin(), u.end());
     return v;
   };
+  // What a row of either table is: its damping, speed and kinetic limit.
+  const auto identity = [](const Case& c) {
+    return nlohmann::ordered_json{{"local_damping", c.alpha},
+                                  {"damping_ratio", c.zeta},
+                                  {"speed", c.speed},
+                                  {"kinetic_limit", c.kinetic_limit}};
+  };
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::ostringstream table;
   table << "local_damping,damping_ratio,speed,kinetic_limit,max_curve_difference,Ep_over_Eel,"
@@ -125,11 +132,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     h5.write("/grid", grid, 1, "h / h_max");
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const Case& c = cases[k];
-      nlohmann::ordered_json j;
-      j["local_damping"] = c.alpha;
-      j["damping_ratio"] = c.zeta;
-      j["speed"] = c.speed;
-      j["kinetic_limit"] = c.kinetic_limit;
+      nlohmann::ordered_json j = identity(c);
       j["replica"] = c.replica;
       if (!c.error.empty()) {
         j["status"] = c.error;
@@ -232,11 +235,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     for (std::size_t gi = 0; gi < groups; ++gi) {
       const Case& c = cases[gi * static_cast<std::size_t>(replicas)];
       const Speed& e = speeds[gi];
-      nlohmann::ordered_json j;
-      j["local_damping"] = c.alpha;
-      j["damping_ratio"] = c.zeta;
-      j["speed"] = c.speed;
-      j["kinetic_limit"] = c.kinetic_limit;
+      nlohmann::ordered_json j = identity(c);
       j["replicas"] = e.ok;
       j["F_max"] = spread_json(e.fmax);
       j["Ep_over_Eel"] = e.finite_ratio ? spread_json(e.ratio) : nlohmann::ordered_json(nullptr);
