@@ -105,13 +105,12 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   }
   progress.finish();
 
+  // Each run's normalized curve, once: the runs' rows and the speeds' ensembles both use it.
   const std::vector<double> grid = unit_grid(200);
-  auto curve = [&](const IndentationResult& r) {
-    std::vector<double> v = resample(r.loading, grid, r.max_displacement, r.max_force);
-    const std::vector<double> u = resample(r.unloading, grid, r.max_displacement, r.max_force);
-    v.insert(v.end(), u.begin(), u.end());
-    return v;
-  };
+  std::vector<std::vector<double>> curves(cases.size());
+  for (std::size_t k = 0; k < cases.size(); ++k)
+    if (cases[k].error.empty()) curves[k] = normalized_curve(cases[k].result);
+
   // What a row of either table is: its damping, speed and kinetic limit.
   const auto identity = [](const Case& c) {
     return nlohmann::ordered_json{{"local_damping", c.alpha},
@@ -140,7 +139,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
         continue;
       }
       const IndentationResult& r = c.result;
-      const std::vector<double> mine = curve(r);
+      const std::vector<double>& mine = curves[k];
       const std::string g = "/runs/" + std::to_string(k);
       h5.create_group(g);
       h5.write_attribute(g, "speed", c.speed);
@@ -157,7 +156,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       const double n_rel = features_of(r).intact_fraction;
       if (has_slower && cases[slower_k].error.empty()) {
         const IndentationResult& s = cases[slower_k].result;
-        const std::vector<double> slower = curve(s);
+        const std::vector<double>& slower = curves[slower_k];
         diff = 0.0;
         for (std::size_t i = 0; i < mine.size(); ++i)
           diff = std::max(diff, std::fabs(mine[i] - slower[i]));
@@ -208,14 +207,15 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     const std::size_t groups = cases.size() / static_cast<std::size_t>(replicas);
     std::vector<Speed> speeds(groups);
     for (std::size_t gi = 0; gi < groups; ++gi) {
-      std::vector<std::vector<double>> curves;
+      std::vector<std::vector<double>> replica_curves;
       std::vector<double> ratios, intacts, fmaxes;
       Speed& e = speeds[gi];
       for (int rep = 0; rep < replicas; ++rep) {
-        const Case& c = cases[gi * static_cast<std::size_t>(replicas) + rep];
+        const std::size_t k = gi * static_cast<std::size_t>(replicas) + rep;
+        const Case& c = cases[k];
         if (!c.error.empty()) continue;
         ++e.ok;
-        curves.push_back(curve(c.result));
+        replica_curves.push_back(curves[k]);
         const double ratio = c.result.energies.plastic_over_elastic();
         e.finite_ratio = e.finite_ratio && std::isfinite(ratio);
         ratios.push_back(ratio);
@@ -224,7 +224,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
         e.kinetic_max = std::max(e.kinetic_max, c.result.kinetic_to_work_ratio_max);
         e.unrelaxed += c.result.unrelaxed_holds;
       }
-      e.curve = pointwise_spread(curves);
+      e.curve = pointwise_spread(replica_curves);
       e.ratio = spread_of(ratios);
       e.intact = spread_of(intacts);
       e.fmax = spread_of(fmaxes);

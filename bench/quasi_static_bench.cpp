@@ -25,7 +25,6 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "engine/analysis/resample.hpp"
 #include "engine/config/config.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
@@ -43,14 +42,6 @@ struct Case {
   std::string error;
   double wall = 0;
 };
-
-std::vector<double> normalized_curve(const IndentationResult& r) {
-  const std::vector<double> grid = unit_grid(200);
-  std::vector<double> v = resample(r.loading, grid, r.max_displacement, r.max_force);
-  const std::vector<double> u = resample(r.unloading, grid, r.max_displacement, r.max_force);
-  v.insert(v.end(), u.begin(), u.end());
-  return v;
-}
 
 // Median hold duration: the recorder marks each hold's beginning and end with a sample.
 double median_hold(const IndentationResult& r) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/analysis/resample.hpp"
 #include "engine/config/system_from_config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/protocol/punch_protocol.hpp"
@@ -247,6 +248,14 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
 }
 
 }  // namespace
+
+std::vector<double> normalized_curve(const IndentationResult& r) {
+  const std::vector<double> grid = unit_grid(200);
+  std::vector<double> v = resample(r.loading, grid, r.max_displacement, r.max_force);
+  const std::vector<double> u = resample(r.unloading, grid, r.max_displacement, r.max_force);
+  v.insert(v.end(), u.begin(), u.end());
+  return v;
+}
 
 Config similarity_scaled(const Config& config, double s) {
   Config out = config;

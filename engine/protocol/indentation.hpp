@@ -73,6 +73,10 @@ using IndentationProgress = std::function<void(double fraction, const Indentatio
 IndentationResult run_indentation(const Config& config, const Aggregate& aggregate,
                                   const IndentationProgress& progress = {});
 
+// The curve as the speed study compares runs (MODEL.md §6a): F / F_max on unit_grid(200) of
+// h / h_max, the loading branch then the unloading branch (402 values).
+std::vector<double> normalized_curve(const IndentationResult& r);
+
 // The test's system before the punch moves (MODEL.md §8–9, physical units: similarity.scale is
 // not applied): the aggregate centred on the load axis on the substrate, relaxed with every
 // interaction on (the equilibrated start), bonded stress-free in that state and at rest, the
