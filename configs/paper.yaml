@@ -1,6 +1,8 @@
 # aggfit defaults: MODEL.md §1 (Schilde et al., Powder Technology 259 (2014), Table 1 as
-# interpreted in MODEL.md §15). Every key not written here keeps its built-in default; the
-# resolved config written next to each output lists them all.
+# interpreted in MODEL.md §15), with one change: bond.create_gap is 32 nm, not the built-in
+# 4 nm, so that the paper aggregate has MODEL.md §8's bond coordination of about 8. Every key not
+# written here keeps its built-in default; the resolved config written next to each output lists
+# them all.
 material:                 # primary particles: Stöber silica
   shear_modulus: 3.1e10 Pa  # E = 2 G (1 + nu) = 7.254e10 Pa
   poisson_ratio: 0.17
@@ -18,7 +20,7 @@ bond:                     # solid bonds, MODEL.md §3
   stiffness_factor: 1           # Nsf
   shear_stiffness_ratio: 0.886  # k_t / k_n, Saint-Venant factor for glass
   youngs_modulus: 0 Pa          # 0: E of the particles, k_n = E_b / L0
-  create_gap: 4 nm              # 0.01 x the 400 nm diameter
+  create_gap: 32 nm             # 0.08 x the 400 nm diameter: bond coordination 7.9 (MODEL.md §8)
   damping_ratio: 0              # no bond damping (MODEL.md §6)
 vdw:                      # van der Waals, MODEL.md §4
   hamaker: 6.5e-20 J            # silica in air

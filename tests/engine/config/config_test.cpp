@@ -46,9 +46,16 @@ TEST(Config, DefaultsAreMODELSection1) {
   EXPECT_EQ(c.number("damping.global"), 0.0);
 }
 
-TEST(Config, PaperYamlHoldsExactlyTheDefaults) {
+// configs/paper.yaml is the built-in defaults written out, with one exception: the paper
+// aggregate's bond creation gap (MODEL.md §8: coordination 8 +- 0.5 on the shipped aggregate;
+// the built-in default stays MODEL.md §3's 0.01 x).
+TEST(Config, PaperYamlHoldsExactlyTheDefaultsButTheCreationGap) {
   const Config shipped = Config::from_file(AGGFIT_SOURCE_DIR "/configs/paper.yaml");
-  EXPECT_EQ(shipped.to_yaml(), Config().to_yaml());
+  EXPECT_EQ(shipped.number("bond.create_gap"), 32e-9);
+  Config defaults;
+  EXPECT_EQ(defaults.number("bond.create_gap"), 4e-9);
+  defaults.set_number("bond.create_gap", 32e-9);
+  EXPECT_EQ(shipped.to_yaml(), defaults.to_yaml());
 }
 
 TEST(Config, ReadsUnitsAndPlainSiNumbers) {
