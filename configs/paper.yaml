@@ -60,6 +60,7 @@ indentation:              # flat punch, MODEL.md §9
   speed: 0.25 m/s         # docs/quasi-static.md
   max_displacement: 600 nm
   record_interval: 1 nm
+  record_force_step: 0.005  # and where F moves 0.5 % of F_max (unloading: of F at the turn)
   start_gap: 12 nm        # beyond the vdW cut-off: the approach starts with nothing acting
   ramp: 20 nm             # speed-up from rest and slow-down at the turn (limits the impact)
   quasi_static:           # equilibrium-controlled loading, MODEL.md §6a (docs/quasi-static.md)

@@ -13,3 +13,4 @@ sweep:
     - path: bond.strength_factor
       values: "1000, 300, 100, 30, 10, 3, 1, 0.5, 0.1, 0.05, 0.01, 0.005, 0.003, 0.002, 0.001, 0.0005, 0.0001"
       reference: 1
+  outputs: "F_max, E_el, E_pl, Ep_over_Eel, breakage_force, intact_bond_fraction, kinetic_to_work_max, unrelaxed_holds, drift_over_diameter_max"

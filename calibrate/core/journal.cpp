@@ -1,6 +1,7 @@
 #include "calibrate/core/journal.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -71,6 +72,8 @@ std::vector<JournalEntry> read_file(const std::string& path, std::uint64_t* conf
                               curve.begin() + static_cast<long>((i + 1) * cc));
     e.evaluation.features.assign(features.begin() + static_cast<long>(i * fc),
                                  features.begin() + static_cast<long>((i + 1) * fc));
+    // A journal of an aggfit with fewer features: the missing ones are unknown (NaN).
+    e.evaluation.features.resize(kFeatureCount, std::nan(""));
     e.evaluation.wall_seconds = wall[i];
     out.push_back(std::move(e));
   }

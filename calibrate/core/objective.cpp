@@ -1,5 +1,6 @@
 #include "calibrate/core/objective.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -223,6 +224,9 @@ SeedRun Objective::run_seed(const Candidate& cand, std::size_t k) const {
     s.breakage_ratio = f.breakage_ratio();
     s.breakage_force = f.breakage_force.value_or(std::nan(""));  // NaN: no breakage
     s.intact = f.intact_fraction;
+    s.kinetic_to_work = f.kinetic_to_work_max;
+    s.unrelaxed_holds = static_cast<double>(f.unrelaxed_holds);
+    s.drift = f.drift_over_diameter_max;
   } catch (const std::exception& ex) {
     s.error = ex.what();
   }
@@ -248,6 +252,7 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
   }
   const double n = static_cast<double>(cand.seeds.size());
   double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0, broke = 0;
+  double kinetic = 0, unrelaxed = 0, drift = 0;
   for (const SeedRun& s : runs) {
     for (std::size_t g = 0; g < G; ++g) {
       e.curve[g] += s.loading[g] / n;
@@ -259,6 +264,9 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
     br += s.breakage_ratio;
     if (std::isfinite(s.breakage_force)) bf += s.breakage_force, ++broke;
     intact += s.intact;
+    kinetic = std::max(kinetic, s.kinetic_to_work);
+    unrelaxed += s.unrelaxed_holds;
+    drift = std::max(drift, s.drift);
   }
   e.features = {f_max / n,
                 e_el / n,
@@ -266,7 +274,10 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
                 e_el > 0 ? e_pl / e_el : std::numeric_limits<double>::infinity(),
                 br / n,
                 intact / n,
-                broke > 0 ? bf / broke : std::nan("")};  // over the seeds that broke
+                broke > 0 ? bf / broke : std::nan(""),  // over the seeds that broke
+                kinetic,
+                unrelaxed,
+                drift};
   try {
     score(e, cand.seeds.size());
     e.set_status(RunStatus::kOk);

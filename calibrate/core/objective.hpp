@@ -36,11 +36,20 @@ struct Candidate {
   std::vector<std::int64_t> order;  // canonical position (journal order), e.g. {stage, run, step}
 };
 
-// Stable names of the feature slots of an Evaluation.
-inline constexpr const char* kFeatureNames[] = {
-    "F_max",         "E_el", "E_pl", "Ep_over_Eel", "breakage_ratio", "intact_bond_fraction",
-    "breakage_force"};
-inline constexpr std::size_t kFeatureCount = 7;
+// Stable names of the feature slots of an Evaluation: means over the seeds, except the last
+// three, MODEL.md §6a's checks of the runs (the largest over the seeds, and the seeds' total
+// of unrelaxed holds).
+inline constexpr const char* kFeatureNames[] = {"F_max",
+                                                "E_el",
+                                                "E_pl",
+                                                "Ep_over_Eel",
+                                                "breakage_ratio",
+                                                "intact_bond_fraction",
+                                                "breakage_force",
+                                                "kinetic_to_work_max",
+                                                "unrelaxed_holds",
+                                                "drift_over_diameter_max"};
+inline constexpr std::size_t kFeatureCount = 10;
 
 struct Evaluation {
   RunStatus status = RunStatus::kNotRun;
@@ -74,7 +83,8 @@ struct SeedRun {
   std::string error;  // empty: ok
   std::vector<double> loading, unloading;
   double f_max = 0, e_el = 0, e_pl = 0, breakage_ratio = 1, breakage_force = 0,
-         intact = 1;  // breakage_force NaN: none
+         intact = 1;                                           // breakage_force NaN: none
+  double kinetic_to_work = 0, unrelaxed_holds = 0, drift = 0;  // MODEL.md §6a's checks
   double wall_seconds = 0;
 };
 

@@ -94,6 +94,9 @@ void seed_run_fields(IO&& io, R& r) {
   io(r.breakage_ratio);
   io(r.breakage_force);
   io(r.intact);
+  io(r.kinetic_to_work);
+  io(r.unrelaxed_holds);
+  io(r.drift);
   io(r.wall_seconds);
 }
 inline void put(Writer& w, const Candidate& c) {

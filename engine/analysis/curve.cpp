@@ -19,12 +19,27 @@ double CurveEnergies::plastic_over_elastic() const {
   return elastic > 0.0 ? plastic / elastic : std::numeric_limits<double>::infinity();
 }
 
+double integrate_positive(const Branch& b) {
+  // As integrate(), of max(f, 0): a segment that crosses zero counts up to the crossing,
+  // interpolated linearly (clamping the samples instead would count a segment from f0 > 0 to
+  // f1 < 0 as if f fell to zero only at its end).
+  double e = 0.0;
+  for (std::size_t k = 1; k < b.size(); ++k) {
+    const double f0 = b.f[k - 1], f1 = b.f[k], dh = b.h[k] - b.h[k - 1];
+    if (f0 >= 0.0 && f1 >= 0.0) {
+      e += dh * 0.5 * (f0 + f1);
+    } else if (f0 > 0.0 || f1 > 0.0) {
+      const double up = std::max(f0, f1);  // the positive end, and the share of dh it holds
+      e += dh * 0.5 * up * (up / (std::fabs(f0) + std::fabs(f1)));
+    }
+  }
+  return std::fabs(e);
+}
+
 CurveEnergies curve_energies(const Branch& loading, const Branch& unloading) {
   CurveEnergies e;
   e.total = integrate(loading);
-  Branch u = unloading;
-  for (double& f : u.f) f = std::max(f, 0.0);
-  e.elastic = integrate(u);
+  e.elastic = integrate_positive(unloading);
   e.plastic = e.total - e.elastic;
   return e;
 }

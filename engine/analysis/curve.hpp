@@ -27,8 +27,12 @@ struct CurveEnergies {
   double plastic_over_elastic() const;
 };
 
+// The same of max(f, 0), a segment through zero counted to its linearly interpolated crossing.
+double integrate_positive(const Branch& b);
+
 // Eq. 1 on a loading branch (h rising from 0 to hmax) and an unloading branch (from hmax
-// down); unloading forces below zero count as zero (the punch has lost contact).
+// down); unloading forces below zero count as zero (the punch has lost contact, or vdW pulls
+// it: the pull-off is not elastic recovery), the crossing interpolated (integrate_positive).
 CurveEnergies curve_energies(const Branch& loading, const Branch& unloading);
 
 struct Breakage {

@@ -133,8 +133,10 @@ void analyse(IndentationResult& r, double drop_fraction) {
   r.unsupported_samples = 0;
   for (const IndentationSample& x : r.series) {
     r.max_drift = std::max(r.max_drift, x.drift);
-    if (!x.unloading && in_branches(x) && x.punch_force > 0.05 * r.max_force &&
-        !(x.substrate_force > 0.0))
+    // Over the same samples as the kinetic check: at the first touch the punch accelerates an
+    // aggregate that the substrate's adhesion holds, before the push has reached the substrate.
+    if (!x.unloading && in_branches(x) && x.work > 1e-2 * work_max &&
+        x.punch_force > 0.05 * r.max_force && !(x.substrate_force > 0.0))
       ++r.unsupported_samples;
   }
   r.intact_final = r.bonds.intact_count();
@@ -217,7 +219,8 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.hold_damping = c.number("indentation.quasi_static.hold_damping");
   po.hold_drag = c.number("indentation.quasi_static.hold_drag");
   PunchProtocol protocol(po, pw, top);
-  CurveRecorder curve(t.substrate, c.number("indentation.record_interval"), s.time(), r.series);
+  CurveRecorder curve(t.substrate, c.number("indentation.record_interval"),
+                      c.number("indentation.record_force_step"), s.time(), r.series);
   std::vector<double> marks;  // snapshot displacements on the loading branch
   for (std::size_t k = 0; k < c.list_size("indentation.snapshots"); ++k)
     marks.push_back(c.number("indentation.snapshots." + std::to_string(k) + ".at") *

@@ -27,12 +27,26 @@ void CurveRecorder::record(const System& s, const PunchProtocol& punch, bool unl
   x.hold = hold;
   series_.push_back(x);
   last_record_ = punch.travelled();
+  last_force_ = x.punch_force;
+  if (!unloading) peak_force_ = std::max(peak_force_, std::fabs(x.punch_force));
+}
+
+bool CurveRecorder::force_moved(double f, bool unloading) const {
+  if (force_step_ <= 0.0 || f == last_force_) return false;
+  if ((f > 0.0 && last_force_ < 0.0) || (f < 0.0 && last_force_ > 0.0)) return true;
+  // The step's scale: the loading's largest force, except while the unloading punch is pushed
+  // back, where it is the force at the turn (after a collapse that can be a small fraction of
+  // F_max, and its recovery a fraction of a nanometre: the whole of E_el).
+  const bool recovering = unloading && (f > 0.0 || last_force_ > 0.0) && turn_force_ > 0.0;
+  const double scale = recovering ? std::min(turn_force_, peak_force_) : peak_force_;
+  return std::fabs(f - last_force_) >= force_step_ * scale;
 }
 
 void CurveRecorder::observe(const System& s, const PunchProtocol& punch, PunchEvent event) {
   switch (event) {
     case PunchEvent::kTurned:
       record(s, punch, false);  // the peak belongs to the loading branch
+      turn_force_ = last_force_;
       return;
     case PunchEvent::kFinished:
       record(s, punch, true);
@@ -45,9 +59,17 @@ void CurveRecorder::observe(const System& s, const PunchProtocol& punch, PunchEv
       return;
     case PunchEvent::kHolding:
       return;
-    case PunchEvent::kMoving:
-      if (punch.travelled() - last_record_ >= interval_) record(s, punch, punch.unloading());
+    case PunchEvent::kMoving: {
+      const double travel = punch.travelled() - last_record_;
+      const double f = s.walls()[punch.punch()].force.z;
+      if (!punch.unloading()) peak_force_ = std::max(peak_force_, std::fabs(f));
+      // Force triggers from first contact on (before it the force is the punch's vdW pull on
+      // an aggregate it does not touch, and not part of either branch).
+      if (travel >= interval_ ||
+          (travel >= 0.01 * interval_ && punch.h(s) > 0.0 && force_moved(f, punch.unloading())))
+        record(s, punch, punch.unloading());
       return;
+    }
   }
 }
 

@@ -1,6 +1,8 @@
 // The indentation's analyzers: they observe the system after each step and the events of the
 // PunchProtocol, and change nothing. CurveRecorder samples the force–displacement curve every
-// `record_interval` of punch travel (and at the turn, the end and both ends of every hold);
+// `record_interval` of punch travel, whenever the punch force has moved by `record_force_step`
+// of its largest value so far or changed sign (a drop, the steep start of the unloading, the
+// loss of contact: docs/decisions.md 51), and at the turn, the end and both ends of every hold;
 // Snapshotter takes the
 // particle snapshots of MODEL.md §10 at given displacements of the loading branch and at h_max.
 // The energy ledger is the system's own analyzer (System::energy_ledger).
@@ -41,24 +43,38 @@ struct IndentationSample {
 class CurveRecorder {
  public:
   // `substrate`: the substrate wall's index; `interval`: punch travel between samples, m;
+  // `force_step`: a sample also when the punch force has moved by this fraction of its largest
+  // magnitude on the loading branch (of the force at the turn while the unloading punch is
+  // still pushed back), or changed sign, since the last sample (0: never; not within
+  // interval / 100 of punch travel of the last sample, which bounds the count; not before
+  // first contact);
   // `time0`: the system's time at the start of the test, s; samples are appended to `out`.
-  CurveRecorder(std::size_t substrate, double interval, double time0,
+  CurveRecorder(std::size_t substrate, double interval, double force_step, double time0,
                 std::vector<IndentationSample>& out)
-      : substrate_(substrate), interval_(interval), time0_(time0), series_(out) {}
+      : substrate_(substrate),
+        interval_(interval),
+        force_step_(force_step),
+        time0_(time0),
+        series_(out) {}
 
   // Records one sample now (the start of the test).
   void record(const System& s, const PunchProtocol& punch, bool unloading,
               HoldMark hold = HoldMark::kNone);
-  // After a step: a sample at the turn (still on the loading branch), at the end, and whenever
-  // the punch has travelled `interval` since the last one.
+  // After a step: a sample at the turn (still on the loading branch), at the end, whenever
+  // the punch has travelled `interval` since the last one, and where the force moved (above).
   void observe(const System& s, const PunchProtocol& punch, PunchEvent event);
 
  private:
   std::size_t substrate_;
   double interval_;
+  double force_step_;
   double time0_;
   double last_record_ = 0.0;  // punch travel at the last sample, m
-  Vec3 centre0_;              // mass centre at the first sample, m
+  double last_force_ = 0.0;   // punch force at the last sample, N
+  double peak_force_ = 0.0;   // largest |punch force| on the loading branch so far, N
+  double turn_force_ = 0.0;   // punch force at the turn, N
+  bool force_moved(double f, bool unloading) const;  // the force trigger, for a force f now
+  Vec3 centre0_;                                     // mass centre at the first sample, m
   std::vector<IndentationSample>& series_;
 };
 

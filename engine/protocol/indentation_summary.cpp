@@ -23,6 +23,9 @@ Features features_of(const IndentationResult& r) {
   f.intact_fraction =
       r.bonds_initial ? static_cast<double>(r.intact_final) / static_cast<double>(r.bonds_initial)
                       : 1.0;
+  f.kinetic_to_work_max = r.kinetic_to_work_ratio_max;
+  f.unrelaxed_holds = r.unrelaxed_holds;
+  f.drift_over_diameter_max = r.max_drift_over_diameter();
   return f;
 }
 

@@ -25,6 +25,12 @@ struct Features {
   std::optional<double> breakage_force;  // N: the force before the first drop, if any
   double intact_fraction = 1;            // n / n0: intact bonds at the end over bonds made
   std::size_t bonds_initial = 0;         // n0
+  // MODEL.md §6a's checks of the run (IndentationResult has the rest): the largest kinetic
+  // energy over the punch work outside holds, holds that ended unrelaxed, the largest lateral
+  // drift of the mass centre over the aggregate's diameter.
+  double kinetic_to_work_max = 0;
+  std::size_t unrelaxed_holds = 0;
+  double drift_over_diameter_max = 0;
 
   double plastic_over_elastic() const;  // E_pl / E_el (inf when E_el = 0)
   // F_b / F_max, or 1 without breakage (MODEL.md §10).

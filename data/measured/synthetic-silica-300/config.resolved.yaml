@@ -41,7 +41,7 @@ damping:
 neighbor:
   skin: 4e-08 m
 parallel:
-  threads: 1
+  threads: 2
 simulate:
   source: "packing"
   table: ""
@@ -82,6 +82,7 @@ indentation:
   speed: 0.25 m/s
   max_displacement: 1.5e-07 m
   record_interval: 1e-09 m
+  record_force_step: 0.005
   start_gap: 1.2e-08 m
   ramp: 2e-08 m
   quasi_static:

@@ -19,14 +19,17 @@ namespace {
 
 // 200 particles pressed 80 nm, two aggregates per candidate (common random numbers). These tests
 // are about the drivers, not the quasi-static physics (tests/engine/protocol has those): the
-// free-running punch (no holds) and a looser equilibrated start keep a candidate near a second.
+// free-running punch (no holds) and a looser equilibrated start keep a candidate near a second,
+// and the curve is sampled by travel only (record_force_step 0): on a free-running punch the
+// force trigger of decision 51 samples the ringing, and with it the twin objective is rougher
+// (measured: Nsf 7.5 % off with Ceres, an A_H interval beside the truth with BOBYQA).
 // Truth N = 8 (a sixth of the bonds break), Nsf = 0.5, A_H = 6.5e-20 J. Smaller aggregates break in
 // all-or-nothing cascades: their objective is too rough for any local driver (docs/calibration.md).
 const char* kTwin = R"(
 aggregate: {structure: random, particle_count: 200}
 bond: {strength_factor: 8, stiffness_factor: 0.5}
 indentation: {speed: 0.5 m/s, max_displacement: 80 nm, quasi_static: {kinetic_limit: 0},
-              equilibrate: {kinetic_tolerance: 1e-10}}
+              equilibrate: {kinetic_tolerance: 1e-10}, record_force_step: 0}
 calibration:
   parameters:
     - {path: bond.strength_factor, lower: 2, upper: 50, scale: log, initial: 7}

@@ -34,6 +34,19 @@ TEST(CurveEnergies, TriangleLoadingAndLinearUnloadingAreExact) {
   EXPECT_NEAR(e.plastic_over_elastic(), 1.0, 1e-14);
 }
 
+TEST(CurveEnergies, AnUnloadingSegmentThroughZeroCountsToItsCrossing) {
+  // The unloading of the first test, F = 4 h - 2, sampled at h = 1, 0.7, 0.4 (F = 2, 0.8,
+  // -0.4): the zero at h = 0.5 lies inside the last segment. Exact E_el = 0.5; clamping the
+  // samples at zero would give 0.42 + 0.3 * 0.4 = 0.54.
+  const Branch unload{{1, 0.7, 0.4}, {2, 0.8, -0.4}};
+  EXPECT_NEAR(integrate_positive(unload), 0.5, 1e-15);
+  const Branch load = sampled(0, 1, 10, [](double h) { return 2 * h; });
+  EXPECT_NEAR(curve_energies(load, unload).elastic, 0.5, 1e-15);
+  // Rising through zero counts the same way; a segment below zero counts nothing.
+  EXPECT_NEAR(integrate_positive(Branch{{0.4, 0.7, 1}, {-0.4, 0.8, 2}}), 0.5, 1e-15);
+  EXPECT_EQ(integrate_positive(Branch{{1, 0}, {-1, -2}}), 0.0);
+}
+
 TEST(CurveEnergies, ParabolaWithinTheTrapezoidErrorBound) {
   // F = h^2 on [0, 1]: exact 1/3; the trapezoid error is (1/12) n^-2 max|F''| = 1/(6 n^2).
   const int n = 100;

@@ -36,6 +36,11 @@ TEST(IndentationSummary, FeaturesAreThoseOfTheFullRecord) {
   EXPECT_LT(f.intact_fraction, 1.0);
   EXPECT_EQ(f.intact_fraction,
             static_cast<double>(full.intact_final) / static_cast<double>(full.bonds_initial));
+  EXPECT_EQ(f.kinetic_to_work_max, full.kinetic_to_work_ratio_max);
+  EXPECT_GT(f.kinetic_to_work_max, 0.0);
+  EXPECT_EQ(f.unrelaxed_holds, full.unrelaxed_holds);
+  EXPECT_EQ(f.drift_over_diameter_max, full.max_drift / full.structure.diameter);
+  EXPECT_GT(f.drift_over_diameter_max, 0.0);
   EXPECT_EQ(s.loading.f, full.loading.f);
   EXPECT_EQ(s.unloading.h, full.unloading.h);
   EXPECT_EQ(s.steps, full.steps);

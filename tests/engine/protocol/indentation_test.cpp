@@ -108,9 +108,12 @@ TEST(Indentation, BitwiseTheSameAtOneAndTwoThreads) {
 
 // Largest difference of the normalized curves (F/F_max and h/h_max) and of Ep/Eel between an
 // unscaled run and one scaled by s.
+// The curve is compared sample by sample when both runs took the same samples, else (the
+// force-triggered samples of decision 51 can move with rounding) on the 201-point grid.
 struct Similarity {
   double curve = 0, ratio = 0, force = 0;
   std::size_t intact_plain = 0, intact_scaled = 0, bonds = 0;
+  bool same_samples = false;
 };
 Similarity compare_scaled(double s, bool ramp = false, bool breaking = false) {
   Config c = indent_config(100.0);
@@ -131,12 +134,18 @@ Similarity compare_scaled(double s, bool ramp = false, bool breaking = false) {
   c.set_number("similarity.scale", s);
   const IndentationResult scaled = run_indentation(c, a);
   Similarity out;
-  EXPECT_EQ(plain.series.size(), scaled.series.size());
-  for (std::size_t k = 0; k < std::min(plain.series.size(), scaled.series.size()); ++k) {
-    out.curve = std::max(out.curve, std::fabs(plain.series[k].punch_force / plain.max_force -
-                                              scaled.series[k].punch_force / scaled.max_force));
-    out.curve = std::max(
-        out.curve, std::fabs(plain.series[k].h - scaled.series[k].h) / plain.max_displacement);
+  out.same_samples = plain.series.size() == scaled.series.size();
+  if (out.same_samples) {
+    for (std::size_t k = 0; k < plain.series.size(); ++k) {
+      out.curve = std::max(out.curve, std::fabs(plain.series[k].punch_force / plain.max_force -
+                                                scaled.series[k].punch_force / scaled.max_force));
+      out.curve = std::max(
+          out.curve, std::fabs(plain.series[k].h - scaled.series[k].h) / plain.max_displacement);
+    }
+  } else {
+    const std::vector<double> p = normalized_curve(plain), q = normalized_curve(scaled);
+    for (std::size_t g = 0; g < p.size(); ++g)
+      out.curve = std::max(out.curve, std::fabs(p[g] - q[g]));
   }
   const double r = plain.energies.plastic_over_elastic();
   out.ratio = std::fabs(scaled.energies.plastic_over_elastic() - r) / r;
@@ -152,6 +161,7 @@ TEST(Indentation, SimilarityTransformLeavesDimensionlessResultsUnchanged) {
   // and an unscaled run agree. With s = 4^10 (about 1e6) every scale factor is a power of two,
   // the arithmetic is the same up to exponents and the runs agree to 1e-9 (observed: 0).
   const Similarity exact = compare_scaled(1048576.0);
+  EXPECT_TRUE(exact.same_samples);
   EXPECT_LT(exact.curve, 1e-9);
   EXPECT_LT(exact.ratio, 1e-9);
   EXPECT_LT(exact.force, 1e-9);
@@ -164,6 +174,7 @@ TEST(Indentation, SimilarityHoldsWithVdwBetweenUnbondedPairsWallVdwAndBreakage) 
   // start and holds (kinetic energies against the cohesive energy and the work), bonds that
   // break (strengths x s), the speed ramp. s = 4^10: agreement to 1e-9 (observed: 0).
   const Similarity exact = compare_scaled(1048576.0, true, true);
+  EXPECT_TRUE(exact.same_samples);
   EXPECT_LT(exact.curve, 1e-9);
   EXPECT_LT(exact.ratio, 1e-9);
   EXPECT_LT(exact.force, 1e-9);
@@ -175,6 +186,7 @@ TEST(Indentation, SimilarityTransformScalesTheSpeedRampToo) {
   // The ramp is a length: scaled by s like every length (it once was not, and a scaled run then
   // met the aggregate at full speed). With s = 4^10 the runs agree exactly again.
   const Similarity exact = compare_scaled(1048576.0, true);
+  EXPECT_TRUE(exact.same_samples);
   EXPECT_LT(exact.curve, 1e-9);
   EXPECT_LT(exact.ratio, 1e-9);
   EXPECT_EQ(exact.intact_plain, exact.intact_scaled);
@@ -205,7 +217,9 @@ TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {
   // amplifies it (docs/decisions.md 49: a change in the twelfth digit moves a breaking paper
   // aggregate's curve by 0.69). Observed here: 4e-5 in the curve before the hold damping of
   // decision 48, 5.3e-3 with it (its holds end sooner, so more of them begin); with the speed
-  // ramp's 3x more steps, 3e-2. The bound is 1e-2 on the curve; the Ep/Eel bound stays 1e-3.
+  // ramp's 3x more steps, 3e-2. Since decision 51 a force-triggered sample can move with the
+  // rounding (770 against 769 samples), and the curves are compared on the 201-point grid.
+  // The bound is 1e-2 on the curve; the Ep/Eel bound stays 1e-3.
   // A transform that misses a dimension is far outside both (the unscaled ramp: 17 % in
   // Ep/Eel), and the power-of-two scale above checks the transform to 1e-9.
   const Similarity paper = compare_scaled(1e6);

@@ -4,7 +4,9 @@
 // aggregate held by the substrate's vdW.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "engine/protocol/aggregate_builder.hpp"
@@ -76,9 +78,23 @@ TEST(EquilibriumControl, HoldsBeginOverTheLimitEndRelaxedAndAreMarked) {
   }
   EXPECT_EQ(began, r.holds);
   EXPECT_GE(ended + 1, began) << "every hold ends (the last may end in the turn)";
-  // Outside holds the kinetic energy stays under the limit of 1 % of the punch work (after the
-  // first per cent of the work, where the floor 1/2 M v^2 rules).
-  EXPECT_LT(r.kinetic_to_work_ratio_max, 0.0101);
+  // While the punch moves the kinetic energy stays under the limit, max(1 % of the punch work,
+  // 1 % of 1/2 M v^2): checked at every sample, the force-triggered ones (decision 51) included,
+  // which fall where things happen.
+  double mass = 0.0;
+  for (const double radius : a.radius)
+    mass += c.number("material.density") * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  const double floor = 0.01 * 0.5 * mass * 0.25;  // v = 0.5 m/s
+  std::size_t moving = 0;
+  for (const IndentationSample& x : r.series) {
+    if (x.hold != HoldMark::kNone || x.h <= 0.0) continue;
+    ++moving;
+    EXPECT_LE(x.kinetic_energy, std::max(0.01 * x.work, floor) * (1.0 + 1e-12)) << "h " << x.h;
+  }
+  EXPECT_GT(moving, 100u);
+  // MODEL.md §6a's 1 % from the first per cent of the work on, where it is over the floor
+  // (0.0162 here: the floor still rules just after 1 % of this small aggregate's work).
+  EXPECT_LT(r.kinetic_to_work_ratio_max, 0.02);
   EXPECT_LT(r.energy_balance_error, 0.01) << "the ledger closes with local damping in it";
   EXPECT_GT(r.ledger.local_damping, 0.0);
 }
@@ -215,6 +231,31 @@ TEST(EquilibriumControl, HoldDampingChangesNothingWithoutHolds) {
     ASSERT_EQ(plain.series[k].kinetic_energy, with.series[k].kinetic_energy) << k;
   }
   EXPECT_EQ(with.ledger.global_damping, 0.0);
+}
+
+TEST(CurveRecording, TheForceTriggerResolvesTheElasticRecoveryOfABrokenAggregate) {
+  // small_indentation() breaks bonds (n/n0 0.72) and ends on a wreck: at the turn the punch
+  // force is 0.4 % of F_max and the elastic recovery that is all of E_el is over within about
+  // 0.2 nm, less than one record_interval (1 nm). The reference samples every 0.005 nm of
+  // travel. The same trajectory (sampling changes no physics), recorded at the defaults (1 nm
+  // and the force trigger at 0.5 % of the branch's scale): E_el within 3 % of the reference
+  // (measured 0.2 %) and F_max within 1 % (measured 0.25 %), with 20x fewer unloading samples.
+  // Travel alone at 1 nm misses E_el by 14 %: the trigger is what resolves it.
+  Config c = small_indentation();
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult standard = run_indentation(c, a);
+  c.apply_override("indentation.record_force_step=0");
+  const IndentationResult travel = run_indentation(c, a);
+  c.apply_override("indentation.record_interval=0.005 nm");
+  const IndentationResult fine = run_indentation(c, a);
+  ASSERT_EQ(standard.steps, fine.steps) << "recording changes nothing in the run";
+  ASSERT_LT(fine.intact_final, fine.bonds_initial * 9 / 10) << "the case must break bonds";
+  const double e_ref = fine.energies.elastic;
+  ASSERT_GT(e_ref, 0.0);
+  EXPECT_NEAR(standard.energies.elastic / e_ref, 1.0, 0.03);
+  EXPECT_NEAR(standard.max_force / fine.max_force, 1.0, 0.01);
+  EXPECT_LT(standard.unloading.size() * 10, fine.unloading.size());
+  EXPECT_GT(std::fabs(travel.energies.elastic / e_ref - 1.0), 0.05);
 }
 
 TEST(EquilibriumControl, OffMeansNoHolds) {

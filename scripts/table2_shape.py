@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""Table 2 of a strength sweep, and issue 17's shape checks, as Markdown (docs/table2.md).
+
+    python3 scripts/table2_shape.py out/table2 [--reference 1]
+
+Reads DIR/summary.json of `aggfit sweep configs/table2-sweep.yaml -o DIR` (standard library
+only). Prints one row per strength N with the absolute features and MODEL.md §6a's checks of
+the run, then the shape checks: the threshold N* (the weakest N from which on every stronger row
+has n/n0 >= 0.95 and E_pl, E_el within 10 % of the strongest row), the log-log slope of the
+breakage force against N below N*, the monotonicity and rise of Ep/Eel, n/n0 one decade below
+N*, and the kinetic energy of every row.
+"""
+import json
+import math
+import sys
+
+PATH = "bond.strength_factor"
+
+
+def fmt(v, digits=3):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "—"
+    if isinstance(v, float) and math.isinf(v):
+        return "inf"
+    return f"{v:.{digits}g}"
+
+
+def slope(points):
+    """Least-squares slope of log10 y on log10 x."""
+    xs = [math.log10(x) for x, _ in points]
+    ys = [math.log10(y) for _, y in points]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else float("nan")
+
+
+def main(argv):
+    if len(argv) < 2:
+        sys.exit("usage: table2_shape.py SWEEP_DIR [--reference N]")
+    reference = float(argv[argv.index("--reference") + 1]) if "--reference" in argv else 1.0
+    with open(argv[1] + "/summary.json") as f:
+        summary = json.load(f)
+    rows = {}
+    for run in summary["results"]:
+        if run["status"] != "ok":
+            print(f"N = {run['parameters'][PATH]}: {run['status']}", file=sys.stderr)
+            continue
+        rows[run["parameters"][PATH]] = {
+            k: (float("nan") if v is None else v) for k, v in run["outputs"].items()
+        }
+    ns = sorted(rows, reverse=True)  # strongest first
+    ref = rows[reference]
+
+    print("| N | F_max (µN) | E_el (J) | E_pl (J) | Ep/Eel | F_b (µN) | F_b / F_max(N = "
+          f"{fmt(reference)}) | n/n0 | KE/W max | unrelaxed holds | drift / D |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for n in ns:
+        r = rows[n]
+        fb = r["breakage_force"]
+        broke = not math.isnan(fb)
+        print(f"| {fmt(n)} | {fmt(r['F_max'] * 1e6)} | {fmt(r['E_el'])} | {fmt(r['E_pl'])} | "
+              f"{fmt(r['Ep_over_Eel'])} | {fmt(fb * 1e6) if broke else 'no breakage'} | "
+              f"{fmt(fb / ref['F_max']) if broke else '—'} | {fmt(r['intact_bond_fraction'])} | "
+              f"{fmt(r.get('kinetic_to_work_max'))} | {fmt(r.get('unrelaxed_holds'), 2)} | "
+              f"{fmt(r.get('drift_over_diameter_max'), 2)} |")
+
+    print("\nShape checks (issue 17):\n")
+    strongest = rows[ns[0]]
+
+    def intact(n):
+        r = rows[n]
+        return (r["intact_bond_fraction"] >= 0.95
+                and abs(r["E_pl"] / strongest["E_pl"] - 1) <= 0.1
+                and abs(r["E_el"] / strongest["E_el"] - 1) <= 0.1)
+
+    n_star = None
+    for n in ns:
+        if not intact(n):
+            break
+        n_star = n
+    if n_star is None:
+        print("- N*: none (even the strongest row is not intact)")
+        below = ns
+    else:
+        print(f"- N* = {fmt(n_star)}: every row from it up has n/n0 >= 0.95 and E_pl, E_el "
+              "within 10 % of the strongest row")
+        below = [n for n in ns if n < n_star]
+
+    breaking = [(n, rows[n]["breakage_force"]) for n in below
+                if not math.isnan(rows[n]["breakage_force"]) and rows[n]["breakage_force"] > 0]
+    if len(breaking) >= 2:
+        mono = all(b[1] <= a[1] for a, b in zip(breaking, breaking[1:]))
+        first_decades = [p for p in breaking if p[0] >= breaking[0][0] / 10 ** 1.5]
+        print(f"- F_b below N*: {len(breaking)} breaking rows, "
+              f"{'monotonic' if mono else 'not monotonic'} in N; log-log slope "
+              f"{fmt(slope(breaking))} over all of them "
+              f"({fmt(math.log10(breaking[0][0] / breaking[-1][0]), 2)} decades), "
+              f"{fmt(slope(first_decades)) if len(first_decades) >= 2 else '—'} over the first "
+              "1.5 decades (Rumpf: 1; the issue asks 0.7-1.3)")
+        # The longest run of rows, from the top, over which F_b falls monotonically.
+        k = 1
+        while k < len(breaking) and breaking[k][1] <= breaking[k - 1][1]:
+            k += 1
+        run = breaking[:k]
+        if len(run) >= 2:
+            print(f"  monotonic from N = {fmt(run[0][0])} to {fmt(run[-1][0])} "
+                  f"({fmt(math.log10(run[0][0] / run[-1][0]), 2)} decades), slope "
+                  f"{fmt(slope(run))}")
+    else:
+        print("- F_b below N*: fewer than two breaking rows")
+
+    ep = [(n, rows[n]["Ep_over_Eel"]) for n in ns]
+    finite = [v for _, v in ep if math.isfinite(v) and v > 0]
+    rising = all(b[1] >= a[1] for a, b in zip(ep, ep[1:]))
+    print(f"- Ep/Eel: {'rises monotonically' if rising else 'not monotonic'} as N falls, "
+          f"from {fmt(ep[0][1])} to {fmt(ep[-1][1])}, largest {fmt(max(finite))} "
+          f"({fmt(math.log10(max(finite) / min(finite)), 2)} decades between smallest and "
+          "largest; the issue asks >= 1.5 and below 1e3)")
+    nn = [(n, rows[n]["intact_bond_fraction"]) for n in ns]
+    falling = all(b[1] <= a[1] + 1e-12 for a, b in zip(nn, nn[1:]))
+    line = f"- n/n0: {'falls monotonically' if falling else 'not monotonic'} as N falls"
+    if n_star is not None:
+        decade = [n for n in ns if n <= n_star / 10]
+        if decade:
+            line += (f"; {fmt(rows[decade[0]]['intact_bond_fraction'])} at N = "
+                     f"{fmt(decade[0])}, the first row a decade or more below N* (the issue "
+                     "asks >= 0.3)")
+    print(line)
+    ke = [rows[n].get("kinetic_to_work_max", float("nan")) for n in ns]
+    held = [rows[n].get("unrelaxed_holds", float("nan")) for n in ns]
+    print(f"- Kinetic energy over the punch work outside holds: largest {fmt(max(ke))} over all "
+          f"rows (the issue asks <= 0.01 in every row); unrelaxed holds: {fmt(sum(held), 2)}")
+
+
+if __name__ == "__main__":
+    main(sys.argv)
