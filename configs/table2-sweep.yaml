@@ -3,7 +3,7 @@
 # data/aggregates/paper-random-3300.h5, bonded at paper.yaml's 32 nm creation gap), normalized
 # to N = 1, and six stronger values (1000 ... 3) that reach aggfit's no-breakage regime: with
 # MODEL.md's default bond strength even N = 1 breaks bonds (docs/decisions.md 18).
-# docs/table2.md. 17 indentations, about 100 minutes on 2 cores.
+# docs/table2.md. 17 indentations, about 75 minutes on 2 cores.
 #   aggfit sweep configs/table2-sweep.yaml -o out/table2
 bond:
   create_gap: 32 nm   # as configs/paper.yaml (MODEL.md §8: coordination about 8)
