@@ -9,8 +9,10 @@
 #include <cstring>
 #include <filesystem>
 
+#include "calibrate/core/journal.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/io/hdf5_file.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/close.hpp"
 
@@ -217,6 +219,37 @@ TEST(Calibration, JournalIsTheCache) {
   EXPECT_LE(more.simulated, 4 + 3 + 6 + 1);
   EXPECT_GE(more.cache_hits, 10);
   EXPECT_LE(more.objective, first.objective);
+}
+
+TEST(Calibration, AJournalWithFewerFeaturesLoadsTheMissingOnesAsUnknown) {
+  // A journal written before the evaluator had MODEL.md §6a's checks as features (7 columns):
+  // its entries load, their first seven features as written, the three new ones NaN.
+  const std::string path = test_temp("aggfit_calibration_", "old_journal.h5").string();
+  {
+    Hdf5File f(path, Hdf5File::Mode::kCreate);
+    f.write_attribute("/", "content", "aggfit journal: every finished candidate");
+    f.write_attribute("/", "code_version", "0.9");
+    f.write_attribute("/", "parameters", "bond.strength_factor");
+    f.write("/config_hash", std::vector<std::int64_t>{42});
+    f.write("/key", std::vector<std::int64_t>{7});
+    f.write("/x", std::vector<double>{25.0}, 1);
+    f.write("/seeds", std::vector<std::int64_t>{1});
+    f.write("/seed_offsets", std::vector<std::int64_t>{0, 1});
+    f.write("/order", std::vector<std::int64_t>{0}, 1);
+    f.write("/curve", std::vector<double>{0.5}, 1);
+    f.write("/features", std::vector<double>{1, 2, 3, 4, 5, 6, 7}, 7);
+    f.write("/objective", std::vector<double>{3.0});
+    f.write("/wall_seconds", std::vector<double>{1.0}, 1, "s");
+    f.write_attribute("/", "status", "ok");
+    f.write_attribute("/", "phase", "design");
+  }
+  std::vector<std::string> paths;
+  const std::vector<JournalEntry> entries = Journal::read(path, &paths);
+  ASSERT_EQ(entries.size(), 1u);
+  const std::vector<double>& f = entries[0].evaluation.features;
+  ASSERT_EQ(f.size(), kFeatureCount);
+  for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(f[k], static_cast<double>(k + 1)) << k;
+  for (std::size_t k = 7; k < kFeatureCount; ++k) EXPECT_TRUE(std::isnan(f[k])) << kFeatureNames[k];
 }
 
 TEST(Calibration, FailingCandidatesAreRecordedAndTheSearchGoesOn) {

@@ -28,6 +28,9 @@ TEST(MpiWire, ACandidateAndASeedRunRoundTripBitwise) {
   run.breakage_ratio = 0.79;
   run.breakage_force = 4.2e-6;
   run.intact = 0.7389;
+  run.kinetic_to_work = 0.0099;
+  run.unrelaxed_holds = 2;
+  run.drift = 0.022;
   run.wall_seconds = 66.9;
   Writer w;
   put(w, c);
@@ -52,6 +55,9 @@ TEST(MpiWire, ACandidateAndASeedRunRoundTripBitwise) {
                       {run2.breakage_ratio, run.breakage_ratio},
                       {run2.breakage_force, run.breakage_force},
                       {run2.intact, run.intact},
+                      {run2.kinetic_to_work, run.kinetic_to_work},
+                      {run2.unrelaxed_holds, run.unrelaxed_holds},
+                      {run2.drift, run.drift},
                       {run2.wall_seconds, run.wall_seconds}})
     EXPECT_EQ(a, b);
 }
