@@ -145,9 +145,9 @@ SchemaNode indentation_section() {
           number("record_interval", dim::kLength, 1e-9, Rule::positive(),
                  "punch travel between recorded samples"),
           number("record_force_step", dim::kNone, 0.005, Rule::closed(0.0, 1.0),
-                 "also record when the punch force has moved by this fraction of its "
-                 "largest value so far, or changed sign (resolves drops and the "
-                 "unloading's start, docs/decisions.md 51); 0 = travel only"),
+                 "also record when the punch force has moved by this fraction of F_max "
+                 "(of the force at the turn while the unloading punch is pushed back), or "
+                 "changed sign (docs/decisions.md 51); 0 = travel only"),
           number("start_gap", dim::kLength, 12e-9, Rule::nonnegative(),
                  "gap between punch and aggregate top at the start (beyond the vdW "
                  "cut-off: the approach begins with nothing acting)"),

@@ -117,8 +117,11 @@ void analyse(IndentationResult& r, double drop_fraction) {
   // resting aggregate is all kinetic and says nothing about the loading rate).
   std::size_t counted = 0, exceeding = 0;
   r.quasi_static_from = 0.0;
+  const auto checked = [&](const IndentationSample& x) {
+    return in_branches(x) && x.work > 1e-2 * work_max && x.work > 0.0;
+  };
   for (const IndentationSample& x : r.series) {
-    if (!(in_branches(x) && x.work > 1e-2 * work_max && x.work > 0.0)) continue;
+    if (!checked(x)) continue;
     const double ratio = x.kinetic_energy / x.work;
     r.kinetic_to_work_ratio_max = std::max(r.kinetic_to_work_ratio_max, ratio);
     ++counted;
@@ -135,8 +138,8 @@ void analyse(IndentationResult& r, double drop_fraction) {
     r.max_drift = std::max(r.max_drift, x.drift);
     // Over the same samples as the kinetic check: at the first touch the punch accelerates an
     // aggregate that the substrate's adhesion holds, before the push has reached the substrate.
-    if (!x.unloading && in_branches(x) && x.work > 1e-2 * work_max &&
-        x.punch_force > 0.05 * r.max_force && !(x.substrate_force > 0.0))
+    if (!x.unloading && checked(x) && x.punch_force > 0.05 * r.max_force &&
+        !(x.substrate_force > 0.0))
       ++r.unsupported_samples;
   }
   r.intact_final = r.bonds.intact_count();

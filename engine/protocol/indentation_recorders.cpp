@@ -38,7 +38,7 @@ bool CurveRecorder::force_moved(double f, bool unloading) const {
   // back, where it is the force at the turn (after a collapse that can be a small fraction of
   // F_max, and its recovery a fraction of a nanometre: the whole of E_el).
   const bool recovering = unloading && (f > 0.0 || last_force_ > 0.0) && turn_force_ > 0.0;
-  const double scale = recovering ? std::min(turn_force_, peak_force_) : peak_force_;
+  const double scale = recovering ? turn_force_ : peak_force_;  // the turn is a loading sample
   return std::fabs(f - last_force_) >= force_step_ * scale;
 }
 

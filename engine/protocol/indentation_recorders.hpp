@@ -73,9 +73,10 @@ class CurveRecorder {
   double last_force_ = 0.0;   // punch force at the last sample, N
   double peak_force_ = 0.0;   // largest |punch force| on the loading branch so far, N
   double turn_force_ = 0.0;   // punch force at the turn, N
-  bool force_moved(double f, bool unloading) const;  // the force trigger, for a force f now
-  Vec3 centre0_;                                     // mass centre at the first sample, m
+  Vec3 centre0_;              // mass centre at the first sample, m
   std::vector<IndentationSample>& series_;
+
+  bool force_moved(double f, bool unloading) const;  // the force trigger, for a force f now
 };
 
 class Snapshotter {

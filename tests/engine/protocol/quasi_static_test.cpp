@@ -84,7 +84,8 @@ TEST(EquilibriumControl, HoldsBeginOverTheLimitEndRelaxedAndAreMarked) {
   double mass = 0.0;
   for (const double radius : a.radius)
     mass += c.number("material.density") * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
-  const double floor = 0.01 * 0.5 * mass * 0.25;  // v = 0.5 m/s
+  const double v = c.number("indentation.speed");
+  const double floor = 0.01 * 0.5 * mass * v * v;
   std::size_t moving = 0;
   for (const IndentationSample& x : r.series) {
     if (x.hold != HoldMark::kNone || x.h <= 0.0) continue;
