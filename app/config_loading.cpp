@@ -1,9 +1,11 @@
 #include "app/config_loading.hpp"
 
+#include "calibrate/schema.hpp"
+
 namespace aggfit::cli {
 
 Config load_config(const CommonOptions& o) {
-  Config c = Config::from_file(o.config);
+  Config c = Config::from_file(o.config, aggfit_schema());
   for (const auto& s : o.sets) c.apply_override(s);
   if (o.threads > 0) c.apply_override("parallel.threads=" + std::to_string(o.threads));
   return c;

@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "app/summary.hpp"
 #include "calibrate/experiment/import.hpp"
+#include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/output_dir.hpp"
@@ -21,7 +22,8 @@ nlohmann::ordered_json number_or_null(double v) {
 }  // namespace
 
 int run_import(const ImportCommandOptions& o) {
-  Config config = o.config.empty() ? Config() : Config::from_file(o.config);
+  Config config =
+      o.config.empty() ? Config(aggfit_schema()) : Config::from_file(o.config, aggfit_schema());
   for (const auto& s : o.sets) config.apply_override(s);
   if (!o.format.empty()) config.apply_override("import.format=" + o.format);
   ImportOptions options = import_options_from_config(config);

@@ -13,6 +13,7 @@
 
 #include "bench/bench_util.hpp"
 #include "calibrate/core/calibration.hpp"
+#include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 
 using namespace aggfit;
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
       "  fresh_seeds: 0\n"
       "  global: {points: " +
       std::to_string(std::max(4, evaluations / 2)) + ", refine: 2, local: ceres}\n";
-  const Config c = Config::from_yaml(yaml, "calibration_bench");
+  const Config c = Config::from_yaml(yaml, "calibration_bench", aggfit_schema());
   std::printf("machine: %s, %u hardware threads\n", bench::cpu_model().c_str(),
               static_cast<unsigned>(omp_get_num_procs()));
   std::printf("model: random aggregate of %d particles, truth N = 25, Nsf = 1\n", particles);

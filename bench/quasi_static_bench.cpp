@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
+#include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
@@ -71,7 +72,7 @@ int usage() {
 int main(int argc, char** argv) {
   if (argc < 5) return usage();
   try {
-    Config base = Config::from_file(argv[1]);
+    Config base = Config::from_file(argv[1], aggfit_schema());
     const Aggregate aggregate = load_aggregate(argv[2]);
     int threads = 2;
     bool list_holds = false;

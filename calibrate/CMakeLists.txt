@@ -10,7 +10,9 @@ add_library(aggfit_calibrate STATIC
   experiment/csv_reader.cpp
   experiment/clean.cpp
   experiment/dataset.cpp
+  experiment/data_file.cpp
   experiment/import.cpp
+  experiment/experiment_schema.cpp
   core/design.cpp
   core/parameter_space.cpp
   core/target.cpp
@@ -20,8 +22,11 @@ add_library(aggfit_calibrate STATIC
   drivers/nlopt_driver.cpp
   drivers/ceres_driver.cpp
   core/calibration.cpp
+  core/calibration_schema.cpp
   sweep/sensitivity.cpp
   sweep/sweep.cpp
+  sweep/sweep_schema.cpp
+  schema.cpp
 )
 add_library(aggfit::calibrate ALIAS aggfit_calibrate)
 target_include_directories(aggfit_calibrate PUBLIC ${PROJECT_SOURCE_DIR})

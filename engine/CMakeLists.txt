@@ -3,7 +3,7 @@
 add_library(aggfit_engine STATIC
   core/units.cpp
   config/schema.cpp
-  config/aggfit_schema.cpp
+  config/engine_schema.cpp
   config/config.cpp
   config/system_from_config.cpp
   particles/particles.cpp

@@ -15,6 +15,11 @@
 
 namespace aggfit {
 
+struct SchemaNode;
+
+// The `calibration` config section (a study section; calibrate/schema.hpp).
+SchemaNode calibration_schema_section();
+
 struct ParameterEstimate {
   std::string path;
   double value = 0;      // physical

@@ -47,7 +47,7 @@ std::uint64_t model_hash(const Config& c) {
     if (!line.empty() && line[0] != ' ' && line[0] != '#') {
       const std::size_t colon = line.find(':');
       const SchemaNode* section =
-          colon == std::string::npos ? nullptr : aggfit_schema().child(line.substr(0, colon));
+          colon == std::string::npos ? nullptr : c.schema().child(line.substr(0, colon));
       skip = section != nullptr && section->study;
     }
     if (!skip) h.add(line);

@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 
 #include "calibrate/core/hash.hpp"
 #include "calibrate/experiment/import.hpp"
-#include "calibrate/experiment/text_file.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -29,16 +27,7 @@ MeasuredTarget target_from_import(const ImportResult& r, const std::string& sour
   MeasuredTarget t;
   const Dataset& ds = r.dataset;
   t.source = source;
-  t.normalization = ds.normalization;
-  t.h_ref = ds.h_ref;
-  t.f_ref = ds.f_ref;
-  t.grid = ds.grid;
-  t.loading = ds.mean_loading;
-  t.loading_sd = ds.sd_loading;
-  t.unloading = ds.mean_unloading;
-  t.unloading_sd = ds.sd_unloading;
-  t.loading_count = ds.count_loading;
-  t.unloading_count = ds.count_unloading;
+  static_cast<MeanCurve&>(t) = ds;
   for (std::size_t k : ds.included) {
     const CleanedCurve& c = r.cleaned[k];
     t.names.push_back(c.name);
@@ -83,71 +72,33 @@ void write_target_file(const std::string& path, const MeasuredTarget& t) {
   const std::string tmp = path + ".tmp";
   {
     Hdf5File f(tmp, Hdf5File::Mode::kCreate);
-    f.write_attribute("/", "content", "aggfit calibration target: the measured mean curve fitted");
+    write_mean_curve(f, "aggfit calibration target: the measured mean curve fitted", t);
     f.write_attribute("/", "source", t.source);
-    f.write_attribute("/", "normalization", t.normalization);
-    f.write_attribute("/", "h_ref", t.h_ref);
-    f.write_attribute("/", "F_ref", t.f_ref);
-    f.write("/grid", t.grid);
-    f.create_group("/mean");
-    f.write("/mean/loading", t.loading);
-    f.write("/mean/loading_sd", t.loading_sd);
-    f.write("/mean/loading_count", t.loading_count);
-    f.write("/mean/unloading", t.unloading);
-    f.write("/mean/unloading_sd", t.unloading_sd);
-    f.write("/mean/unloading_count", t.unloading_count);
-    std::string names;
+    std::vector<CurveFeatures> averaged(t.curves());
     for (std::size_t k = 0; k < t.curves(); ++k) {
-      names += (k ? "," : "") + t.names[k];
+      // Ratio 1 stands for "no breakage" (a breakage at F_max itself scores the same).
+      averaged[k] = {t.names[k], t.f_max[k], t.e_el[k], t.e_pl[k],
+                     t.breakage_ratio[k] < 1.0 ? t.breakage_ratio[k] * t.f_max[k] : std::nan("")};
       const std::string g = "/curves/" + t.names[k] + "/clean";
       f.create_group(g);
-      f.write_attribute(g, "F_max", t.f_max[k]);
-      f.write_attribute(g, "E_el", t.e_el[k]);
-      f.write_attribute(g, "E_pl", t.e_pl[k]);
-      // Ratio 1 stands for "no breakage" (a breakage at F_max itself scores the same), written
-      // as NaN, the files' one sentinel for it (docs/file-formats.md).
-      f.write_attribute(
-          g, "breakage_force",
-          t.breakage_ratio[k] < 1.0 ? t.breakage_ratio[k] * t.f_max[k] : std::nan(""));
+      write_curve_features(f, g, averaged[k]);
     }
-    f.write_attribute("/mean", "curves", names);
+    write_averaged_names(f, averaged);
   }
   std::filesystem::rename(tmp, path);
 }
 
 MeasuredTarget read_target_file(const std::string& path) {
+  const TargetLayout layout = read_target_layout(path);
   MeasuredTarget t;
-  t.source = path;
-  try {
-    Hdf5File f(path, Hdf5File::Mode::kRead);
-    if (!f.exists("/mean/loading"))
-      throw DataFormatError(path + ": not a data.h5 of aggfit import (no /mean/loading)");
-    if (f.has_attribute("/", "source")) t.source = f.read_string_attribute("/", "source");
-    t.normalization = f.read_string_attribute("/", "normalization");
-    t.h_ref = f.read_double_attribute("/", "h_ref");
-    t.f_ref = f.read_double_attribute("/", "F_ref");
-    t.grid = f.read_doubles("/grid");
-    t.loading = f.read_doubles("/mean/loading");
-    t.loading_sd = f.read_doubles("/mean/loading_sd");
-    t.unloading = f.read_doubles("/mean/unloading");
-    t.unloading_sd = f.read_doubles("/mean/unloading_sd");
-    t.loading_count = f.read_integers("/mean/loading_count");
-    t.unloading_count = f.read_integers("/mean/unloading_count");
-    const std::string names = f.read_string_attribute("/mean", "curves");
-    for (std::string_view name : split_fields(names, ',')) {
-      if (name.empty()) continue;
-      const std::string g = "/curves/" + std::string(name) + "/clean";
-      t.names.emplace_back(name);
-      const double fm = f.read_double_attribute(g, "F_max");
-      t.f_max.push_back(fm);
-      t.e_el.push_back(f.read_double_attribute(g, "E_el"));
-      t.e_pl.push_back(f.read_double_attribute(g, "E_pl"));
-      t.breakage_ratio.push_back(breakage_ratio(f.read_double_attribute(g, "breakage_force"), fm));
-    }
-  } catch (const DataFormatError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw DataFormatError(e.what());
+  static_cast<MeanCurve&>(t) = layout.mean;
+  t.source = layout.source.empty() ? path : layout.source;
+  for (const CurveFeatures& c : layout.averaged) {
+    t.names.push_back(c.name);
+    t.f_max.push_back(c.f_max);
+    t.e_el.push_back(c.e_el);
+    t.e_pl.push_back(c.e_pl);
+    t.breakage_ratio.push_back(breakage_ratio(c.breakage_force, c.f_max));
   }
   return t;
 }

@@ -7,19 +7,18 @@
 #include <string>
 #include <vector>
 
+#include "calibrate/experiment/data_file.hpp"
+
 namespace aggfit {
 
 class Config;
 struct ImportResult;
 
-struct MeasuredTarget {
-  std::string source;         // the file or directory it came from
-  std::string normalization;  // "per-curve" or "fixed-reference"
-  double h_ref = 0, f_ref = 0;
-  std::vector<double> grid;
-  std::vector<double> loading, loading_sd, unloading, unloading_sd;  // NaN: not measured
-  std::vector<std::int64_t> loading_count, unloading_count;
-  // The averaged curves: names and features (SI).
+// The mean curve as data.h5 holds it (calibrate/experiment/data_file.hpp), and the averaged
+// curves' features as the objective uses them.
+struct MeasuredTarget : MeanCurve {
+  std::string source;  // the file or directory it came from
+  // The averaged curves: names and features (SI); breakage as a ratio to F_max, 1 for none.
   std::vector<std::string> names;
   std::vector<double> f_max, e_el, e_pl, breakage_ratio;
   std::size_t curves() const { return names.size(); }

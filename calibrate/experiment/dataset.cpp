@@ -145,21 +145,21 @@ Dataset build_dataset(const std::vector<CleanedCurve>& curves, const std::vector
       if (n > 1) sd[g] = std::sqrt(s2 / static_cast<double>(n - 1));
     }
   };
-  moments(&GridCurve::loading, ds.mean_loading, ds.sd_loading, ds.count_loading);
-  moments(&GridCurve::unloading, ds.mean_unloading, ds.sd_unloading, ds.count_unloading);
+  moments(&GridCurve::loading, ds.loading, ds.loading_sd, ds.loading_count);
+  moments(&GridCurve::unloading, ds.unloading, ds.unloading_sd, ds.unloading_count);
 
   // Energies of the mean curve (grid units; times h_ref F_ref for joules).
   Branch load, unload;
   for (std::size_t g = 0; g < ds.grid.size(); ++g) {
-    if (!std::isnan(ds.mean_loading[g])) {
+    if (!std::isnan(ds.loading[g])) {
       load.h.push_back(ds.grid[g]);
-      load.f.push_back(ds.mean_loading[g]);
+      load.f.push_back(ds.loading[g]);
     }
   }
   for (std::size_t g = ds.grid.size(); g-- > 0;) {
-    if (!std::isnan(ds.mean_unloading[g])) {
+    if (!std::isnan(ds.unloading[g])) {
       unload.h.push_back(ds.grid[g]);
-      unload.f.push_back(ds.mean_unloading[g]);
+      unload.f.push_back(ds.unloading[g]);
     }
   }
   ds.mean_energies = curve_energies(load, unload);

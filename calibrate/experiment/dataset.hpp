@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "calibrate/experiment/clean.hpp"
+#include "calibrate/experiment/data_file.hpp"
 
 namespace aggfit {
 
@@ -35,15 +36,12 @@ struct GridCurve {
 std::vector<double> resample_measured(const Branch& b, const std::vector<double>& grid,
                                       double h_scale, double f_scale, bool unloading);
 
-struct Dataset {
-  std::string normalization;
-  double h_ref = 0, f_ref = 0;        // the scales of the normalized mean (per-curve: mean maxima)
-  std::vector<double> grid;           // normalized displacement
+// The mean curve (normalization, scales, grid, mean, SD and counts per grid point: what data.h5
+// holds under /grid and /mean) and how it was made.
+struct Dataset : MeanCurve {
   std::vector<std::size_t> included;  // indices into the input curves
   std::vector<GridCurve> curves;      // per input curve (empty for excluded ones)
-  std::vector<double> mean_loading, sd_loading, mean_unloading, sd_unloading;
-  std::vector<std::int64_t> count_loading, count_unloading;
-  CurveEnergies mean_energies;  // of the mean curve, in units of h_ref F_ref
+  CurveEnergies mean_energies;        // of the mean curve, in units of h_ref F_ref
   // Per input curve: why it looks like an outlier (empty: it does not).
   std::vector<std::vector<std::string>> outliers;
 };

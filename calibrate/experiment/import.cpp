@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "calibrate/experiment/data_file.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -94,6 +95,11 @@ void write_curve(Hdf5File& f, const std::string& g, const CurveData& d, bool has
   f.write(g + "/F", d.f, 1, "N");
 }
 
+CurveFeatures features_of(const std::string& name, const CleanedCurve& c) {
+  return {name, c.f_max, c.energies.elastic, c.energies.plastic,
+          c.breakage.found ? c.breakage.force : std::nan("")};
+}
+
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : "; ") + x;
@@ -105,26 +111,14 @@ std::string joined(const std::vector<std::string>& v) {
 void write_data_file(const std::string& path, const ImportResult& r) {
   Hdf5File f(path, Hdf5File::Mode::kCreate);
   const Dataset& ds = r.dataset;
-  f.write_attribute("/", "content", "aggfit measured dataset (aggfit import)");
-  f.write_attribute("/", "layout_version", 1.0);
-  f.write_attribute("/", "normalization", ds.normalization);
-  f.write_attribute("/", "h_ref", ds.h_ref);
-  f.write_attribute("/", "F_ref", ds.f_ref);
-  f.write("/grid", ds.grid, 1, "h/h_ref");
-  f.create_group("/mean");
-  f.write("/mean/loading", ds.mean_loading);
-  f.write("/mean/loading_sd", ds.sd_loading);
-  f.write("/mean/loading_count", ds.count_loading);
-  f.write("/mean/unloading", ds.mean_unloading);
-  f.write("/mean/unloading_sd", ds.sd_unloading);
-  f.write("/mean/unloading_count", ds.count_unloading);
+  write_mean_curve(f, "aggfit measured dataset (aggfit import)", ds);
   f.write_attribute("/mean", "E_el", ds.mean_energies.elastic);
   f.write_attribute("/mean", "E_pl", ds.mean_energies.plastic);
   f.write_attribute("/mean", "E_tot", ds.mean_energies.total);
   f.write_attribute("/mean", "energy_unit", "h_ref F_ref");
-  std::string included;
-  for (std::size_t k : ds.included) included += (included.empty() ? "" : ",") + r.raw[k].name;
-  f.write_attribute("/mean", "curves", included);
+  std::vector<CurveFeatures> averaged;
+  for (std::size_t k : ds.included) averaged.push_back(features_of(r.raw[k].name, r.cleaned[k]));
+  write_averaged_names(f, averaged);
   f.create_group("/curves");
   for (std::size_t k = 0; k < r.raw.size(); ++k) {
     const MeasuredCurve& m = r.raw[k];
@@ -169,12 +163,8 @@ void write_data_file(const std::string& path, const ImportResult& r) {
     f.write_attribute(g + "/clean", "threshold", cp.threshold);
     f.write_attribute(g + "/clean", "drift_rate", c.drift_rate);
     f.write_attribute(g + "/clean", "h_max", c.h_max);
-    f.write_attribute(g + "/clean", "F_max", c.f_max);
-    f.write_attribute(g + "/clean", "E_el", c.energies.elastic);
-    f.write_attribute(g + "/clean", "E_pl", c.energies.plastic);
+    write_curve_features(f, g + "/clean", features_of(m.name, c));
     f.write_attribute(g + "/clean", "E_tot", c.energies.total);
-    f.write_attribute(g + "/clean", "breakage_force",
-                      c.breakage.found ? c.breakage.force : std::nan(""));  // NaN: none
     f.create_group(g + "/branches");
     f.write(g + "/branches/loading", pairs(c.loading), 2, "m, N");
     if (c.hold.size() > 0) f.write(g + "/branches/hold", pairs(c.hold), 2, "m, N");

@@ -14,6 +14,7 @@
 namespace aggfit {
 
 class Config;
+struct SchemaNode;
 
 struct ImportOptions {
   ImportFormat format = ImportFormat::kAuto;
@@ -26,6 +27,11 @@ struct ImportOptions {
 
 // The `import.*` keys (and breakage.drop_fraction) of a config.
 ImportOptions import_options_from_config(const Config& c);
+
+// The experiment layer's config sections, `import` and `synthetic` (study sections;
+// calibrate/schema.hpp puts them into aggfit_schema()).
+SchemaNode import_schema_section();
+SchemaNode synthetic_schema_section();
 
 struct ImportResult {
   std::vector<MeasuredCurve> raw;

@@ -14,6 +14,11 @@
 
 namespace aggfit {
 
+struct SchemaNode;
+
+// The `sweep` config section (a study section; calibrate/schema.hpp).
+SchemaNode sweep_schema_section();
+
 struct SweepParameter {
   std::string path;
   std::vector<double> values;  // one-at-a-time / grid

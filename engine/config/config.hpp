@@ -15,14 +15,15 @@ namespace aggfit {
 
 class Config {
  public:
-  // All defaults of `root` (lists empty).
-  explicit Config(const SchemaNode& root = aggfit_schema());
+  // All defaults of `root` (lists empty). The engine's schema by default; a layer that adds
+  // sections passes its own root (calibrate/schema.hpp's aggfit_schema()).
+  explicit Config(const SchemaNode& root = engine_schema());
 
   // Defaults overlaid with the YAML file. Throws ConfigError naming file, line and key.
-  static Config from_file(const std::string& path, const SchemaNode& root = aggfit_schema());
+  static Config from_file(const std::string& path, const SchemaNode& root = engine_schema());
   // Defaults overlaid with YAML text; `origin` names it in messages.
   static Config from_yaml(const std::string& text, const std::string& origin,
-                          const SchemaNode& root = aggfit_schema());
+                          const SchemaNode& root = engine_schema());
 
   // Applies "dotted.key=value"; value is YAML ("400 nm", "[0, 0, -1]", "true").
   void apply_override(const std::string& assignment);
@@ -41,6 +42,9 @@ class Config {
   // The resolved config as YAML, SI values with their unit, keys in schema order.
   std::string to_yaml() const;
   const std::string& origin() const { return origin_; }
+  // The schema the config was loaded against (its keys, their dimensions, which sections are
+  // study sections).
+  const SchemaNode& schema() const { return *root_; }
 
  private:
   void merge_yaml(const std::string& text);

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 
 #include "engine/core/format.hpp"
 
@@ -75,6 +76,19 @@ namespace schema {
 SchemaNode study(SchemaNode section) {
   section.study = true;
   return section;
+}
+
+SchemaNode extended(const SchemaNode& base, std::vector<SchemaNode> sections) {
+  SchemaNode root = base;
+  for (SchemaNode& s : sections) {
+    if (!s.study)
+      throw std::logic_error("schema: section " + s.name +
+                             " is added above the engine but not marked study");
+    if (root.child(s.name) != nullptr)
+      throw std::logic_error("schema: section " + s.name + " is declared twice");
+    root.children.push_back(std::move(s));
+  }
+  return root;
 }
 
 SchemaNode section(std::string name, std::string doc, std::vector<SchemaNode> children) {

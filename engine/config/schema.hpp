@@ -60,7 +60,8 @@ struct SchemaNode {
   const SchemaNode* child(const std::string& key) const;
 };
 
-// Builders used by the schema definition (engine/config/aggfit_schema.cpp).
+// Builders used by the schema definitions (engine/config/engine_schema.cpp and each layer's own
+// sections, e.g. calibrate/experiment/experiment_schema.cpp).
 namespace schema {
 SchemaNode section(std::string name, std::string doc, std::vector<SchemaNode> children);
 SchemaNode list(std::string name, std::string doc, std::vector<SchemaNode> item);
@@ -73,13 +74,20 @@ SchemaNode choice(std::string name, std::string def, std::vector<std::string> ch
 SchemaNode vector3(std::string name, Dimension d, Vec3 def, std::string doc);
 // Marks a top-level section as a study section (SchemaNode::study).
 SchemaNode study(SchemaNode section);
+// `base` (a root) with a layer's own top-level sections appended. A layer above the engine adds
+// only study sections (the model is the engine's, so what a model hash or the similarity
+// transform covers cannot depend on which layer loaded the config) and no name twice: throws
+// std::logic_error otherwise.
+SchemaNode extended(const SchemaNode& base, std::vector<SchemaNode> sections);
 }  // namespace schema
 
 // Every number leaf of the model (top-level sections not marked study, lists excluded), as its
 // dotted path and node, in schema order.
 std::vector<std::pair<std::string, const SchemaNode*>> model_numbers(const SchemaNode& root);
 
-// The schema of every aggfit config (root section).
-const SchemaNode& aggfit_schema();
+// The engine's schema (root section): every model key and `parallel`. The full schema of an
+// aggfit config, with the study sections of the layers above, is calibrate/schema.hpp's
+// aggfit_schema().
+const SchemaNode& engine_schema();
 
 }  // namespace aggfit

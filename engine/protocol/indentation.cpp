@@ -265,7 +265,7 @@ std::vector<double> normalized_curve(const IndentationResult& r) {
 
 Config similarity_scaled(const Config& config, double s) {
   Config out = config;
-  for (const auto& [key, node] : model_numbers(aggfit_schema())) {
+  for (const auto& [key, node] : model_numbers(config.schema())) {
     const int half_powers = similarity_half_powers(node->dimension);
     if (half_powers != 0) out.set_number(key, config.number(key) * std::pow(s, 0.5 * half_powers));
   }

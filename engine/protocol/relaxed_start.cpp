@@ -107,7 +107,7 @@ std::vector<double> key_numbers(const Config& c) {
     return key.compare(0, std::strlen(prefix), prefix) == 0;
   };
   std::vector<double> key;
-  for (const auto& [path, node] : model_numbers(aggfit_schema())) {
+  for (const auto& [path, node] : model_numbers(c.schema())) {
     const bool kept = std::any_of(std::begin(kKept), std::end(kKept),
                                   [&](const char* p) { return starts(path, p); });
     const bool skipped = std::any_of(std::begin(kSkipped), std::end(kSkipped),

@@ -1,6 +1,6 @@
 // The binding tables of the engine's options (engine/config/binding.hpp): every numeric field
 // of SystemOptions and of the laws' Params it holds, with its config key, dimension, rule and
-// doc. The schema (aggfit_schema.cpp), system_from_config and SystemOptions::validate all read
+// doc. The schema (engine_schema.cpp), system_from_config and SystemOptions::validate all read
 // these tables, so each default (the structs' initializers) and each rule is written once.
 #pragma once
 

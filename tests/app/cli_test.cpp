@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 #include "engine/io/hdf5_file.hpp"
 
@@ -77,7 +78,8 @@ TEST(Cli, SimulateWritesSummaryResolvedConfigAndHdf5) {
   EXPECT_EQ(summary["time_step_source"], "rayleigh");
   EXPECT_GT(summary["steps"].get<int>(), 1000);
   // The resolved config reloads to the same settings.
-  const Config resolved = Config::from_file((dir / "config.resolved.yaml").string());
+  const Config resolved =
+      Config::from_file((dir / "config.resolved.yaml").string(), aggfit_schema());
   EXPECT_EQ(resolved.integer("simulate.packing.count"), 60);
   EXPECT_EQ(resolved.list_size("simulate.walls"), 2u);
   Hdf5File h5((dir / "simulate.h5").string(), Hdf5File::Mode::kRead);

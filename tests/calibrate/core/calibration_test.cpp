@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "calibrate/core/journal.hpp"
+#include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -43,7 +44,7 @@ calibration:
 )";
 
 Config twin(const std::string& extra = "") {
-  return Config::from_yaml(std::string(kTwin) + extra, "twin.yaml");
+  return Config::from_yaml(std::string(kTwin) + extra, "twin.yaml", aggfit_schema());
 }
 
 const MeasuredTarget& truth_target() {
@@ -151,15 +152,15 @@ calibration:
 )";
 
 const MeasuredTarget& small_target() {
-  static const MeasuredTarget t =
-      simulated_target(Config::from_yaml(kSmall, "small.yaml"), {1}, 40, "fixed-reference");
+  static const MeasuredTarget t = simulated_target(
+      Config::from_yaml(kSmall, "small.yaml", aggfit_schema()), {1}, 40, "fixed-reference");
   return t;
 }
 
 CalibrationResult small_run(const std::string& extra, int threads,
                             const std::string& journal = "") {
-  Calibration cal(Config::from_yaml(std::string(kSmall) + extra, "small.yaml"), small_target(),
-                  journal, threads);
+  Calibration cal(Config::from_yaml(std::string(kSmall) + extra, "small.yaml", aggfit_schema()),
+                  small_target(), journal, threads);
   return cal.run();
 }
 
@@ -179,7 +180,7 @@ TEST(Calibration, SameResultAtOneAndTwoThreads) {
 TEST(Evaluator, SeedsInParallelGiveTheBitsOfOneAfterTheOther) {
   // The OpenMP backend runs a candidate's seeds as separate tasks and combines them in seed
   // order: every number must be that of Objective::evaluate, which runs them in turn.
-  Calibration cal(Config::from_yaml(kSmall, "small.yaml"), small_target(), "", 2);
+  Calibration cal(Config::from_yaml(kSmall, "small.yaml", aggfit_schema()), small_target(), "", 2);
   const Objective& objective = cal.objective();
   const std::vector<Candidate> batch = {{{8.0, 0.5}, {1, 2, 3}, "design", {0, 0}},
                                         {{20.0, 1.5}, {1, 2, 3}, "design", {0, 1}}};
@@ -258,7 +259,7 @@ TEST(Calibration, FailingCandidatesAreRecordedAndTheSearchGoesOn) {
   max_evaluations: 10
   global: {points: 6, local: nlopt:LN_BOBYQA}
 )";
-  Config cfg = Config::from_yaml(std::string(kSmall) + c, "small.yaml");
+  Config cfg = Config::from_yaml(std::string(kSmall) + c, "small.yaml", aggfit_schema());
   cfg.apply_override("calibration.parameters.1.path=time.step");
   cfg.apply_override("calibration.parameters.1.lower=1e-11");
   cfg.apply_override("calibration.parameters.1.upper=3e-9");
@@ -276,7 +277,7 @@ TEST(Calibration, BadConfigsNameTheKey) {
   auto error = [](const std::string& extra,
                   const std::vector<std::string>& sets = {}) -> std::string {
     try {
-      Config c = Config::from_yaml(std::string(kSmall) + extra, "small.yaml");
+      Config c = Config::from_yaml(std::string(kSmall) + extra, "small.yaml", aggfit_schema());
       for (const auto& s : sets) c.apply_override(s);
       Calibration cal(c, small_target(), "", 1);
     } catch (const ConfigError& e) {
@@ -322,7 +323,7 @@ TEST(Objective, ResidualsByHandAndPointsFewCurvesReach) {
     t.e_pl.push_back(1e-12);
     t.breakage_ratio.push_back(1.0);
   }
-  const Config c = Config::from_yaml(kSmall, "small.yaml");
+  const Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
   const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
   ASSERT_EQ(o.residual_count(), 5u);  // loading 0 and 0.5; unloading 0, 0.5, 1
   Evaluation e;

@@ -190,14 +190,14 @@ TEST(Dataset, PerCurveNormalizationCollapsesScaledCurves) {
   const Dataset ds = build_dataset(curves, {false, false}, DatasetOptions{});
   ASSERT_EQ(ds.grid.size(), 101u);
   for (std::size_t g = 0; g < ds.grid.size(); ++g) {
-    EXPECT_TRUE(IsClose(ds.mean_loading[g], ds.grid[g], 0, 1e-9)) << g;  // F/Fmax = h/hmax
-    EXPECT_TRUE(IsClose(ds.sd_loading[g], 0, 0, 1e-9)) << g;
-    EXPECT_EQ(ds.count_loading[g], 2);
+    EXPECT_TRUE(IsClose(ds.loading[g], ds.grid[g], 0, 1e-9)) << g;  // F/Fmax = h/hmax
+    EXPECT_TRUE(IsClose(ds.loading_sd[g], 0, 0, 1e-9)) << g;
+    EXPECT_EQ(ds.loading_count[g], 2);
   }
   // Unloading: (x - 0.6) / 0.4 above 0.6, zero below (contact lost). The local line fit
   // straddles the kink at 0.6 in one grid window only.
-  EXPECT_TRUE(IsClose(ds.mean_unloading[80], 0.5, 0, 1e-9));
-  EXPECT_TRUE(IsClose(ds.mean_unloading[30], 0.0, 0, 1e-12));
+  EXPECT_TRUE(IsClose(ds.unloading[80], 0.5, 0, 1e-9));
+  EXPECT_TRUE(IsClose(ds.unloading[30], 0.0, 0, 1e-12));
   // Energies of the mean curve in units of h_ref F_ref: 1/2 and 0.2 exactly for the true
   // curve; the kink's window costs < 1e-3.
   EXPECT_TRUE(IsClose(ds.mean_energies.total, 0.5, 0, 1e-9));
@@ -211,11 +211,11 @@ TEST(Dataset, FixedReferenceKeepsTheForceScale) {
   o.normalization = "fixed-reference";
   const Dataset ds = build_dataset(curves, {false, false}, o);
   // F_ref = mean F_max = 75 µN: curves 2/3 x and 4/3 x, mean x, SD sqrt(2)/3 x.
-  EXPECT_TRUE(IsClose(ds.mean_loading[50], 0.5, 1e-9));
-  EXPECT_TRUE(IsClose(ds.sd_loading[50], std::sqrt(2.0) / 3.0 * 0.5, 1e-9));
+  EXPECT_TRUE(IsClose(ds.loading[50], 0.5, 1e-9));
+  EXPECT_TRUE(IsClose(ds.loading_sd[50], std::sqrt(2.0) / 3.0 * 0.5, 1e-9));
   o.reference_force = 100e-6;
   const Dataset fixed = build_dataset(curves, {false, false}, o);
-  EXPECT_TRUE(IsClose(fixed.mean_loading[50], 0.375, 1e-9));
+  EXPECT_TRUE(IsClose(fixed.loading[50], 0.375, 1e-9));
 }
 
 TEST(Dataset, OutlierIsFlaggedWithItsReasonAndExclusionRemovesIt) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <set>
 
+#include "calibrate/schema.hpp"
 #include "calibrate/sweep/sweep.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
@@ -124,7 +125,7 @@ TEST(Sweep, GridCountsAndDesignSizes) {
     - {path: bond.strength_factor, values: "5, 10, 20"}
     - {path: bond.stiffness_factor, values: "0.5, 1"}
 )",
-                               "grid.yaml");
+                               "grid.yaml", aggfit_schema());
   EXPECT_EQ(Sweep(c, "", 1).run_count(), 6u);
   c.apply_override("sweep.design=sobol-indices");
   c.apply_override("sweep.samples=8");
@@ -145,7 +146,7 @@ TEST(Sweep, OneAtATimeGivesTheTable2Layout) {
   parameters:
     - {path: bond.strength_factor, values: "40, 20, 10, 5, 2", reference: 20}
 )",
-                                     "oat.yaml");
+                                     "oat.yaml", aggfit_schema());
   Sweep s(c, "", 2);
   const SweepResult r = s.run();
   ASSERT_EQ(r.table.size(), 5u);
@@ -176,7 +177,7 @@ TEST(Sweep, ResumesAndExtendsWithoutRerunning) {
   parameters:
     - {path: bond.strength_factor, lower: 2, upper: 50}
 )",
-                               "seq.yaml");
+                               "seq.yaml", aggfit_schema());
   const SweepResult first = Sweep(c, journal, 2).run();
   EXPECT_EQ(first.simulated, 4);
   const SweepResult again = Sweep(c, journal, 2).run();

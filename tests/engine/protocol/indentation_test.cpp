@@ -195,8 +195,7 @@ TEST(Indentation, SimilarityTransformScalesTheSpeedRampToo) {
 TEST(Indentation, SimilarityFactorsFollowEachKeysDimension) {
   // MODEL.md §7: lengths and stresses x s, energies (A_H) x s^4, times and speeds x sqrt(s),
   // rates / sqrt(s); density, accelerations and dimensionless keys unchanged. s = 16: exact.
-  Config c;
-  c.apply_override("import.reference_depth=100 nm");
+  const Config c;
   const Config k = similarity_scaled(c, 16.0);
   EXPECT_EQ(k.number("indentation.ramp"), 16.0 * c.number("indentation.ramp"));
   EXPECT_EQ(k.number("bond.radius"), 16.0 * c.number("bond.radius"));
@@ -207,9 +206,8 @@ TEST(Indentation, SimilarityFactorsFollowEachKeysDimension) {
   EXPECT_EQ(k.number("material.density"), c.number("material.density"));
   EXPECT_EQ(k.number("bond.strength_factor"), c.number("bond.strength_factor"));
   EXPECT_EQ(k.number("similarity.scale"), 1.0);
-  EXPECT_EQ(k.number("import.reference_depth"), 100e-9) << "study sections are not the model";
-  for (const auto& [key, node] : model_numbers(aggfit_schema()))
-    EXPECT_FALSE(aggfit_schema().child(key.substr(0, key.find('.')))->study) << key;
+  for (const auto& [key, node] : model_numbers(engine_schema()))
+    EXPECT_FALSE(engine_schema().child(key.substr(0, key.find('.')))->study) << key;
 }
 
 TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {

@@ -1,5 +1,6 @@
-// Every key an aggfit config may hold, with its default (MODEL.md §1), unit, rule and doc.
-// configs/paper.yaml writes these defaults out; the resolved config of every run lists them.
+// The engine's keys: the whole model (MODEL.md §1 defaults, units, rules, docs) and the
+// simulation's threads. configs/paper.yaml writes the model defaults out; the resolved config of
+// every run lists them. The calibration layer adds its study sections (calibrate/schema.cpp).
 #include "engine/config/schema.hpp"
 #include "engine/system/system_binding.hpp"
 
@@ -196,213 +197,6 @@ SchemaNode indentation_section() {
       });
 }
 
-SchemaNode import_section() {
-  return section(
-      "import",
-      "experimental curves: reading, cleaning, normalization, MODEL.md §11 "
-      "(docs/experimental-data.md)",
-      {
-          choice("format", "auto", {"auto", "hysitron-txt", "hysitron-hld", "csv"},
-                 "file layout; auto: by extension and content"),
-          section("columns", "which columns are depth, force and time (CSV and odd headers)",
-                  {
-                      text("depth", "", "depth column name; empty: found by name and unit"),
-                      text("force", "", "force column name; empty: found by name and unit"),
-                      text("time", "", "time column name; empty: found by name and unit"),
-                      text("depth_unit", "", "unit of a depth column whose header has none"),
-                      text("force_unit", "", "unit of a force column whose header has none"),
-                      text("time_unit", "", "unit of a time column whose header has none"),
-                      choice("decimal", "auto", {"auto", "point", "comma"},
-                             "decimal separator; auto: comma when fields look like 1,5"),
-                  }),
-          section(
-              "contact", "contact point (h = 0)",
-              {
-                  choice("method", "auto", {"auto", "threshold", "fixed", "instrument"},
-                         "auto: baseline threshold refined by back-extrapolation; threshold: "
-                         "the crossing only; fixed: contact.depth; instrument: the file's zero"),
-                  integer("baseline_points", 20, Rule::closed(3, 1e6),
-                          "baseline window: the first points of the approach"),
-                  number("sigma_factor", dim::kNone, 5.0, Rule::positive(),
-                         "k: threshold = baseline mean + k sigma"),
-                  integer("persist_points", 3, Rule::closed(1, 1000),
-                          "points the force must stay above the threshold"),
-                  number("fit_fraction", dim::kNone, 0.05, Rule::open_closed(0.0, 1.0),
-                         "back-extrapolation fits the loading up to this fraction of F_max"),
-                  number("depth", dim::kLength, 0.0, Rule::any(),
-                         "contact depth in the file's frame, for method fixed"),
-              }),
-          list("contact_overrides", "contact depth of single curves, by curve name",
-               {text("curve", "", "curve name (file name without extension)"),
-                number("depth", dim::kLength, 0.0, Rule::any(), "contact depth, file's frame")}),
-          section("drift", "thermal drift correction (linear fit of depth against time)",
-                  {
-                      boolean("correct", false, "subtract the fitted drift"),
-                      choice("source", "auto", {"auto", "hold", "drift-section"},
-                             "auto: the file's drift measurement (.hld), else its hold"),
-                      number("discard_fraction", dim::kNone, 0.2, Rule::closed_open(0.0, 1.0),
-                             "fraction of the hold (creep) skipped before the fit"),
-                  }),
-          number("hold_tolerance", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
-                 "a hold changes depth or force by less than this fraction of its range"),
-          choice("normalization", "per-curve", {"per-curve", "fixed-reference"},
-                 "per-curve: h/h_max, F/F_max; fixed-reference: h/h_ref, F/F_ref"),
-          number("reference_depth", dim::kLength, 0.0, Rule::nonnegative(),
-                 "h_ref; 0 = mean h_max of the set"),
-          number("reference_force", dim::kForce, 0.0, Rule::nonnegative(),
-                 "F_ref; 0 = mean F_max of the set"),
-          integer("grid_intervals", 100, Rule::closed(4, 100000),
-                  "intervals of the common normalized-displacement grid"),
-          number("outlier_limit", dim::kNone, 3.5, Rule::positive(),
-                 "robust z-score (median, MAD) beyond which a curve is flagged"),
-      });
-}
-
-SchemaNode synthetic_section() {
-  return section(
-      "synthetic",
-      "aggfit synthesize: simulated tests written as instrument files with a noise model "
-      "(docs/experimental-data.md)",
-      {
-          integer("curves", 5, Rule::closed(1, 10000), "number of tests (aggregates)"),
-          integer("first_seed", 101, Rule::closed(0, 9.007199254740992e15),
-                  "aggregate.seed of the first test; the others count up from it"),
-          integer("noise_seed", 7, Rule::closed(0, 9.007199254740992e15), "seed of the noise"),
-          text("name", "synthetic", "file name prefix: NAME_SEED.txt"),
-          number("approach", dim::kLength, 30e-9, Rule::positive(),
-                 "free travel recorded before contact"),
-          number("rate", dim::kVelocity, 10e-9, Rule::positive(),
-                 "displacement rate of the instrument (time axis of the file)"),
-          number("sample_interval", dim::kTime, 0.02, Rule::positive(), "time between records"),
-          number("hold", dim::kTime, 2.0, Rule::nonnegative(),
-                 "hold at h_max (force held: the model is rate independent)"),
-          number("depth_noise", dim::kLength, 0.2e-9, Rule::nonnegative(),
-                 "standard deviation of the depth sensor noise (white)"),
-          number("force_noise", dim::kForce, 0.1e-6, Rule::nonnegative(),
-                 "standard deviation of the force sensor noise (white)"),
-          number("force_offset", dim::kForce, 0.5e-6, Rule::any(),
-                 "constant load-cell offset added to every force"),
-          number("contact_scatter", dim::kLength, 3e-9, Rule::nonnegative(),
-                 "standard deviation of the contact point in the file's depth frame"),
-          number("drift_rate", dim::kVelocity, 0.05e-9, Rule::nonnegative(),
-                 "standard deviation of a constant thermal drift rate of the depth"),
-      });
-}
-
-SchemaNode calibration_section() {
-  return section(
-      "calibration",
-      "aggfit calibrate: fit config keys to measured curves, MODEL.md §12 "
-      "(docs/calibration.md)",
-      {
-          text("data", "",
-               "data.h5 from aggfit import, or a directory / instrument file imported with the "
-               "import: block; relative to the config file"),
-          list("parameters", "the fitted config keys",
-               {text("path", "", "dotted config key, e.g. bond.strength_factor"),
-                number("lower", dim::kNone, 0.0, Rule::any(), "lower bound (SI)"),
-                number("upper", dim::kNone, 0.0, Rule::any(), "upper bound (SI)"),
-                choice("scale", "log", {"log", "linear"}, "log: searched in log10"),
-                number("initial", dim::kNone, 0.0, Rule::any(),
-                       "start (SI); 0 = the centre of the box in the search space")}),
-          text("driver", "global+local",
-               "global+local, ceres, or nlopt:ALGORITHM (any NLopt name)"),
-          integer("aggregate_seeds", 1, Rule::closed(1, 1000),
-                  "aggregates per candidate (common random numbers: the same for all)"),
-          integer("first_seed", 1, Rule::closed(0, 9.007199254740992e15),
-                  "aggregate.seed of the first; the others count up"),
-          integer("fresh_seeds", 3, Rule::closed(0, 1000),
-                  "aggregates the optimum is re-run on (seeds from first_seed + 1000)"),
-          integer("max_evaluations", 200, Rule::closed(1, 1e7),
-                  "simulated candidates the driver may run (cache hits are free)"),
-          integer("threads", 0, Rule::closed(0, 1024),
-                  "candidates run at once (0 = all cores); results do not depend on it"),
-          integer("profile_points", 7, Rule::closed(0, 1000),
-                  "1-D objective profile through the optimum, points per parameter"),
-          section("objective", "residuals (docs/calibration.md)",
-                  {
-                      number("loading_weight", dim::kNone, 1.0, Rule::nonnegative(),
-                             "weight of the loading branch (balanced by point count)"),
-                      number("unloading_weight", dim::kNone, 1.0, Rule::nonnegative(),
-                             "weight of the unloading branch (balanced by point count)"),
-                      boolean("use_sd", true, "divide by the measured SD where the data has one"),
-                      number("sd_floor", dim::kNone, 0.01, Rule::positive(),
-                             "smallest SD used (normalized force units)"),
-                      number("ep_over_eel_weight", dim::kNone, 0.0, Rule::nonnegative(),
-                             "feature: log10(E_pl/E_el)"),
-                      number("breakage_weight", dim::kNone, 0.0, Rule::nonnegative(),
-                             "feature: breakage force / F_max (1 without breakage)"),
-                      number("fmax_weight", dim::kNone, 0.0, Rule::nonnegative(),
-                             "feature: F_max in newtons (absolute-force fitting)"),
-                  }),
-          section("nlopt", "nlopt:ALGORITHM driver, and the local stage of global+local",
-                  {
-                      integer("starts", 2, Rule::closed(1, 1000),
-                              "local runs from a Sobol design, run at the same time"),
-                      number("xtol_rel", dim::kNone, 1e-3, Rule::nonnegative(),
-                             "relative tolerance on the search coordinates"),
-                      number("ftol_rel", dim::kNone, 1e-4, Rule::nonnegative(),
-                             "relative tolerance on the objective"),
-                      number("initial_step", dim::kNone, 0.1, Rule::open_closed(0.0, 1.0),
-                             "first step of local algorithms, in the unit box"),
-                  }),
-          section(
-              "ceres", "ceres driver, and the local stage of global+local",
-              {
-                  number("step", dim::kNone, 0.02, Rule::open_closed(0.0, 0.5),
-                         "finite-difference step in the unit box (DEM curves are rough)"),
-                  boolean("central", false,
-                          "central differences (2n+1 runs) instead of "
-                          "forward (n+1)"),
-                  integer("max_iterations", 30, Rule::closed(1, 10000), "trust-region iterations"),
-                  integer("starts", 1, Rule::closed(1, 1000),
-                          "ceres driver: runs from the start and a Sobol design, at once"),
-              }),
-          section("global", "global+local driver",
-                  {
-                      choice("design", "sobol", {"sobol", "latin-hypercube"}, "global design"),
-                      integer("points", 12, Rule::closed(1, 1e6), "global design points"),
-                      integer("refine", 1, Rule::closed(1, 1000),
-                              "best design points refined by the local driver, at once"),
-                      text("local", "ceres", "ceres or nlopt:ALGORITHM"),
-                      integer("seed", 1, Rule::closed(0, 9.007199254740992e15),
-                              "seed of the Latin hypercube"),
-                  }),
-      });
-}
-
-SchemaNode sweep_section() {
-  return section(
-      "sweep", "aggfit sweep: sensitivity studies, MODEL.md §13 (docs/sweeps.md)",
-      {
-          choice("design", "one-at-a-time",
-                 {"one-at-a-time", "grid", "latin-hypercube", "sobol-sequence", "morris",
-                  "sobol-indices"},
-                 "how the parameter space is sampled"),
-          list("parameters", "the swept config keys",
-               {text("path", "", "dotted config key"),
-                text("values", "", "one-at-a-time / grid: comma-separated SI values"),
-                number("lower", dim::kNone, 0.0, Rule::any(), "lower bound (SI), sampled designs"),
-                number("upper", dim::kNone, 0.0, Rule::any(), "upper bound (SI), sampled designs"),
-                choice("scale", "log", {"log", "linear"}, "sampling scale"),
-                number("reference", dim::kNone, 0.0, Rule::any(),
-                       "one-at-a-time: the row others are normalized to; 0 = the config's value")}),
-          text("outputs", "F_max, E_el, E_pl, Ep_over_Eel, breakage_force, intact_bond_fraction",
-               "outputs analysed (comma-separated)"),
-          integer("samples", 16, Rule::closed(1, 1e7),
-                  "latin-hypercube / sobol-sequence points; morris trajectories; sobol-indices "
-                  "base samples"),
-          integer("levels", 4, Rule::closed(2, 1000), "morris grid levels"),
-          integer("seed", 1, Rule::closed(0, 9.007199254740992e15), "seed of random designs"),
-          integer("bootstrap", 200, Rule::closed(0, 1e6),
-                  "bootstrap resamples of the Sobol indices"),
-          integer("aggregate_seeds", 1, Rule::closed(1, 1000), "aggregates per run"),
-          integer("first_seed", 1, Rule::closed(0, 9.007199254740992e15),
-                  "aggregate.seed of the first"),
-          integer("threads", 0, Rule::closed(0, 1024), "runs at once (0 = all cores)"),
-      });
-}
-
 SchemaNode build_schema() {
   return section(
       "", "aggfit config",
@@ -438,10 +232,6 @@ SchemaNode build_schema() {
           section("breakage", "breakage detection on the loading curve, MODEL.md §10",
                   {number("drop_fraction", dim::kNone, 0.05, Rule::open_closed(0.0, 1.0),
                           "a drop of this fraction below the running maximum is breakage")}),
-          study(import_section()),
-          study(synthetic_section()),
-          study(calibration_section()),
-          study(sweep_section()),
           section("similarity", "similarity transform of MODEL.md §7 (paper §2.4)",
                   {number("scale", dim::kNone, 1.0, Rule::positive(),
                           "s: lengths x s, moduli and strengths x s, A_H x s^4, times x "
@@ -451,7 +241,7 @@ SchemaNode build_schema() {
 
 }  // namespace
 
-const SchemaNode& aggfit_schema() {
+const SchemaNode& engine_schema() {
   static const SchemaNode root = build_schema();
   return root;
 }

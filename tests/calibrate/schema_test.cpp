@@ -1,0 +1,74 @@
+// The schema as the layers compose it (calibrate/schema.hpp): the engine owns the model, the
+// layers above add study sections only, and a config loads against the schema of the layer that
+// reads it.
+#include "calibrate/schema.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "engine/config/config.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/protocol/indentation.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+TEST(Schema, TheLayersAboveTheEngineAddOnlyStudySections) {
+  const SchemaNode& engine = engine_schema();
+  const SchemaNode& full = aggfit_schema();
+  for (const char* name : {"import", "synthetic", "calibration", "sweep"}) {
+    EXPECT_EQ(engine.child(name), nullptr) << name << " is not the engine's";
+    ASSERT_NE(full.child(name), nullptr) << name;
+    EXPECT_TRUE(full.child(name)->study) << name;
+  }
+  // The model is the engine's, key for key and in the same order: a model hash or the
+  // similarity transform cannot depend on which layer loaded the config.
+  const auto engine_model = model_numbers(engine);
+  const auto full_model = model_numbers(full);
+  ASSERT_EQ(engine_model.size(), full_model.size());
+  for (std::size_t k = 0; k < engine_model.size(); ++k)
+    EXPECT_EQ(engine_model[k].first, full_model[k].first);
+  // The engine's sections keep their order; the layers' follow.
+  for (std::size_t k = 0; k < engine.children.size(); ++k)
+    EXPECT_EQ(full.children[k].name, engine.children[k].name);
+}
+
+TEST(Schema, ExtendingRefusesAModelSectionAndANameDeclaredTwice) {
+  using namespace schema;
+  const SchemaNode leaf = number("x", dim::kNone, 1.0, Rule::any(), "x");
+  EXPECT_THROW(extended(engine_schema(), {section("extra", "a model section", {leaf})}),
+               std::logic_error);
+  EXPECT_THROW(extended(engine_schema(), {study(section("bond", "again", {leaf}))}),
+               std::logic_error);
+  const SchemaNode ok = extended(engine_schema(), {study(section("extra", "a study", {leaf}))});
+  EXPECT_EQ(ok.children.size(), engine_schema().children.size() + 1);
+}
+
+TEST(Schema, AConfigLoadsAgainstTheSchemaOfTheLayerThatReadsIt) {
+  const std::string yaml = "calibration:\n  driver: ceres\n";
+  try {
+    Config::from_yaml(yaml, "engine.yaml");
+    FAIL() << "the engine's schema has no calibration section";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration"), std::string::npos) << e.what();
+  }
+  const Config c = Config::from_yaml(yaml, "aggfit.yaml", aggfit_schema());
+  EXPECT_EQ(c.text("calibration.driver"), "ceres");
+  EXPECT_EQ(&c.schema(), &aggfit_schema());
+  EXPECT_EQ(&Config(c).schema(), &aggfit_schema()) << "a copy keeps its schema";
+}
+
+TEST(Schema, TheSimilarityTransformLeavesTheLayersSectionsAlone) {
+  Config c(aggfit_schema());
+  c.apply_override("import.reference_depth=100 nm");
+  c.apply_override("synthetic.approach=30 nm");
+  const Config k = similarity_scaled(c, 16.0);
+  EXPECT_EQ(k.number("import.reference_depth"), 100e-9);
+  EXPECT_EQ(k.number("synthetic.approach"), 30e-9);
+  EXPECT_EQ(k.number("bond.radius"), 16.0 * c.number("bond.radius")) << "the model is scaled";
+}
+
+}  // namespace
+}  // namespace aggfit::testing
