@@ -68,7 +68,9 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
                        {"kinetic_above_one_percent_of_work", r.kinetic_exceedance_fraction},
                        {"quasi_static_from", r.quasi_static_from},
                        {"max_centre_drift_over_diameter", r.max_drift_over_diameter()},
-                       {"unsupported_samples", r.unsupported_samples}};
+                       {"unsupported_samples", r.unsupported_samples},
+                       {"inertial_limit", c.number("indentation.quasi_static.inertial_limit")},
+                       {"inertial_number_max", r.inertial_number_max}};
   j["equilibration"] = {{"steps", r.equilibration_steps},
                         {"kinetic_over_cohesive_energy", r.equilibration_kinetic_ratio},
                         {"converged", r.equilibration_converged}};

@@ -32,6 +32,8 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   column("kinetic_energy", "J", [](const IndentationSample& x) { return x.kinetic_energy; });
   column("work", "J", [](const IndentationSample& x) { return x.work; });
   column("drift", "m", [](const IndentationSample& x) { return x.drift; });
+  column("punch_speed", "m/s", [](const IndentationSample& x) { return x.punch_speed; });
+  column("inertial_number", "", [](const IndentationSample& x) { return x.inertial_number; });
   column("unloading", "", [](const IndentationSample& x) { return x.unloading ? 1.0 : 0.0; });
   // 0 moving, 1 a hold began (out of equilibrium), 2 a hold ended (relaxed): MODEL.md §6a.
   column("hold", "", [](const IndentationSample& x) { return static_cast<double>(x.hold); });

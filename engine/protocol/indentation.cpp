@@ -134,8 +134,11 @@ void analyse(IndentationResult& r, double drop_fraction) {
       counted ? static_cast<double>(exceeding) / static_cast<double>(counted) : 0.0;
   r.max_drift = 0.0;
   r.unsupported_samples = 0;
+  r.inertial_number_max = 0.0;
   for (const IndentationSample& x : r.series) {
     r.max_drift = std::max(r.max_drift, x.drift);
+    if (!x.unloading && checked(x))
+      r.inertial_number_max = std::max(r.inertial_number_max, x.inertial_number);
     // Over the same samples as the kinetic check: at the first touch the punch accelerates an
     // aggregate that the substrate's adhesion holds, before the push has reached the substrate.
     if (!x.unloading && checked(x) && x.punch_force > 0.05 * r.max_force &&
@@ -221,6 +224,8 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.max_hold = c.number("indentation.quasi_static.max_hold");
   po.hold_damping = c.number("indentation.quasi_static.hold_damping");
   po.hold_drag = c.number("indentation.quasi_static.hold_drag");
+  po.inertial_limit = c.number("indentation.quasi_static.inertial_limit");
+  po.inertial_min_speed = c.number("indentation.quasi_static.inertial_min_speed");
   PunchProtocol protocol(po, pw, top);
   CurveRecorder curve(t.substrate, c.number("indentation.record_interval"),
                       c.number("indentation.record_force_step"), s.time(), r.series);

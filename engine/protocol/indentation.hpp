@@ -48,6 +48,9 @@ struct IndentationResult {
   double quasi_static_from = 0;
   double max_drift = 0;
   std::size_t unsupported_samples = 0;
+  // The largest inertial number on the loading branch over the same samples (docs/decisions.md
+  // 52: a flow is quasi-static below about 1e-3).
+  double inertial_number_max = 0;
   double max_drift_over_diameter() const {
     return structure.diameter > 0 ? max_drift / structure.diameter : 0.0;
   }

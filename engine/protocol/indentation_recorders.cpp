@@ -23,6 +23,8 @@ void CurveRecorder::record(const System& s, const PunchProtocol& punch, bool unl
   const Vec3 centre = s.mass_centre();
   if (series_.empty()) centre0_ = centre;
   x.drift = std::hypot(centre.x - centre0_.x, centre.y - centre0_.y);
+  x.punch_speed = punch.current_speed();
+  x.inertial_number = punch.inertial_number(s);
   x.unloading = unloading;
   x.hold = hold;
   series_.push_back(x);

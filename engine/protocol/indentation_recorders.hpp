@@ -36,6 +36,9 @@ struct IndentationSample {
   double kinetic_energy = 0;  // J
   double work = 0;            // J, done by the punch on the particles
   double drift = 0;  // m, lateral distance of the mass centre from where it was at the start
+  // The punch's speed from this sample on (m/s) and the inertial number of the flow it drives
+  // (PunchProtocol::inertial_number).
+  double punch_speed = 0, inertial_number = 0;
   bool unloading = false;
   HoldMark hold = HoldMark::kNone;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "engine/core/errors.hpp"
@@ -22,7 +23,19 @@ double PunchProtocol::speed(double into_leg, double left_in_leg) const {
   const double start = std::sqrt((into_leg + 1e-4 * ramp) / ramp);
   const double stop = std::sqrt((std::max(left_in_leg, 0.0) + 1e-4 * ramp) / ramp);
   const double resume = std::sqrt((std::max(travelled_ - resumed_at_, 0.0) + 1e-4 * ramp) / ramp);
-  return v * std::min({1.0, start, stop, resume});
+  return v * std::min({1.0, start, stop, resume}) * (unloading_ ? 1.0 : governor_);
+}
+
+double PunchProtocol::inertial_number(const System& s) const {
+  const double f = s.walls()[punch_].force.z;
+  return f > 0.0 ? inertial_per_speed_ * vp_ / std::sqrt(f) : 0.0;
+}
+
+double PunchProtocol::governed(double f) const {
+  if (!(o_.inertial_limit > 0.0) || !(inertial_per_speed_ > 0.0)) return 1.0;
+  // The speed at which I = inertial_limit for this force, as a share of the profile's speed.
+  const double v_limit = o_.inertial_limit * std::sqrt(std::max(f, 0.0)) / inertial_per_speed_;
+  return std::clamp(v_limit / o_.speed, o_.inertial_min_speed, 1.0);
 }
 
 void PunchProtocol::set_velocity(System& s) const {
@@ -45,10 +58,25 @@ void PunchProtocol::start(System& s) {
   double mass = 0.0;
   for (const double m : s.particles().mass) mass += m;
   kinetic_floor_ = 0.5 * mass * o_.speed * o_.speed;
+  // The inertial number's scales: the aggregate's height above the substrate (z = 0), its
+  // particles' mean diameter and density (mass over volume).
+  double volume = 0.0, diameters = 0.0;
+  for (const double r : s.particles().radius) {
+    volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    diameters += 2.0 * r;
+  }
+  const std::size_t n = s.particles().radius.size();
+  const double height = top_z_, d = n ? diameters / static_cast<double>(n) : 0.0;
+  const double rho = volume > 0.0 ? mass / volume : 0.0;
+  inertial_per_speed_ =
+      height > 0.0 ? d * std::sqrt(rho * std::numbers::pi * height * height / 4.0) / height : 0.0;
+  governor_ = 1.0;
   moving_steps_ = 0;
   // Steps of the planned travel at full speed, x 4 for the ramps and slower legs; holds are
   // bounded by max_hold each and not counted here.
-  const double planned = (total_ + 3.0 * o_.ramp) / (o_.speed * s.time_step());
+  const double slowest = o_.inertial_limit > 0.0 ? o_.inertial_min_speed : 1.0;
+  const double planned =
+      (leg1_ / slowest + o_.max_displacement + 3.0 * o_.ramp) / (o_.speed * s.time_step());
   max_steps_ = static_cast<std::uint64_t>(std::min(4.0 * planned, 9e18)) + 1000;
 }
 
@@ -113,6 +141,8 @@ PunchEvent PunchProtocol::advance(System& s) {
     finished_ = true;
     return PunchEvent::kFinished;
   }
+  // The governor acts once the punch touches: before that nothing it does drives a flow.
+  governor_ = !unloading_ && h_now > 0.0 ? governed(punch.force.z) : 1.0;
   vp_ = unloading_ ? speed(travelled_ - leg_start_, o_.max_displacement)
                    : speed(travelled_, leg1_ - travelled_);
   set_velocity(s);

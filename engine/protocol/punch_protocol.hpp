@@ -48,6 +48,15 @@ class PunchProtocol {
     // slow modes (the aggregate rocking on its few substrate contacts) that local damping,
     // which takes a fixed share per cycle, leaves for microseconds. 0: none.
     double hold_drag = 0;
+    // Inertial-number governor (docs/decisions.md 52). A broken aggregate flows under the
+    // punch, and a granular flow is quasi-static (rate independent) only while its inertial
+    // number I = (v / L) d sqrt(rho / P) is small (GDR MiDi 2004: below about 1e-3), with L the
+    // aggregate's height, d the mean particle diameter, rho their density and P the punch force
+    // over the aggregate's section pi L^2 / 4. On the loading leg after first contact the
+    // speed is held to I <= inertial_limit, never below inertial_min_speed x speed.
+    // 0: off (the speed profile alone).
+    double inertial_limit = 0;
+    double inertial_min_speed = 0.125;  // (0, 1]
   };
 
   // `punch` is the punch wall's index in `s`; `top_z` the aggregate's top (h = top_z - punch z).
@@ -70,6 +79,10 @@ class PunchProtocol {
   std::size_t holds() const { return holds_; }
   std::size_t unrelaxed_holds() const { return unrelaxed_; }
   double hold_time() const { return hold_time_; }
+  // The punch speed of the coming step, m/s, and the inertial number of the flow it drives
+  // now (the definition above; 0 with no push on the punch or standing still).
+  double current_speed() const { return vp_; }
+  double inertial_number(const System& s) const;
 
  private:
   // The speed `into_leg` into the leg with `left_in_leg` to go: constant acceleration from
@@ -80,6 +93,8 @@ class PunchProtocol {
   bool changes_damping() const { return o_.hold_damping >= 0.0 || o_.hold_drag > 0.0; }
   // The hold logic after a step; kMoving when the punch is free to move on.
   PunchEvent control(System& s);
+  // The governor's share of the speed profile's speed for a punch force f (1 when off).
+  double governed(double f) const;
 
   Options o_;
   std::size_t punch_;
@@ -90,6 +105,9 @@ class PunchProtocol {
   double travelled_ = 0, leg_start_ = 0;
   double resumed_at_ = -1e300;  // travel when the punch last moved on after a hold
   double kinetic_floor_ = 0;    // 1/2 M v^2, J
+  // I = inertial_per_speed_ x v / sqrt(P x section): L, d and rho of the aggregate at start.
+  double inertial_per_speed_ = 0;  // d sqrt(rho section) / L, s sqrt(N) / m
+  double governor_ = 1;            // governed() of the last step's punch force
   bool unloading_ = false, finished_ = false;
   bool holding_ = false, armed_ = true;          // armed: a new hold may begin
   double hold_began_ = 0;                        // s

@@ -1,7 +1,7 @@
 // The quasi-static devices of MODEL.md §6a and the adhesion of §4: local damping (its force law
 // and its ledger entry), the equilibrium-controlled punch (holds begin over the kinetic limit,
-// end once relaxed, are marked in the curve, and a hold that cannot relax is flagged), and an
-// aggregate held by the substrate's vdW.
+// end once relaxed, are marked in the curve, and a hold that cannot relax is flagged), the
+// inertial-number governor (docs/decisions.md 52), and an aggregate held by the substrate's vdW.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -232,6 +232,56 @@ TEST(EquilibriumControl, HoldDampingChangesNothingWithoutHolds) {
     ASSERT_EQ(plain.series[k].kinetic_energy, with.series[k].kinetic_energy) << k;
   }
   EXPECT_EQ(with.ledger.global_damping, 0.0);
+}
+
+TEST(InertialGovernor, HoldsTheFlowsInertialNumberAndIsItsClosedForm) {
+  // docs/decisions.md 52. I = (v / L) d sqrt(rho / P), P = F / (pi L^2 / 4): recomputed here
+  // from the aggregate (L its top above the substrate, d the mean diameter, rho the material's
+  // density) for every sample, and held to the limit wherever the governor does not sit on its
+  // floor. The limit is set so that it rules on this small aggregate at 0.5 m/s.
+  const TwoRuns runs = default_and("indentation.quasi_static.inertial_limit=2e-3");
+  const IndentationResult &free = runs.base, &governed = runs.changed;
+  const Config& c = runs.config;
+  double diameters = 0.0;
+  for (const double r : runs.aggregate.radius) diameters += 2.0 * r;
+  const double d = diameters / static_cast<double>(runs.aggregate.radius.size());
+  const double L = governed.top_z, rho = c.number("material.density");
+  const double v = c.number("indentation.speed"), limit = 2e-3;
+  const double floor = c.number("indentation.quasi_static.inertial_min_speed") * v;
+  std::size_t ruled = 0, pushed = 0;
+  for (const IndentationSample& x : governed.series) {
+    if (x.unloading || x.h <= 0.0 || !(x.punch_force > 0.0)) continue;
+    ++pushed;
+    const double P = x.punch_force / (std::numbers::pi * L * L / 4.0);
+    const double I = x.punch_speed / L * d * std::sqrt(rho / P);
+    ASSERT_TRUE(IsClose(x.inertial_number, I, 1e-12)) << "h " << x.h;
+    EXPECT_LE(x.punch_speed, v * (1.0 + 1e-12));
+    if (x.punch_speed > floor * (1.0 + 1e-12)) {
+      EXPECT_LE(x.inertial_number, limit * (1.0 + 1e-12)) << "h " << x.h;
+      ruled += x.punch_speed < v * (1.0 - 1e-9) && x.hold == HoldMark::kNone;
+    }
+  }
+  EXPECT_GT(pushed, 50u);
+  EXPECT_GT(ruled, 10u) << "the governor must have slowed the punch somewhere";
+  EXPECT_GT(free.inertial_number_max, limit) << "without it this run's flow is faster";
+  EXPECT_GT(governed.steps, free.steps) << "the governed punch is slower";
+  // The unloading leg is not governed: it runs at the profile's speed.
+  for (const IndentationSample& x : governed.series) {
+    if (x.unloading && x.hold == HoldMark::kNone) {
+      EXPECT_LE(x.punch_speed, v * (1.0 + 1e-12));
+    }
+  }
+}
+
+TEST(InertialGovernor, OffChangesNothing) {
+  // inertial_limit = 0 (the default): its floor may be anything, the run is bitwise the same.
+  const TwoRuns runs = default_and("indentation.quasi_static.inertial_min_speed=0.5");
+  ASSERT_EQ(runs.base.series.size(), runs.changed.series.size());
+  for (std::size_t k = 0; k < runs.base.series.size(); ++k) {
+    ASSERT_EQ(runs.base.series[k].punch_force, runs.changed.series[k].punch_force) << k;
+    ASSERT_EQ(runs.base.series[k].punch_speed, runs.changed.series[k].punch_speed) << k;
+  }
+  EXPECT_EQ(runs.base.steps, runs.changed.steps);
 }
 
 TEST(CurveRecording, TheForceTriggerResolvesTheElasticRecoveryOfABrokenAggregate) {
