@@ -1,15 +1,15 @@
 // aggfit indent CONFIG --speed-study: the quasi-static convergence study of MODEL.md §6a. The
-// indentation runs at v, v/2, v/4, ... (v = indentation.speed) with the kinetic limit halved
-// alongside, for each local damping and bond damping ratio asked for; every run is a
-// single-threaded deterministic simulation and the runs go in parallel. Per speed, against the
-// next slower one: the max |F/F_max| difference over the loading and unloading branches (on a
-// 201-point grid of h/h_max), the change of Ep/Eel and of n/n0; and the kinetic-to-work ratio
-// and the holds. With --replicas K every run is made K times with bond.stiffness_factor x
-// (1 + k 1e-12): a breaking aggregate is chaotic, and such a change at round-off level gives
-// another sawtooth, so the speeds are compared as distributions (docs/decisions.md 49): means
-// and standard deviations per speed, and a difference counts only beyond two standard errors.
-// The recommended speed is the fastest that meets MODEL.md §6a's criterion in that sense (for
-// K = 1, the plain criterion).
+// indentation runs at v, v/2, v/4, ... (v = indentation.speed) with the kinetic limit (and the
+// inertial limit of the speed governor, when on) halved alongside, for each local damping and bond
+// damping ratio asked for; every run is a single-threaded deterministic simulation and the runs go
+// in parallel. Per speed, against the next slower one: the max |F/F_max| difference over the
+// loading and unloading branches (on a 201-point grid of h/h_max), the change of Ep/Eel and of
+// n/n0; and the kinetic-to-work ratio and the holds. With --replicas K every run is made K times
+// with bond.stiffness_factor x (1 + k 1e-12): a breaking aggregate is chaotic, and such a change at
+// round-off level gives another sawtooth, so the speeds are compared as distributions
+// (docs/decisions.md 49): means and standard deviations per speed, and a difference counts only
+// beyond two standard errors. The recommended speed is the fastest that meets MODEL.md §6a's
+// criterion in that sense (for K = 1, the plain criterion).
 #include <omp.h>
 
 #include <algorithm>
@@ -49,16 +49,19 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   if (alphas.empty()) alphas.push_back(base.number("damping.local"));
   const double limit = base.number("indentation.quasi_static.kinetic_limit");
   const double floor = base.number("indentation.quasi_static.kinetic_floor");
+  const double inertial = base.number("indentation.quasi_static.inertial_limit");
   const double stiffness = base.number("bond.stiffness_factor");
   struct Case {
-    double speed, kinetic_limit, kinetic_floor, zeta, alpha;
+    double speed, kinetic_limit, kinetic_floor, inertial_limit, zeta, alpha;
     int level, replica;
     IndentationResult result;
     std::string error;
     double wall = 0;
   };
   std::vector<Case> cases;
-  // Each level halves the speed and the kinetic limit (and its floor) together (MODEL.md §6a).
+  // Each level halves the speed and the kinetic limit (and its floor) together (MODEL.md §6a),
+  // and the inertial limit: where the governor rules, the speed is proportional to it
+  // (docs/decisions.md 52).
   for (double a : alphas)
     for (double z : zetas)
       for (int k = 0; k < levels; ++k)
@@ -66,6 +69,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
           cases.push_back({base.number("indentation.speed") / std::pow(2.0, k),
                            limit / std::pow(2.0, k),
                            floor / std::pow(2.0, k),
+                           inertial / std::pow(2.0, k),
                            z,
                            a,
                            k,
@@ -93,6 +97,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       cfg.set_number("damping.local", c.alpha);
       cfg.set_number("indentation.quasi_static.kinetic_limit", c.kinetic_limit);
       cfg.set_number("indentation.quasi_static.kinetic_floor", c.kinetic_floor);
+      cfg.set_number("indentation.quasi_static.inertial_limit", c.inertial_limit);
       cfg.set_number("bond.stiffness_factor", stiffness * (1.0 + 1e-12 * c.replica));
       cfg.apply_override("parallel.threads=1");
       c.result = run_indentation(cfg, aggregate);
@@ -116,7 +121,8 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     return nlohmann::ordered_json{{"local_damping", c.alpha},
                                   {"damping_ratio", c.zeta},
                                   {"speed", c.speed},
-                                  {"kinetic_limit", c.kinetic_limit}};
+                                  {"kinetic_limit", c.kinetic_limit},
+                                  {"inertial_limit", c.inertial_limit}};
   };
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::ostringstream table;
@@ -146,6 +152,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       h5.write_attribute(g, "damping_ratio", c.zeta);
       h5.write_attribute(g, "local_damping", c.alpha);
       h5.write_attribute(g, "kinetic_limit", c.kinetic_limit);
+      h5.write_attribute(g, "inertial_limit", c.inertial_limit);
       h5.write_attribute(g, "replica", static_cast<double>(c.replica));
       h5.write(g + "/normalized_force", mine, 1, "F / F_max (loading, then unloading)");
       // The same replica at the next slower speed.
@@ -175,6 +182,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       j["intact_change_to_slower"] =
           std::isfinite(n_change) ? nlohmann::ordered_json(n_change) : nullptr;
       j["kinetic_to_work_ratio_max"] = r.kinetic_to_work_ratio_max;
+      j["inertial_number_max"] = r.inertial_number_max;
       j["holds"] = r.holds;
       j["unrelaxed_holds"] = r.unrelaxed_holds;
       j["local_damping_share_of_work"] = local_share;

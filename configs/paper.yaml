@@ -70,6 +70,8 @@ indentation:              # flat punch, MODEL.md §9
     max_hold: 1 us        # a hold longer than this ends, flagged
     hold_damping: 0.9     # local damping alpha while the punch holds (docs/decisions.md 48)
     hold_drag: 1e8 1/s    # and a viscous drag: the slow modes relax in ~10 ns, not ~1 us
+    inertial_limit: 0     # 0: off; 1e-3 keeps a broken aggregate's flow quasi-static (decisions.md 52)
+    inertial_min_speed: 0.125  # the governed speed never below 0.125 x speed
   equilibrate:            # the equilibrated start, MODEL.md §8
     local_damping: 0.7    # during the relaxation only
     kinetic_tolerance: 1e-14  # relaxed below this kinetic / cohesive energy
