@@ -70,7 +70,8 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
                        {"max_centre_drift_over_diameter", r.max_drift_over_diameter()},
                        {"unsupported_samples", r.unsupported_samples},
                        {"inertial_limit", c.number("indentation.quasi_static.inertial_limit")},
-                       {"inertial_number_max", r.inertial_number_max}};
+                       {"inertial_number_max", r.inertial_number_max},
+                       {"inertial_above_1e-3", r.inertial_exceedance_fraction}};
   j["equilibration"] = {{"steps", r.equilibration_steps},
                         {"kinetic_over_cohesive_energy", r.equilibration_kinetic_ratio},
                         {"converged", r.equilibration_converged}};

@@ -183,6 +183,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
           std::isfinite(n_change) ? nlohmann::ordered_json(n_change) : nullptr;
       j["kinetic_to_work_ratio_max"] = r.kinetic_to_work_ratio_max;
       j["inertial_number_max"] = r.inertial_number_max;
+      j["inertial_above_1e-3"] = r.inertial_exceedance_fraction;
       j["holds"] = r.holds;
       j["unrelaxed_holds"] = r.unrelaxed_holds;
       j["local_damping_share_of_work"] = local_share;

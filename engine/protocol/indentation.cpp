@@ -135,16 +135,22 @@ void analyse(IndentationResult& r, double drop_fraction) {
   r.max_drift = 0.0;
   r.unsupported_samples = 0;
   r.inertial_number_max = 0.0;
+  std::size_t loading_checked = 0, too_fast = 0;
   for (const IndentationSample& x : r.series) {
     r.max_drift = std::max(r.max_drift, x.drift);
-    if (!x.unloading && checked(x))
+    if (!x.unloading && checked(x)) {
       r.inertial_number_max = std::max(r.inertial_number_max, x.inertial_number);
+      ++loading_checked;
+      too_fast += x.inertial_number > 1e-3;
+    }
     // Over the same samples as the kinetic check: at the first touch the punch accelerates an
     // aggregate that the substrate's adhesion holds, before the push has reached the substrate.
     if (!x.unloading && checked(x) && x.punch_force > 0.05 * r.max_force &&
         !(x.substrate_force > 0.0))
       ++r.unsupported_samples;
   }
+  r.inertial_exceedance_fraction =
+      loading_checked ? static_cast<double>(too_fast) / static_cast<double>(loading_checked) : 0.0;
   r.intact_final = r.bonds.intact_count();
   r.broken_tension = r.broken_shear = 0;
   for (std::size_t b = 0; b < r.bonds.size(); ++b) {

@@ -48,9 +48,12 @@ struct IndentationResult {
   double quasi_static_from = 0;
   double max_drift = 0;
   std::size_t unsupported_samples = 0;
-  // The largest inertial number on the loading branch over the same samples (docs/decisions.md
-  // 52: a flow is quasi-static below about 1e-3).
+  // The largest inertial number on the loading branch over the same samples, and the share of
+  // them above 1e-3, below which a granular flow is quasi-static (docs/decisions.md 52). The
+  // largest is usually a sample right after a breakage, where the force has collapsed and the
+  // governor sits on its floor; the share says how much of the loading was too fast.
   double inertial_number_max = 0;
+  double inertial_exceedance_fraction = 0;
   double max_drift_over_diameter() const {
     return structure.diameter > 0 ? max_drift / structure.diameter : 0.0;
   }

@@ -264,6 +264,8 @@ TEST(InertialGovernor, HoldsTheFlowsInertialNumberAndIsItsClosedForm) {
   EXPECT_GT(pushed, 50u);
   EXPECT_GT(ruled, 10u) << "the governor must have slowed the punch somewhere";
   EXPECT_GT(free.inertial_number_max, limit) << "without it this run's flow is faster";
+  EXPECT_LT(governed.inertial_exceedance_fraction, free.inertial_exceedance_fraction);
+  EXPECT_GT(free.inertial_exceedance_fraction, 0.0);
   EXPECT_GT(governed.steps, free.steps) << "the governed punch is slower";
   // The unloading leg is not governed: it runs at the profile's speed.
   for (const IndentationSample& x : governed.series) {
