@@ -105,7 +105,8 @@ class PunchProtocol {
   double travelled_ = 0, leg_start_ = 0;
   double resumed_at_ = -1e300;  // travel when the punch last moved on after a hold
   double kinetic_floor_ = 0;    // 1/2 M v^2, J
-  // I = inertial_per_speed_ x v / sqrt(P x section): L, d and rho of the aggregate at start.
+  // I = inertial_per_speed_ x v / sqrt(F), F = P x section: L, d and rho of the aggregate at
+  // the start.
   double inertial_per_speed_ = 0;  // d sqrt(rho section) / L, s sqrt(N) / m
   double governor_ = 1;            // governed() of the last step's punch force
   bool unloading_ = false, finished_ = false;
