@@ -21,6 +21,15 @@ double breakage_ratio(double breakage_force, double f_max) {
   return breakage_force > 0 && f_max > 0 ? breakage_force / f_max : 1.0;
 }
 
+// One averaged curve into the target, as the file states it.
+void add_curve(MeasuredTarget& t, const CurveFeatures& c) {
+  t.names.push_back(c.name);
+  t.f_max.push_back(c.f_max);
+  t.e_el.push_back(c.e_el);
+  t.e_pl.push_back(c.e_pl);
+  t.breakage_ratio.push_back(breakage_ratio(c.breakage_force, c.f_max));
+}
+
 }  // namespace
 
 MeasuredTarget target_from_import(const ImportResult& r, const std::string& source) {
@@ -28,14 +37,7 @@ MeasuredTarget target_from_import(const ImportResult& r, const std::string& sour
   const Dataset& ds = r.dataset;
   t.source = source;
   static_cast<MeanCurve&>(t) = ds;
-  for (std::size_t k : ds.included) {
-    const CleanedCurve& c = r.cleaned[k];
-    t.names.push_back(c.name);
-    t.f_max.push_back(c.f_max);
-    t.e_el.push_back(c.energies.elastic);
-    t.e_pl.push_back(c.energies.plastic);
-    t.breakage_ratio.push_back(breakage_ratio(c.breakage.found ? c.breakage.force : 0, c.f_max));
-  }
+  for (std::size_t k : ds.included) add_curve(t, features_of(r.cleaned[k]));
   return t;
 }
 
@@ -93,13 +95,7 @@ MeasuredTarget read_target_file(const std::string& path) {
   MeasuredTarget t;
   static_cast<MeanCurve&>(t) = layout.mean;
   t.source = layout.source.empty() ? path : layout.source;
-  for (const CurveFeatures& c : layout.averaged) {
-    t.names.push_back(c.name);
-    t.f_max.push_back(c.f_max);
-    t.e_el.push_back(c.e_el);
-    t.e_pl.push_back(c.e_pl);
-    t.breakage_ratio.push_back(breakage_ratio(c.breakage_force, c.f_max));
-  }
+  for (const CurveFeatures& c : layout.averaged) add_curve(t, c);
   return t;
 }
 

@@ -95,11 +95,6 @@ void write_curve(Hdf5File& f, const std::string& g, const CurveData& d, bool has
   f.write(g + "/F", d.f, 1, "N");
 }
 
-CurveFeatures features_of(const std::string& name, const CleanedCurve& c) {
-  return {name, c.f_max, c.energies.elastic, c.energies.plastic,
-          c.breakage.found ? c.breakage.force : std::nan("")};
-}
-
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : "; ") + x;
@@ -107,6 +102,11 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 }  // namespace
+
+CurveFeatures features_of(const CleanedCurve& c) {
+  return {c.name, c.f_max, c.energies.elastic, c.energies.plastic,
+          c.breakage.found ? c.breakage.force : std::nan("")};
+}
 
 void write_data_file(const std::string& path, const ImportResult& r) {
   Hdf5File f(path, Hdf5File::Mode::kCreate);
@@ -117,7 +117,7 @@ void write_data_file(const std::string& path, const ImportResult& r) {
   f.write_attribute("/mean", "E_tot", ds.mean_energies.total);
   f.write_attribute("/mean", "energy_unit", "h_ref F_ref");
   std::vector<CurveFeatures> averaged;
-  for (std::size_t k : ds.included) averaged.push_back(features_of(r.raw[k].name, r.cleaned[k]));
+  for (std::size_t k : ds.included) averaged.push_back(features_of(r.cleaned[k]));
   write_averaged_names(f, averaged);
   f.create_group("/curves");
   for (std::size_t k = 0; k < r.raw.size(); ++k) {
@@ -163,7 +163,7 @@ void write_data_file(const std::string& path, const ImportResult& r) {
     f.write_attribute(g + "/clean", "threshold", cp.threshold);
     f.write_attribute(g + "/clean", "drift_rate", c.drift_rate);
     f.write_attribute(g + "/clean", "h_max", c.h_max);
-    write_curve_features(f, g + "/clean", features_of(m.name, c));
+    write_curve_features(f, g + "/clean", features_of(c));
     f.write_attribute(g + "/clean", "E_tot", c.energies.total);
     f.create_group(g + "/branches");
     f.write(g + "/branches/loading", pairs(c.loading), 2, "m, N");

@@ -45,6 +45,9 @@ struct ImportResult {
 // with the same curve name.
 ImportResult import_curves(const std::vector<std::string>& files, const ImportOptions& o);
 
+// A cleaned curve's features as data.h5 writes them (NaN breakage force: none).
+CurveFeatures features_of(const CleanedCurve& c);
+
 // Writes the result as an HDF5 file at `path` (the caller stages it).
 void write_data_file(const std::string& path, const ImportResult& r);
 

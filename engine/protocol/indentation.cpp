@@ -116,7 +116,9 @@ void analyse(IndentationResult& r, double drop_fraction) {
   // Over the samples after the punch has done 1 % of its largest work (the first touch of a
   // resting aggregate is all kinetic and says nothing about the loading rate).
   std::size_t counted = 0, exceeding = 0;
+  std::size_t loading_checked = 0, too_fast = 0;  // inertial number above 1e-3 (decision 52)
   r.quasi_static_from = 0.0;
+  r.inertial_number_max = 0.0;
   const auto checked = [&](const IndentationSample& x) {
     return in_branches(x) && x.work > 1e-2 * work_max && x.work > 0.0;
   };
@@ -129,28 +131,26 @@ void analyse(IndentationResult& r, double drop_fraction) {
       ++exceeding;
       if (!x.unloading) r.quasi_static_from = std::max(r.quasi_static_from, x.h);
     }
-  }
-  r.kinetic_exceedance_fraction =
-      counted ? static_cast<double>(exceeding) / static_cast<double>(counted) : 0.0;
-  r.max_drift = 0.0;
-  r.unsupported_samples = 0;
-  r.inertial_number_max = 0.0;
-  std::size_t loading_checked = 0, too_fast = 0;
-  for (const IndentationSample& x : r.series) {
-    r.max_drift = std::max(r.max_drift, x.drift);
-    if (!x.unloading && checked(x)) {
+    if (!x.unloading) {
       r.inertial_number_max = std::max(r.inertial_number_max, x.inertial_number);
       ++loading_checked;
       too_fast += x.inertial_number > 1e-3;
     }
+  }
+  r.kinetic_exceedance_fraction =
+      counted ? static_cast<double>(exceeding) / static_cast<double>(counted) : 0.0;
+  r.inertial_exceedance_fraction =
+      loading_checked ? static_cast<double>(too_fast) / static_cast<double>(loading_checked) : 0.0;
+  r.max_drift = 0.0;
+  r.unsupported_samples = 0;
+  for (const IndentationSample& x : r.series) {
+    r.max_drift = std::max(r.max_drift, x.drift);
     // Over the same samples as the kinetic check: at the first touch the punch accelerates an
     // aggregate that the substrate's adhesion holds, before the push has reached the substrate.
     if (!x.unloading && checked(x) && x.punch_force > 0.05 * r.max_force &&
         !(x.substrate_force > 0.0))
       ++r.unsupported_samples;
   }
-  r.inertial_exceedance_fraction =
-      loading_checked ? static_cast<double>(too_fast) / static_cast<double>(loading_checked) : 0.0;
   r.intact_final = r.bonds.intact_count();
   r.broken_tension = r.broken_shear = 0;
   for (std::size_t b = 0; b < r.bonds.size(); ++b) {
