@@ -71,7 +71,9 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
                        {"unsupported_samples", r.unsupported_samples},
                        {"inertial_limit", c.number("indentation.quasi_static.inertial_limit")},
                        {"inertial_number_max", r.inertial_number_max},
-                       {"inertial_above_1e-3", r.inertial_exceedance_fraction}};
+                       {"inertial_above_1e-3", r.inertial_exceedance_fraction},
+                       {"force_balance", c.number("indentation.quasi_static.force_balance")},
+                       {"recovery_imbalance_max", r.recovery_imbalance_max}};
   j["equilibration"] = {{"steps", r.equilibration_steps},
                         {"kinetic_over_cohesive_energy", r.equilibration_kinetic_ratio},
                         {"converged", r.equilibration_converged}};

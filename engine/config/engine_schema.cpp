@@ -180,6 +180,18 @@ SchemaNode indentation_section() {
                              "section); 0 = off (docs/decisions.md 52)"),
                       number("inertial_min_speed", dim::kNone, 0.125, Rule::open_closed(0.0, 1.0),
                              "the governed speed never falls below this fraction of speed"),
+                      number("force_balance", dim::kNone, 0.0, Rule::closed_open(0.0, 1.0),
+                             "the turn and the elastic recovery in equilibrium: at h_max the "
+                             "punch holds until |F_punch - F_substrate| <= this x F_punch, and "
+                             "while the unloading punch still pushes its speed keeps the "
+                             "imbalance below this x the force at the turn; 0 = off "
+                             "(docs/decisions.md 53)"),
+                      number("recovery_min_speed", dim::kNone, 0.01, Rule::open_closed(0.0, 1.0),
+                             "the balanced recovery's speed never falls below this fraction "
+                             "of speed"),
+                      number("recovery_response", dim::kTime, 10e-9, Rule::positive(),
+                             "the balanced recovery's speed changes by at most a factor e "
+                             "over this time"),
                   }),
           section("equilibrate",
                   "the equilibrated start, MODEL.md §8: relax on the substrate with "

@@ -151,6 +151,16 @@ void analyse(IndentationResult& r, double drop_fraction) {
         !(x.substrate_force > 0.0))
       ++r.unsupported_samples;
   }
+  r.recovery_imbalance_max = 0.0;
+  const double turn_force = r.unloading.f.empty() ? 0.0 : r.unloading.f.front();
+  if (turn_force > 0.0) {
+    for (const IndentationSample& x : r.series) {
+      if (!x.unloading || !in_branches(x)) continue;
+      if (!(x.punch_force > 0.0)) break;  // the recovery is over: the pull-off follows
+      r.recovery_imbalance_max = std::max(
+          r.recovery_imbalance_max, std::fabs(x.punch_force - x.substrate_force) / turn_force);
+    }
+  }
   r.intact_final = r.bonds.intact_count();
   r.broken_tension = r.broken_shear = 0;
   for (std::size_t b = 0; b < r.bonds.size(); ++b) {
@@ -232,7 +242,10 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.hold_drag = c.number("indentation.quasi_static.hold_drag");
   po.inertial_limit = c.number("indentation.quasi_static.inertial_limit");
   po.inertial_min_speed = c.number("indentation.quasi_static.inertial_min_speed");
-  PunchProtocol protocol(po, pw, top);
+  po.force_balance = c.number("indentation.quasi_static.force_balance");
+  po.recovery_min_speed = c.number("indentation.quasi_static.recovery_min_speed");
+  po.recovery_response = c.number("indentation.quasi_static.recovery_response");
+  PunchProtocol protocol(po, pw, t.substrate, top);
   CurveRecorder curve(t.substrate, c.number("indentation.record_interval"),
                       c.number("indentation.record_force_step"), s.time(), r.series);
   std::vector<double> marks;  // snapshot displacements on the loading branch

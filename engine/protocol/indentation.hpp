@@ -54,6 +54,11 @@ struct IndentationResult {
   // governor sits on its floor; the share says how much of the loading was too fast.
   double inertial_number_max = 0;
   double inertial_exceedance_fraction = 0;
+  // The elastic recovery's force balance (docs/decisions.md 53): the largest |punch force -
+  // substrate force| over the unloading samples where the punch still pushes, over the force
+  // at the turn. Quasi-static, the aggregate is in equilibrium between the two (its weight is
+  // 1e-6 of these forces); the aggregate's inertia makes the punch force lag.
+  double recovery_imbalance_max = 0;
   double max_drift_over_diameter() const {
     return structure.diameter > 0 ? max_drift / structure.diameter : 0.0;
   }

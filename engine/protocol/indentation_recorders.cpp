@@ -47,7 +47,8 @@ bool CurveRecorder::force_moved(double f, bool unloading) const {
 void CurveRecorder::observe(const System& s, const PunchProtocol& punch, PunchEvent event) {
   switch (event) {
     case PunchEvent::kTurned:
-      record(s, punch, false);  // the peak belongs to the loading branch
+      // The peak belongs to the loading branch; after a hold at h_max it ends that hold.
+      record(s, punch, false, punch.turn_held() ? HoldMark::kEnded : HoldMark::kNone);
       turn_force_ = last_force_;
       return;
     case PunchEvent::kFinished:

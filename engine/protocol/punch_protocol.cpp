@@ -10,9 +10,11 @@
 
 namespace aggfit {
 
-PunchProtocol::PunchProtocol(const Options& o, std::size_t punch, double top_z)
+PunchProtocol::PunchProtocol(const Options& o, std::size_t punch, std::size_t substrate,
+                             double top_z)
     : o_(o),
       punch_(punch),
+      substrate_(substrate),
       top_z_(top_z),
       leg1_(o.start_gap + o.max_displacement),
       total_(o.start_gap + 2.0 * o.max_displacement) {}
@@ -23,12 +25,20 @@ double PunchProtocol::speed(double into_leg, double left_in_leg) const {
   const double start = std::sqrt((into_leg + 1e-4 * ramp) / ramp);
   const double stop = std::sqrt((std::max(left_in_leg, 0.0) + 1e-4 * ramp) / ramp);
   const double resume = std::sqrt((std::max(travelled_ - resumed_at_, 0.0) + 1e-4 * ramp) / ramp);
-  return v * std::min({1.0, start, stop, resume}) * (unloading_ ? 1.0 : governor_);
+  // The governor's share and the balanced recovery's scale the profile, its ramps included: a
+  // slow punch that jumped to its speed from rest would ring the aggregate (decision 53).
+  const double share = unloading_ ? (recovering_ ? recovery_share_ : 1.0) : governor_;
+  return v * std::min({1.0, start, stop, resume}) * share;
 }
 
 double PunchProtocol::inertial_number(const System& s) const {
   const double f = s.walls()[punch_].force.z;
   return f > 0.0 ? inertial_per_speed_ * vp_ / std::sqrt(f) : 0.0;
+}
+
+double PunchProtocol::imbalance(const System& s) const {
+  // The punch's force is +z when pushed, the substrate's -z when it carries.
+  return std::fabs(s.walls()[punch_].force.z + s.walls()[substrate_].force.z);
 }
 
 double PunchProtocol::governed(double f) const {
@@ -49,7 +59,9 @@ double PunchProtocol::fraction() const { return std::min(1.0, travelled_ / total
 void PunchProtocol::start(System& s) {
   travelled_ = leg_start_ = 0.0;
   resumed_at_ = -1e300;
-  unloading_ = finished_ = holding_ = false;
+  unloading_ = finished_ = holding_ = recovering_ = turn_holding_ = turn_held_ = false;
+  turn_force_ = 0.0;
+  recovery_share_ = 1.0;
   armed_ = true;
   holds_ = unrelaxed_ = 0;
   hold_time_ = 0.0;
@@ -75,23 +87,44 @@ void PunchProtocol::start(System& s) {
   // Steps of the planned travel at full speed, x 4 for the ramps and slower legs; holds are
   // bounded by max_hold each and not counted here.
   const double slowest = o_.inertial_limit > 0.0 ? o_.inertial_min_speed : 1.0;
-  const double planned =
-      (leg1_ / slowest + o_.max_displacement + 3.0 * o_.ramp) / (o_.speed * s.time_step());
+  const double slowest_back = o_.force_balance > 0.0 ? o_.recovery_min_speed : 1.0;
+  const double planned = (leg1_ / slowest + o_.max_displacement / slowest_back + 3.0 * o_.ramp) /
+                         (o_.speed * s.time_step());
   max_steps_ = static_cast<std::uint64_t>(std::min(4.0 * planned, 9e18)) + 1000;
 }
 
+void PunchProtocol::begin_hold(System& s) {
+  holding_ = true;
+  ++holds_;
+  hold_began_ = s.time();
+  if (changes_damping()) {
+    moving_global_ = s.options().global_damping;
+    moving_local_ = s.options().local_damping;
+    s.set_damping(moving_global_ + o_.hold_drag,
+                  o_.hold_damping >= 0.0 ? o_.hold_damping : moving_local_);
+  }
+  vp_ = 0.0;
+  set_velocity(s);
+}
+
 PunchEvent PunchProtocol::control(System& s) {
-  if (!(o_.kinetic_limit > 0.0)) return PunchEvent::kMoving;
+  if (!(o_.kinetic_limit > 0.0) && !holding_) return PunchEvent::kMoving;
   const double work = s.walls()[punch_].work;
   const double limit = std::max(o_.kinetic_limit * work, o_.kinetic_floor * kinetic_floor_);
   const double ke = s.kinetic_energy();
   if (holding_) {
     const double held = s.time() - hold_began_;
-    const bool relaxed = ke < o_.resume_fraction * limit;
+    bool relaxed = !(o_.kinetic_limit > 0.0) || ke < o_.resume_fraction * limit;
+    if (turn_holding_)  // and in force balance
+      relaxed = relaxed && imbalance(s) <= o_.force_balance * std::fabs(s.walls()[punch_].force.z);
     if (!relaxed && held < o_.max_hold) return PunchEvent::kHolding;
     holding_ = false;
     hold_time_ += held;
     if (changes_damping()) s.set_damping(moving_global_, moving_local_);
+    if (turn_holding_) {
+      turn_holding_ = false;
+      turn_held_ = true;
+    }
     if (!relaxed) {
       ++unrelaxed_;
       armed_ = false;  // no new hold until the kinetic energy has been below its limit once
@@ -105,17 +138,7 @@ PunchEvent PunchProtocol::control(System& s) {
   }
   // Holds begin once the punch touches (h > 0): before that nothing it does moves particles.
   if (ke > limit && h(s) > 0.0) {
-    holding_ = true;
-    ++holds_;
-    hold_began_ = s.time();
-    if (changes_damping()) {
-      moving_global_ = s.options().global_damping;
-      moving_local_ = s.options().local_damping;
-      s.set_damping(moving_global_ + o_.hold_drag,
-                    o_.hold_damping >= 0.0 ? o_.hold_damping : moving_local_);
-    }
-    vp_ = 0.0;
-    set_velocity(s);
+    begin_hold(s);
     return PunchEvent::kHoldBegan;
   }
   return PunchEvent::kMoving;
@@ -129,8 +152,17 @@ PunchEvent PunchProtocol::advance(System& s) {
   const double h_now = h(s);
   const PlaneWall& punch = s.walls()[punch_];
   if (!unloading_) {
+    if (h_now >= o_.max_displacement && o_.force_balance > 0.0 && !turn_held_) {
+      turn_holding_ = true;  // relax at h_max before the unloading
+      begin_hold(s);
+      return PunchEvent::kHoldBegan;
+    }
     if (h_now >= o_.max_displacement) {  // turn round
       unloading_ = true;
+      recovering_ = true;
+      turn_force_ = punch.force.z;
+      // The recovery starts slow and speeds up while the aggregate keeps up with it.
+      recovery_share_ = o_.force_balance > 0.0 ? o_.recovery_min_speed : 1.0;
       leg_start_ = travelled_;
       vp_ = speed(0.0, o_.max_displacement);
       set_velocity(s);
@@ -140,6 +172,15 @@ PunchEvent PunchProtocol::advance(System& s) {
     // Let go: after any adhesive pull-off no particle is within the punch's reach any more.
     finished_ = true;
     return PunchEvent::kFinished;
+  }
+  if (unloading_ && !(punch.force.z > 0.0)) recovering_ = false;
+  if (recovering_ && o_.force_balance > 0.0) {
+    const double target = o_.force_balance * turn_force_, off = imbalance(s);
+    const double rate = std::exp(s.time_step() / o_.recovery_response);
+    if (off > target)
+      recovery_share_ = std::max(o_.recovery_min_speed, recovery_share_ / rate);
+    else if (off < 0.5 * target)
+      recovery_share_ = std::min(1.0, recovery_share_ * rate);
   }
   // The governor acts once the punch touches: before that nothing it does drives a flow.
   governor_ = !unloading_ && h_now > 0.0 ? governed(punch.force.z) : 1.0;

@@ -57,10 +57,24 @@ class PunchProtocol {
     // 0: off (the speed profile alone).
     double inertial_limit = 0;
     double inertial_min_speed = 0.125;  // (0, 1]
+    // The turn and the elastic recovery in equilibrium (docs/decisions.md 53). E_el is the
+    // area under the unloading curve while the punch still pushes, and quasi-static the
+    // aggregate is in force balance there, F_punch = F_substrate (its weight is 1e-6 of
+    // them). At h_max the punch holds (a hold like the others) until the kinetic energy is
+    // below the resume level and |F_punch - F_substrate| <= force_balance x F_punch; on the
+    // unloading, until the punch first stops pushing, the speed share g adapts to keep the
+    // imbalance (the aggregate's inertia: about its impedance times the speed) below
+    // force_balance x the force at the turn: g falls while it is above, rises while it is below
+    // half of it, by at most a factor e per recovery_response, within [recovery_min_speed, 1].
+    // The pull-off after it runs at the profile's speed. 0: neither.
+    double force_balance = 0;
+    double recovery_min_speed = 0.01;  // (0, 1]
+    double recovery_response = 10e-9;  // s, > 0
   };
 
-  // `punch` is the punch wall's index in `s`; `top_z` the aggregate's top (h = top_z - punch z).
-  PunchProtocol(const Options& o, std::size_t punch, double top_z);
+  // `punch` and `substrate` are the walls' indices in `s`; `top_z` the aggregate's top (h =
+  // top_z - punch z).
+  PunchProtocol(const Options& o, std::size_t punch, std::size_t substrate, double top_z);
 
   // Sets the punch's first velocity; `s` must be initialized (the step limit uses its dt).
   void start(System& s);
@@ -72,6 +86,7 @@ class PunchProtocol {
   bool unloading() const { return unloading_; }
   bool finished() const { return finished_; }
   bool holding() const { return holding_; }
+  bool turn_held() const { return turn_held_; }    // the punch relaxed at h_max (force_balance)
   double travelled() const { return travelled_; }  // m, punch travel so far
   double fraction() const;                         // of the protocol's whole travel, in [0, 1]
   std::size_t punch() const { return punch_; }
@@ -95,9 +110,12 @@ class PunchProtocol {
   PunchEvent control(System& s);
   // The governor's share of the speed profile's speed for a punch force f (1 when off).
   double governed(double f) const;
+  // |F_punch - F_substrate|, N: the aggregate's net force along the load axis.
+  double imbalance(const System& s) const;
+  void begin_hold(System& s);
 
   Options o_;
-  std::size_t punch_;
+  std::size_t punch_, substrate_;
   double top_z_;
   double leg1_;    // travel of the loading leg: start gap + h_max
   double total_;   // planned travel: start gap + 2 h_max
@@ -110,9 +128,13 @@ class PunchProtocol {
   double inertial_per_speed_ = 0;  // d sqrt(rho section) / L, s sqrt(N) / m
   double governor_ = 1;            // governed() of the last step's punch force
   bool unloading_ = false, finished_ = false;
-  bool holding_ = false, armed_ = true;          // armed: a new hold may begin
-  double hold_began_ = 0;                        // s
-  double moving_local_ = 0, moving_global_ = 0;  // the test's damping, restored after a hold
+  bool recovering_ = false;  // unloading and the punch has pushed ever since the turn
+  bool turn_holding_ = false, turn_held_ = false;  // the hold at h_max: on, over
+  double turn_force_ = 0;                          // punch force when it turned, N
+  double recovery_share_ = 1;                      // the recovery's speed share g
+  bool holding_ = false, armed_ = true;            // armed: a new hold may begin
+  double hold_began_ = 0;                          // s
+  double moving_local_ = 0, moving_global_ = 0;    // the test's damping, restored after a hold
   std::size_t holds_ = 0, unrelaxed_ = 0;
   double hold_time_ = 0;
   std::uint64_t moving_steps_ = 0, max_steps_ = 0;

@@ -183,7 +183,7 @@ TEST(EquilibriumControl, HoldDampingActsWhileThePunchHoldsAndOnlyThen) {
   o.hold_damping = 0.9;
   o.hold_drag = 1e9;
   const double top = s.walls()[t.punch].point.z + 1e-9;
-  PunchProtocol p(o, t.punch, top);
+  PunchProtocol p(o, t.punch, t.substrate, top);
   p.start(s);
   const double local = s.options().local_damping, global = s.options().global_damping;
   ASSERT_EQ(local, 0.3);
@@ -284,6 +284,64 @@ TEST(InertialGovernor, OffChangesNothing) {
     ASSERT_EQ(runs.base.series[k].punch_speed, runs.changed.series[k].punch_speed) << k;
   }
   EXPECT_EQ(runs.base.steps, runs.changed.steps);
+}
+
+TEST(ForceBalance, TheTurnRelaxesAndTheRecoveryKeepsThePunchInBalance) {
+  // docs/decisions.md 53. small_indentation() ends on a wreck that is still moving at h_max:
+  // the punch carries 24 nN and the substrate 37 nN. With force_balance the punch holds there
+  // until the two agree within 1 %, and the unloading punch, while it still pushes, moves no
+  // faster than the aggregate follows: measured, the largest imbalance over the recovery falls
+  // from 0.70 to 0.02 of the force at the turn. The loading before the turn is the default run's,
+  // bit for bit.
+  const TwoRuns runs = default_and("indentation.quasi_static.force_balance=0.01");
+  const IndentationResult &base = runs.base, &balanced = runs.changed;
+  const double h_max = runs.config.number("indentation.max_displacement");
+  std::size_t k = 0;
+  for (; k < base.series.size() && base.series[k].h < h_max; ++k) {
+    ASSERT_LT(k, balanced.series.size());
+    ASSERT_EQ(base.series[k].punch_force, balanced.series[k].punch_force) << k;
+  }
+  ASSERT_LT(k + 1, balanced.series.size());
+  const IndentationSample &began = balanced.series[k], &turn = balanced.series[k + 1];
+  EXPECT_EQ(began.hold, HoldMark::kBegan);
+  EXPECT_EQ(turn.hold, HoldMark::kEnded);
+  EXPECT_FALSE(turn.unloading) << "the turn is the loading branch's last point";
+  EXPECT_GT(std::fabs(began.punch_force - began.substrate_force), 0.2 * began.punch_force)
+      << "the wreck is out of balance when the punch arrives";
+  EXPECT_LE(std::fabs(turn.punch_force - turn.substrate_force), 0.01 * turn.punch_force);
+  EXPECT_EQ(balanced.unloading.f.front(), turn.punch_force);
+  EXPECT_GT(base.recovery_imbalance_max, 0.3);
+  EXPECT_LT(balanced.recovery_imbalance_max, 0.1);
+  EXPECT_EQ(balanced.unrelaxed_holds, 0u);
+  // After the recovery, the pull-off runs at the profile's speed again.
+  const double v = runs.config.number("indentation.speed");
+  double fastest_after = 0.0;
+  bool pushed = true;
+  for (const IndentationSample& x : balanced.series) {
+    if (!x.unloading) continue;
+    pushed = pushed && x.punch_force > 0.0;
+    if (!pushed) fastest_after = std::max(fastest_after, x.punch_speed);
+  }
+  EXPECT_GT(fastest_after, 0.5 * v);
+}
+
+TEST(ForceBalance, AnIntactAggregatesElasticEnergyDoesNotDependOnIt) {
+  // An intact bonded aggregate unloads elastically and keeps up with the punch at 0.5 m/s
+  // (imbalance 0.1-0.5 % of the force): the balanced unloading, which starts slow and speeds up
+  // while the imbalance stays below half the tolerance, gives the same E_el and costs few
+  // steps. 1 %: the trapezoids on two differently sampled unloading branches (measured
+  // 0.15 %); steps measured 1.08x.
+  Config c = small_indentation();
+  c.apply_override("bond.strength_factor=1000");
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult base = run_indentation(c, a);
+  c.apply_override("indentation.quasi_static.force_balance=0.01");
+  const IndentationResult balanced = run_indentation(c, a);
+  ASSERT_EQ(base.bonds_initial - base.intact_final, 0u) << "intact";
+  EXPECT_TRUE(IsClose(balanced.energies.elastic, base.energies.elastic, 1e-2))
+      << balanced.energies.elastic << " against " << base.energies.elastic;
+  EXPECT_TRUE(IsClose(balanced.energies.total, base.energies.total, 1e-2));
+  EXPECT_LT(balanced.steps, 1.2 * static_cast<double>(base.steps));
 }
 
 TEST(CurveRecording, TheForceTriggerResolvesTheElasticRecoveryOfABrokenAggregate) {
