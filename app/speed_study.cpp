@@ -50,9 +50,10 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   const double limit = base.number("indentation.quasi_static.kinetic_limit");
   const double floor = base.number("indentation.quasi_static.kinetic_floor");
   const double inertial = base.number("indentation.quasi_static.inertial_limit");
+  const double balance = base.number("indentation.quasi_static.force_balance");
   const double stiffness = base.number("bond.stiffness_factor");
   struct Case {
-    double speed, kinetic_limit, kinetic_floor, inertial_limit, zeta, alpha;
+    double speed, kinetic_limit, kinetic_floor, inertial_limit, force_balance, zeta, alpha;
     int level, replica;
     IndentationResult result;
     std::string error;
@@ -60,8 +61,8 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   };
   std::vector<Case> cases;
   // Each level halves the speed and the kinetic limit (and its floor) together (MODEL.md §6a),
-  // and the inertial limit: where the governor rules, the speed is proportional to it
-  // (docs/decisions.md 52).
+  // the inertial limit (where the governor rules, the speed is proportional to it:
+  // docs/decisions.md 52) and the force balance's tolerance (decision 53).
   for (double a : alphas)
     for (double z : zetas)
       for (int k = 0; k < levels; ++k)
@@ -70,6 +71,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
                            limit / std::pow(2.0, k),
                            floor / std::pow(2.0, k),
                            inertial / std::pow(2.0, k),
+                           balance / std::pow(2.0, k),
                            z,
                            a,
                            k,
@@ -98,6 +100,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       cfg.set_number("indentation.quasi_static.kinetic_limit", c.kinetic_limit);
       cfg.set_number("indentation.quasi_static.kinetic_floor", c.kinetic_floor);
       cfg.set_number("indentation.quasi_static.inertial_limit", c.inertial_limit);
+      cfg.set_number("indentation.quasi_static.force_balance", c.force_balance);
       cfg.set_number("bond.stiffness_factor", stiffness * (1.0 + 1e-12 * c.replica));
       cfg.apply_override("parallel.threads=1");
       c.result = run_indentation(cfg, aggregate);
@@ -122,7 +125,8 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
                                   {"damping_ratio", c.zeta},
                                   {"speed", c.speed},
                                   {"kinetic_limit", c.kinetic_limit},
-                                  {"inertial_limit", c.inertial_limit}};
+                                  {"inertial_limit", c.inertial_limit},
+                                  {"force_balance", c.force_balance}};
   };
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::ostringstream table;
@@ -153,6 +157,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       h5.write_attribute(g, "local_damping", c.alpha);
       h5.write_attribute(g, "kinetic_limit", c.kinetic_limit);
       h5.write_attribute(g, "inertial_limit", c.inertial_limit);
+      h5.write_attribute(g, "force_balance", c.force_balance);
       h5.write_attribute(g, "replica", static_cast<double>(c.replica));
       h5.write(g + "/normalized_force", mine, 1, "F / F_max (loading, then unloading)");
       // The same replica at the next slower speed.
@@ -193,6 +198,9 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       j["max_centre_drift_over_diameter"] = drift;
       j["unsupported_samples"] = r.unsupported_samples;
       j["F_max"] = r.max_force;
+      j["E_el"] = r.energies.elastic;
+      j["force_at_turn"] = r.unloading.f.empty() ? 0.0 : r.unloading.f.front();
+      j["recovery_imbalance_max"] = r.recovery_imbalance_max;
       j["steps"] = r.steps;
       j["wall_seconds"] = c.wall;
       runs.push_back(j);
