@@ -1,20 +1,60 @@
 #!/usr/bin/env python3
 """Table 2 of a strength sweep, and issue 17's shape checks, as Markdown (docs/table2.md).
 
-    python3 scripts/table2_shape.py out/table2 [--reference 1]
+    python3 scripts/table2_shape.py out/table2 [--reference 1] [--paper-scale S]
 
 Reads DIR/summary.json of `aggfit sweep configs/table2-sweep.yaml -o DIR` (standard library
 only). Prints one row per strength N with the absolute features and MODEL.md §6a's checks of
 the run, then the shape checks: the threshold N* (the weakest N from which on every stronger row
 has n/n0 >= 0.95 and E_pl, E_el within 10 % of the strongest row), the log-log slope of the
 breakage force against N below N*, the monotonicity and rise of Ep/Eel, n/n0 one decade below
-N*, and the kinetic energy of every row.
+N*, and the kinetic energy of every row. With --paper-scale S, a side-by-side table first:
+aggfit's row at N against the paper's row at N / S (MODEL.md §14, decision 11: the scale of N
+is not the paper's), both normalized to their reference rows.
 """
 import json
 import math
 import sys
 
 PATH = "bond.strength_factor"
+
+
+# MODEL.md §14: the paper's Table 2, normalized to N = 1: N -> (Ep/Ep,max, Eel/Eel,max,
+# Ep/Eel, Fb/Fmax or None for no breakage, n/n0).
+PAPER = {
+    1: (1, 1, 0.81, None, 0.97),
+    0.5: (0.94, 1.01, 0.75, None, 0.97),
+    0.1: (0.93, 1.01, 0.74, None, 0.97),
+    0.05: (0.92, 1.01, 0.74, None, 0.97),
+    0.01: (0.93, 1.01, 0.75, None, 0.97),
+    0.005: (1.04, 0.91, 0.92, 0.79, 0.97),
+    0.003: (1.15, 0.72, 1.29, 0.44, 0.96),
+    0.002: (1.31, 0.41, 2.58, 0.21, 0.93),
+    0.001: (1.06, 0.07, 11.76, 0.11, 0.84),
+    0.0005: (0.57, 0.01, 39.79, 0.08, 0.76),
+    0.0001: (0.13, 0.001, 117.93, 0.05, 0.53),
+}
+
+
+def side_by_side(rows, ns, reference, scale):
+    """aggfit's rows against the paper's at N / scale, each normalized to its reference."""
+    ref = rows[reference]
+    print(f"| aggfit N | paper N | Ep/Ep,ref | paper | Eel/Eel,ref | paper | Ep/Eel | paper | "
+          f"Fb/Fmax,ref | paper | n/n0 | paper |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for n in ns:
+        r = rows[n]
+        pn = n / scale
+        key = min(PAPER, key=lambda k: abs(math.log10(k / pn))) if pn > 0 else None
+        p = PAPER[key] if key is not None and abs(math.log10(key / pn)) < 1e-6 else None
+        fb = r["breakage_force"]
+        ours_fb = fmt(fb / ref["F_max"]) if not math.isnan(fb) else "no breakage"
+        paper_fb = "—" if p is None else ("no breakage" if p[3] is None else fmt(p[3]))
+        cell = (lambda i: "—" if p is None else fmt(p[i]))
+        print(f"| {fmt(n)} | {fmt(pn)} | {fmt(r['E_pl'] / ref['E_pl'])} | {cell(0)} | "
+              f"{fmt(r['E_el'] / ref['E_el'])} | {cell(1)} | {fmt(r['Ep_over_Eel'])} | {cell(2)} | "
+              f"{ours_fb} | {paper_fb} | {fmt(r['intact_bond_fraction'])} | {cell(4)} |")
+    print()
 
 
 def fmt(v, digits=3):
@@ -50,6 +90,8 @@ def main(argv):
         }
     ns = sorted(rows, reverse=True)  # strongest first
     ref = rows[reference]
+    if "--paper-scale" in argv:
+        side_by_side(rows, ns, reference, float(argv[argv.index("--paper-scale") + 1]))
 
     print("| N | F_max (µN) | E_el (J) | E_pl (J) | Ep/Eel | F_b (µN) | F_b / F_max(N = "
           f"{fmt(reference)}) | n/n0 | KE/W max | unrelaxed holds | drift / D |")

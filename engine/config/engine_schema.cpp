@@ -182,7 +182,8 @@ SchemaNode indentation_section() {
                              "the governed speed never falls below this fraction of speed"),
                       number("force_balance", dim::kNone, 0.0, Rule::closed_open(0.0, 1.0),
                              "the turn and the elastic recovery in equilibrium: at h_max the "
-                             "punch holds until |F_punch - F_substrate| <= this x F_punch, and "
+                             "punch holds (unless kinetic_limit is 0) until |F_punch - "
+                             "F_substrate| <= this x F_punch, and "
                              "while the unloading punch still pushes its speed keeps the "
                              "imbalance below this x the force at the turn; 0 = off "
                              "(docs/decisions.md 53)"),

@@ -110,7 +110,10 @@ void PunchProtocol::begin_hold(System& s) {
 PunchEvent PunchProtocol::control(System& s) {
   if (!(o_.kinetic_limit > 0.0) && !holding_) return PunchEvent::kMoving;
   const double work = s.walls()[punch_].work;
-  const double limit = std::max(o_.kinetic_limit * work, o_.kinetic_floor * kinetic_floor_);
+  // The floor is the aggregate moving at the punch's speed: the governed one where the
+  // governor rules (decision 52), since the flow it drives moves that fast, not at v.
+  const double limit =
+      std::max(o_.kinetic_limit * work, o_.kinetic_floor * kinetic_floor_ * governor_ * governor_);
   const double ke = s.kinetic_energy();
   if (holding_) {
     const double held = s.time() - hold_began_;
@@ -152,7 +155,9 @@ PunchEvent PunchProtocol::advance(System& s) {
   const double h_now = h(s);
   const PlaneWall& punch = s.walls()[punch_];
   if (!unloading_) {
-    if (h_now >= o_.max_displacement && o_.force_balance > 0.0 && !turn_held_) {
+    // A free-running punch (kinetic_limit 0) holds nowhere, the turn included.
+    if (h_now >= o_.max_displacement && o_.force_balance > 0.0 && o_.kinetic_limit > 0.0 &&
+        !turn_held_) {
       turn_holding_ = true;  // relax at h_max before the unloading
       begin_hold(s);
       return PunchEvent::kHoldBegan;

@@ -28,7 +28,8 @@ std::string config(const std::string& extra = "") {
   const fs::path p = temp("cal.yaml");
   std::ofstream(p) << "aggregate: {structure: random, particle_count: 60}\n"
                       "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: "
-                      "{kinetic_limit: 0}, equilibrate: {kinetic_tolerance: 1e-10}}\n"
+                      "{kinetic_limit: 0, inertial_limit: 0, force_balance: 0}, equilibrate: "
+                      "{kinetic_tolerance: 1e-10}}\n"
                       "calibration:\n"
                       "  data: "
                    << AGGFIT_SOURCE_DIR

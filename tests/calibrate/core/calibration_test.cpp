@@ -22,7 +22,8 @@ namespace {
 
 // 200 particles pressed 80 nm, two aggregates per candidate (common random numbers). These tests
 // are about the drivers, not the quasi-static physics (tests/engine/protocol has those): the
-// free-running punch (no holds) and a looser equilibrated start keep a candidate near a second,
+// free-running punch (no holds, no inertial governor, no force balance at the turn) and a
+// looser equilibrated start keep a candidate near a second,
 // and the curve is sampled by travel only (record_force_step 0): on a free-running punch the
 // force trigger of decision 51 samples the ringing, and with it the twin objective is rougher
 // (measured: Nsf 7.5 % off with Ceres, an A_H interval beside the truth with BOBYQA).
@@ -31,7 +32,7 @@ namespace {
 const char* kTwin = R"(
 aggregate: {structure: random, particle_count: 200}
 bond: {strength_factor: 8, stiffness_factor: 0.5}
-indentation: {speed: 0.5 m/s, max_displacement: 80 nm, quasi_static: {kinetic_limit: 0},
+indentation: {speed: 0.5 m/s, max_displacement: 80 nm, quasi_static: {kinetic_limit: 0, inertial_limit: 0, force_balance: 0},
               equilibrate: {kinetic_tolerance: 1e-10}, record_force_step: 0}
 calibration:
   parameters:
@@ -140,7 +141,7 @@ TEST(Calibration, OtherSeedTruthInsideTheIntervalOrFlagged) {
 const char* kSmall = R"(
 aggregate: {structure: random, particle_count: 60}
 bond: {strength_factor: 8, stiffness_factor: 0.5}
-indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0},
+indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0, inertial_limit: 0, force_balance: 0},
               equilibrate: {kinetic_tolerance: 1e-10}}
 calibration:
   parameters:

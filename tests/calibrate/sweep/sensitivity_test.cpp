@@ -113,7 +113,7 @@ TEST(Sobol, LinearModelIndices) {
 
 const char* kSmall = R"(
 aggregate: {structure: random, particle_count: 60}
-indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0},
+indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0, inertial_limit: 0, force_balance: 0},
               equilibrate: {kinetic_tolerance: 1e-10}}
 bond: {strength_factor: 20}
 )";

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
@@ -114,21 +115,24 @@ TEST(EquilibriumControl, AHoldThatCannotRelaxEndsFlagged) {
   EXPECT_LE(r.unrelaxed_holds, r.holds);
 }
 
-// small_indentation() run as it is and with one override, on the same aggregate.
+// small_indentation() with the `common` overrides, run as it is and with one more override,
+// on the same aggregate.
 struct TwoRuns {
   Config config;
   Aggregate aggregate;
   IndentationResult base, changed;
 };
-TwoRuns default_and(const std::string& override) {
+TwoRuns runs_with(const std::vector<std::string>& common, const std::string& override) {
   TwoRuns t;
   t.config = small_indentation();
+  for (const std::string& o : common) t.config.apply_override(o);
   t.aggregate = build_aggregate(t.config);
   t.base = run_indentation(t.config, t.aggregate);
   t.config.apply_override(override);
   t.changed = run_indentation(t.config, t.aggregate);
   return t;
 }
+TwoRuns default_and(const std::string& override) { return runs_with({}, override); }
 
 TEST(EquilibriumControl, TheChecksOfAQuasiStaticTestTellHoldsFromAFreeRunningPunch) {
   // MODEL.md §6a's checks as every run reports them: the share of samples with kinetic energy
@@ -150,7 +154,9 @@ TEST(EquilibriumControl, TheChecksOfAQuasiStaticTestTellHoldsFromAFreeRunningPun
 TEST(EquilibriumControl, NoHoldBeginsBelowTheFloor) {
   // kinetic_floor = 1: the limit is at least 1/2 M v^2 (the aggregate moving as a whole at the
   // punch's speed). Every hold must begin above it, and there are fewer holds than at 0.01.
-  const TwoRuns runs = default_and("indentation.quasi_static.kinetic_floor=1");
+  // The governor off: where it rules, the floor is at the governed speed (decision 52).
+  const TwoRuns runs = runs_with({"indentation.quasi_static.inertial_limit=0"},
+                                 "indentation.quasi_static.kinetic_floor=1");
   const IndentationResult &low = runs.base, &high = runs.changed;
   const Config& c = runs.config;
   double mass = 0.0;
@@ -239,7 +245,8 @@ TEST(InertialGovernor, HoldsTheFlowsInertialNumberAndIsItsClosedForm) {
   // from the aggregate (L its top above the substrate, d the mean diameter, rho the material's
   // density) for every sample, and held to the limit wherever the governor does not sit on its
   // floor. The limit is set so that it rules on this small aggregate at 0.5 m/s.
-  const TwoRuns runs = default_and("indentation.quasi_static.inertial_limit=2e-3");
+  const TwoRuns runs = runs_with({"indentation.quasi_static.inertial_limit=0"},
+                                 "indentation.quasi_static.inertial_limit=2e-3");
   const IndentationResult &free = runs.base, &governed = runs.changed;
   const Config& c = runs.config;
   double diameters = 0.0;
@@ -276,8 +283,9 @@ TEST(InertialGovernor, HoldsTheFlowsInertialNumberAndIsItsClosedForm) {
 }
 
 TEST(InertialGovernor, OffChangesNothing) {
-  // inertial_limit = 0 (the default): its floor may be anything, the run is bitwise the same.
-  const TwoRuns runs = default_and("indentation.quasi_static.inertial_min_speed=0.5");
+  // inertial_limit = 0: its floor may be anything, the run is bitwise the same.
+  const TwoRuns runs = runs_with({"indentation.quasi_static.inertial_limit=0"},
+                                 "indentation.quasi_static.inertial_min_speed=0.5");
   ASSERT_EQ(runs.base.series.size(), runs.changed.series.size());
   for (std::size_t k = 0; k < runs.base.series.size(); ++k) {
     ASSERT_EQ(runs.base.series[k].punch_force, runs.changed.series[k].punch_force) << k;
@@ -293,7 +301,11 @@ TEST(ForceBalance, TheTurnRelaxesAndTheRecoveryKeepsThePunchInBalance) {
   // faster than the aggregate follows: measured, the largest imbalance over the recovery falls
   // from 0.70 to 0.02 of the force at the turn. The loading before the turn is the default run's,
   // bit for bit.
-  const TwoRuns runs = default_and("indentation.quasi_static.force_balance=0.01");
+  // The governor off, so that the wreck arrives at h_max still moving (with it on, this one
+  // arrives slowly and nearly balanced).
+  const TwoRuns runs = runs_with(
+      {"indentation.quasi_static.inertial_limit=0", "indentation.quasi_static.force_balance=0"},
+      "indentation.quasi_static.force_balance=0.01");
   const IndentationResult &base = runs.base, &balanced = runs.changed;
   const double h_max = runs.config.number("indentation.max_displacement");
   std::size_t k = 0;
@@ -333,6 +345,7 @@ TEST(ForceBalance, AnIntactAggregatesElasticEnergyDoesNotDependOnIt) {
   // 0.15 %); steps measured 1.08x.
   Config c = small_indentation();
   c.apply_override("bond.strength_factor=1000");
+  c.apply_override("indentation.quasi_static.force_balance=0");
   const Aggregate a = build_aggregate(c);
   const IndentationResult base = run_indentation(c, a);
   c.apply_override("indentation.quasi_static.force_balance=0.01");
