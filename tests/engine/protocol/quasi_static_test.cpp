@@ -343,13 +343,10 @@ TEST(ForceBalance, AnIntactAggregatesElasticEnergyDoesNotDependOnIt) {
   // while the imbalance stays below half the tolerance, gives the same E_el and costs few
   // steps. 1 %: the trapezoids on two differently sampled unloading branches (measured
   // 0.15 %); steps measured 1.08x.
-  Config c = small_indentation();
-  c.apply_override("bond.strength_factor=1000");
-  c.apply_override("indentation.quasi_static.force_balance=0");
-  const Aggregate a = build_aggregate(c);
-  const IndentationResult base = run_indentation(c, a);
-  c.apply_override("indentation.quasi_static.force_balance=0.01");
-  const IndentationResult balanced = run_indentation(c, a);
+  const TwoRuns runs =
+      runs_with({"bond.strength_factor=1000", "indentation.quasi_static.force_balance=0"},
+                "indentation.quasi_static.force_balance=0.01");
+  const IndentationResult &base = runs.base, &balanced = runs.changed;
   ASSERT_EQ(base.bonds_initial - base.intact_final, 0u) << "intact";
   EXPECT_TRUE(IsClose(balanced.energies.elastic, base.energies.elastic, 1e-2))
       << balanced.energies.elastic << " against " << base.energies.elastic;
