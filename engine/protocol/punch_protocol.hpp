@@ -32,10 +32,11 @@ class PunchProtocol {
     double start_gap = 0;         // punch face above the aggregate's top at the start, m
     // Equilibrium control (MODEL.md §6a, docs/decisions.md 43 and 47): the punch holds when
     // the kinetic energy exceeds max(kinetic_limit x punch work so far, kinetic_floor x 1/2 M
-    // v^2, v the governed speed where the inertial governor rules) and moves on (from rest, with the ramp) once it is below resume_fraction of that
-    // limit; a hold longer than max_hold ends unrelaxed and is counted. The floor (the
-    // aggregate moving as a whole at the punch's speed, M its mass) keeps the first touch, when
-    // the work is still nearly zero, from counting as an event. kinetic_limit = 0: no holds.
+    // v^2, v the governed speed where the inertial governor rules) and moves on (from rest,
+    // with the ramp) once it is below resume_fraction of that limit; a hold longer than
+    // max_hold ends unrelaxed and is counted. The floor (the aggregate moving as a whole at
+    // the punch's speed, M its mass) keeps the first touch, when the work is still nearly
+    // zero, from counting as an event. kinetic_limit = 0: no holds.
     double kinetic_limit = 0;
     double kinetic_floor = 0;      // >= 0, in units of 1/2 M v^2
     double resume_fraction = 0.1;  // (0, 1]

@@ -57,8 +57,8 @@ void expect_same_journal(const fs::path& a, const fs::path& b) {
 // 60-particle models: about 0.1 s a candidate.
 const char* kModel =
     "aggregate: {structure: random, particle_count: 60}\n"
-    "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0, inertial_limit: 0, force_balance: 0}, "
-    "equilibrate: {kinetic_tolerance: 1e-10}}\n";
+    "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0, "
+    "inertial_limit: 0, force_balance: 0}, equilibrate: {kinetic_tolerance: 1e-10}}\n";
 
 // `seeds` aggregate seeds per run: each is a unit of work of its own.
 std::string sweep_config(const std::string& name, int samples, int seeds = 1) {
