@@ -199,7 +199,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       j["unsupported_samples"] = r.unsupported_samples;
       j["F_max"] = r.max_force;
       j["E_el"] = r.energies.elastic;
-      j["force_at_turn"] = r.unloading.f.empty() ? 0.0 : r.unloading.f.front();
+      j["force_at_turn"] = r.force_at_turn();
       j["recovery_imbalance_max"] = r.recovery_imbalance_max;
       j["steps"] = r.steps;
       j["wall_seconds"] = c.wall;

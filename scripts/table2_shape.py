@@ -45,8 +45,7 @@ def side_by_side(rows, ns, reference, scale):
     for n in ns:
         r = rows[n]
         pn = n / scale
-        key = min(PAPER, key=lambda k: abs(math.log10(k / pn))) if pn > 0 else None
-        p = PAPER[key] if key is not None and abs(math.log10(key / pn)) < 1e-6 else None
+        p = next((v for k, v in PAPER.items() if math.isclose(k, pn, rel_tol=1e-6)), None)
         fb = r["breakage_force"]
         ours_fb = fmt(fb / ref["F_max"]) if not math.isnan(fb) else "no breakage"
         paper_fb = "—" if p is None else ("no breakage" if p[3] is None else fmt(p[3]))

@@ -152,7 +152,7 @@ void analyse(IndentationResult& r, double drop_fraction) {
       ++r.unsupported_samples;
   }
   r.recovery_imbalance_max = 0.0;
-  const double turn_force = r.unloading.f.empty() ? 0.0 : r.unloading.f.front();
+  const double turn_force = r.force_at_turn();
   if (turn_force > 0.0) {
     for (const IndentationSample& x : r.series) {
       if (!x.unloading || !in_branches(x)) continue;

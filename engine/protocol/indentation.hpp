@@ -59,6 +59,8 @@ struct IndentationResult {
   // at the turn. Quasi-static, the aggregate is in equilibrium between the two (its weight is
   // 1e-6 of these forces); the aggregate's inertia makes the punch force lag.
   double recovery_imbalance_max = 0;
+  // The punch force at the turn, the unloading branch's first point (0 before analysis), N.
+  double force_at_turn() const { return unloading.f.empty() ? 0.0 : unloading.f.front(); }
   double max_drift_over_diameter() const {
     return structure.diameter > 0 ? max_drift / structure.diameter : 0.0;
   }

@@ -62,6 +62,7 @@ void PunchProtocol::start(System& s) {
   unloading_ = finished_ = holding_ = recovering_ = turn_holding_ = turn_held_ = false;
   turn_force_ = 0.0;
   recovery_share_ = 1.0;
+  recovery_rate_ = std::exp(s.time_step() / o_.recovery_response);
   armed_ = true;
   holds_ = unrelaxed_ = 0;
   hold_time_ = 0.0;
@@ -108,7 +109,7 @@ void PunchProtocol::begin_hold(System& s) {
 }
 
 PunchEvent PunchProtocol::control(System& s) {
-  if (!(o_.kinetic_limit > 0.0) && !holding_) return PunchEvent::kMoving;
+  if (!(o_.kinetic_limit > 0.0)) return PunchEvent::kMoving;
   const double work = s.walls()[punch_].work;
   // The floor is the aggregate moving at the punch's speed: the governed one where the
   // governor rules (decision 52), since the flow it drives moves that fast, not at v.
@@ -117,7 +118,7 @@ PunchEvent PunchProtocol::control(System& s) {
   const double ke = s.kinetic_energy();
   if (holding_) {
     const double held = s.time() - hold_began_;
-    bool relaxed = !(o_.kinetic_limit > 0.0) || ke < o_.resume_fraction * limit;
+    bool relaxed = ke < o_.resume_fraction * limit;
     if (turn_holding_)  // and in force balance
       relaxed = relaxed && imbalance(s) <= o_.force_balance * std::fabs(s.walls()[punch_].force.z);
     if (!relaxed && held < o_.max_hold) return PunchEvent::kHolding;
@@ -181,11 +182,10 @@ PunchEvent PunchProtocol::advance(System& s) {
   if (unloading_ && !(punch.force.z > 0.0)) recovering_ = false;
   if (recovering_ && o_.force_balance > 0.0) {
     const double target = o_.force_balance * turn_force_, off = imbalance(s);
-    const double rate = std::exp(s.time_step() / o_.recovery_response);
     if (off > target)
-      recovery_share_ = std::max(o_.recovery_min_speed, recovery_share_ / rate);
+      recovery_share_ = std::max(o_.recovery_min_speed, recovery_share_ / recovery_rate_);
     else if (off < 0.5 * target)
-      recovery_share_ = std::min(1.0, recovery_share_ * rate);
+      recovery_share_ = std::min(1.0, recovery_share_ * recovery_rate_);
   }
   // The governor acts once the punch touches: before that nothing it does drives a flow.
   governor_ = !unloading_ && h_now > 0.0 ? governed(punch.force.z) : 1.0;

@@ -133,9 +133,10 @@ class PunchProtocol {
   bool turn_holding_ = false, turn_held_ = false;  // the hold at h_max: on, over
   double turn_force_ = 0;                          // punch force when it turned, N
   double recovery_share_ = 1;                      // the recovery's speed share g
-  bool holding_ = false, armed_ = true;            // armed: a new hold may begin
-  double hold_began_ = 0;                          // s
-  double moving_local_ = 0, moving_global_ = 0;    // the test's damping, restored after a hold
+  double recovery_rate_ = 1;             // g's largest change in a step, e^(dt / recovery_response)
+  bool holding_ = false, armed_ = true;  // armed: a new hold may begin
+  double hold_began_ = 0;                // s
+  double moving_local_ = 0, moving_global_ = 0;  // the test's damping, restored after a hold
   std::size_t holds_ = 0, unrelaxed_ = 0;
   double hold_time_ = 0;
   std::uint64_t moving_steps_ = 0, max_steps_ = 0;

@@ -380,8 +380,10 @@ TEST(CurveRecording, TheForceTriggerResolvesTheElasticRecoveryOfABrokenAggregate
 }
 
 TEST(EquilibriumControl, OffMeansNoHolds) {
+  // None at the turn either, where the force balance would hold (decision 53).
   Config c = small_indentation();
   c.apply_override("indentation.quasi_static.kinetic_limit=0");
+  c.apply_override("indentation.quasi_static.force_balance=0.01");
   const IndentationResult r = run_indentation(c, build_aggregate(c));
   EXPECT_EQ(r.holds, 0u);
   for (const IndentationSample& x : r.series) EXPECT_EQ(x.hold, HoldMark::kNone);
