@@ -70,9 +70,9 @@ indentation:              # flat punch, MODEL.md §9
     max_hold: 1 us        # a hold longer than this ends, flagged
     hold_damping: 0.9     # local damping alpha while the punch holds (docs/decisions.md 48)
     hold_drag: 1e8 1/s    # and a viscous drag: the slow modes relax in ~10 ns, not ~1 us
-    inertial_limit: 0     # 0: off; 1e-3 keeps a broken aggregate's flow quasi-static (decisions.md 52)
+    inertial_limit: 2.5e-4  # the broken aggregate's flow quasi-static, I <= 2.5e-4 (decisions.md 52, 55)
     inertial_min_speed: 0.125  # the governed speed never below 0.125 x speed
-    force_balance: 0      # 0: off; > 0: the turn and the elastic recovery in force balance (decisions.md 53)
+    force_balance: 0.01   # the turn and the elastic recovery in force balance within 1 % (decisions.md 53)
     recovery_min_speed: 0.01  # the balanced recovery never below 0.01 x speed
     recovery_response: 10 ns  # its speed changes by at most a factor e over this time
   equilibrate:            # the equilibrated start, MODEL.md §8

@@ -174,13 +174,13 @@ SchemaNode indentation_section() {
                       number("hold_drag", dim::kRate, 1e8, Rule::nonnegative(),
                              "global viscous drag added while the punch holds, 1/s "
                              "(docs/decisions.md 48)"),
-                      number("inertial_limit", dim::kNone, 0.0, Rule::closed(0.0, 1.0),
+                      number("inertial_limit", dim::kNone, 2.5e-4, Rule::closed(0.0, 1.0),
                              "loading: the speed keeps the inertial number (v/L) d "
                              "sqrt(rho/P) of the flow below this (P: punch force over the "
                              "section); 0 = off (docs/decisions.md 52)"),
                       number("inertial_min_speed", dim::kNone, 0.125, Rule::open_closed(0.0, 1.0),
                              "the governed speed never falls below this fraction of speed"),
-                      number("force_balance", dim::kNone, 0.0, Rule::closed_open(0.0, 1.0),
+                      number("force_balance", dim::kNone, 0.01, Rule::closed_open(0.0, 1.0),
                              "the turn and the elastic recovery in equilibrium: at h_max the "
                              "punch holds (unless kinetic_limit is 0) until |F_punch - "
                              "F_substrate| <= this x F_punch, and "

@@ -217,12 +217,14 @@ TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {
   // decision 48, 5.3e-3 with it (its holds end sooner, so more of them begin); with the speed
   // ramp's 3x more steps, 3e-2. Since decision 51 a force-triggered sample can move with the
   // rounding (770 against 769 samples), and the curves are compared on the 201-point grid.
-  // The bound is 1e-2 on the curve; the Ep/Eel bound stays 1e-3.
-  // A transform that misses a dimension is far outside both (the unscaled ramp: 17 % in
-  // Ep/Eel), and the power-of-two scale above checks the transform to 1e-9.
+  // Since decision 55 the balanced recovery (decision 53) decides every step whether the
+  // imbalance is above its tolerance, and rounding flips some of those decisions: 3.7e-2 in
+  // the curve and 5.3e-3 in Ep/Eel (0.07 % of E_el). The bounds are 0.1 and 1e-2.
+  // A transform that misses a dimension is far outside the Ep/Eel bound (the unscaled ramp:
+  // 17 %), and the power-of-two scale above checks the transform to 1e-9.
   const Similarity paper = compare_scaled(1e6);
-  EXPECT_LT(paper.curve, 1e-2);
-  EXPECT_LT(paper.ratio, 1e-3);
+  EXPECT_LT(paper.curve, 0.1);
+  EXPECT_LT(paper.ratio, 1e-2);
   EXPECT_EQ(paper.intact_plain, paper.intact_scaled);
 }
 

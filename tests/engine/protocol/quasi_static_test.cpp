@@ -154,7 +154,8 @@ TEST(EquilibriumControl, TheChecksOfAQuasiStaticTestTellHoldsFromAFreeRunningPun
 TEST(EquilibriumControl, NoHoldBeginsBelowTheFloor) {
   // kinetic_floor = 1: the limit is at least 1/2 M v^2 (the aggregate moving as a whole at the
   // punch's speed). Every hold must begin above it, and there are fewer holds than at 0.01.
-  // The governor off: where it rules, the floor is at the governed speed (decision 52).
+  // The governor off: where it rules, the floor is at the governed speed (decision 52). The
+  // turn's hold (at h_max) begins on the force balance, not on the kinetic energy (decision 53).
   const TwoRuns runs = runs_with({"indentation.quasi_static.inertial_limit=0"},
                                  "indentation.quasi_static.kinetic_floor=1");
   const IndentationResult &low = runs.base, &high = runs.changed;
@@ -163,8 +164,9 @@ TEST(EquilibriumControl, NoHoldBeginsBelowTheFloor) {
   for (const double r : runs.aggregate.radius)
     mass += c.number("material.density") * 4.0 / 3.0 * M_PI * r * r * r;
   const double v = c.number("indentation.speed"), floor = 0.5 * mass * v * v;
+  const double h_max = c.number("indentation.max_displacement");
   for (const IndentationSample& x : high.series) {
-    if (x.hold == HoldMark::kBegan) {
+    if (x.hold == HoldMark::kBegan && x.h < h_max) {
       EXPECT_GT(x.kinetic_energy, floor) << "at h = " << x.h;
     }
   }
