@@ -92,6 +92,11 @@ indentation:
     max_hold: 1e-06 s
     hold_damping: 0.9
     hold_drag: 1e+08 1/s
+    inertial_limit: 0.00025
+    inertial_min_speed: 0.125
+    force_balance: 0.01
+    recovery_min_speed: 0.01
+    recovery_response: 1e-08 s
   equilibrate:
     local_damping: 0.7
     kinetic_tolerance: 1e-14
@@ -103,6 +108,8 @@ indentation:
   layers: 5
 breakage:
   drop_fraction: 0.05
+similarity:
+  scale: 1
 import:
   format: "auto"
   columns:
@@ -193,5 +200,3 @@ sweep:
   aggregate_seeds: 1
   first_seed: 1
   threads: 0
-similarity:
-  scale: 1
