@@ -26,6 +26,7 @@ find_package(GTest REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (Student's t quantile)
 # The MPI backend of calibrations and sweeps (docs/cluster.md): on when MPI is found.
 find_package(MPI COMPONENTS CXX QUIET)
 option(AGGFIT_WITH_MPI "Build the MPI backend (mpirun -n K aggfit calibrate|sweep)" ${MPI_CXX_FOUND})

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -87,7 +88,8 @@ int run_calibrate(const CommonOptions& o) {
     params[e.path] = {{"value", e.value},
                       {"std_error", num(e.std_error)},
                       {"ci95", {num(e.ci_low), num(e.ci_high)}},
-                      {"at_bound", e.at_bound}};
+                      {"at_bound", e.at_bound},
+                      {"undetermined", e.undetermined}};
   j["parameters"] = params;
   j["objective"] = num(r.objective);
   j["evaluations"] = r.evaluations;
@@ -101,6 +103,9 @@ int run_calibrate(const CommonOptions& o) {
   j["aggregate_seeds"] = r.best_candidate.seeds;
   j["flags"] = r.flags;
   j["uncertainty"] = r.uncertainty ? (r.uncertainty_relative ? "relative" : "absolute") : "none";
+  j["interval_method"] = r.uncertainty ? r.interval_method : "none";
+  j["interval_quantile"] =
+      num(r.uncertainty ? r.interval_quantile : std::numeric_limits<double>::quiet_NaN());
   j["correlation"] = r.correlation;
   j["singular_values"] = r.singular_values;
   nlohmann::ordered_json features = nlohmann::ordered_json::object();
@@ -150,8 +155,9 @@ int run_calibrate(const CommonOptions& o) {
         mpi_ranks_text(r.backend).c_str());
     std::printf("  %s\n", r.termination.c_str());
     for (const ParameterEstimate& e : r.parameters)
-      std::printf("  %-26s %12.5g   95 %% interval [%.4g, %.4g]%s\n", e.path.c_str(), e.value,
-                  e.ci_low, e.ci_high, e.at_bound ? "  AT BOUND" : "");
+      std::printf("  %-26s %12.5g   95 %% interval [%.4g, %.4g]%s%s\n", e.path.c_str(), e.value,
+                  e.ci_low, e.ci_high, e.undetermined ? "  UNDETERMINED (the search range)" : "",
+                  e.at_bound ? "  AT BOUND" : "");
     std::printf("  objective %.5g", r.objective);
     if (fn)
       std::printf("; on %zu fresh aggregate seeds %.4g +- %.2g", fn, fm,

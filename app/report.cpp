@@ -142,7 +142,9 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   if (summary.contains("objective"))
     h << "<p>Objective "
       << (summary["objective"].is_number() ? g(summary["objective"].get<double>()) : "–")
-      << ", uncertainty " << escape(summary.value("uncertainty", std::string("none"))) << ".</p>";
+      << ", uncertainty " << escape(summary.value("uncertainty", std::string("none")))
+      << "; intervals: " << escape(summary.value("interval_method", std::string("none")))
+      << ".</p>";
   if (summary.contains("flags") && !summary["flags"].empty()) {
     h << "<h2>Identifiability and warnings</h2><ul>";
     for (const auto& f : summary["flags"])

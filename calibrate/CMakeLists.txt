@@ -31,7 +31,7 @@ add_library(aggfit_calibrate STATIC
 add_library(aggfit::calibrate ALIAS aggfit_calibrate)
 target_include_directories(aggfit_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aggfit_calibrate PUBLIC aggfit::engine OpenMP::OpenMP_CXX
-                                       PRIVATE Ceres::ceres NLopt::nlopt Eigen3::Eigen aggfit_warnings)
+                                       PRIVATE Ceres::ceres NLopt::nlopt Eigen3::Eigen Boost::headers aggfit_warnings)
 target_compile_definitions(aggfit_calibrate PRIVATE AGGFIT_VERSION="${PROJECT_VERSION}")
 # The MPI backend (mpi.h only in mpi_cluster.cpp); without MPI the inert no_mpi.cpp.
 if(AGGFIT_WITH_MPI)

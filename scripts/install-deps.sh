@@ -7,7 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev
   libopenmpi-dev openmpi-bin
   gnuplot-nox
 )

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <boost/math/distributions/students_t.hpp>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -25,14 +26,21 @@ std::string fmt(double v) {
   return s.str();
 }
 
-// Two-sided 95 % quantile of Student's t with `dof` degrees of freedom.
-double t95(double dof) {
-  static const double table[] = {12.706, 4.303, 3.182, 2.776, 2.571,
-                                 2.447,  2.365, 2.306, 2.262, 2.228};
-  if (dof < 1) return table[0];
-  if (dof <= 10) return table[static_cast<int>(dof) - 1];
-  return 1.96 + 2.4 / dof;  // within 0.5 % of the exact quantile above 10
+}  // namespace
+
+double student_t95(double dof) {
+  // Fewer than one degree of freedom (one curve, or as many residuals as parameters) has no
+  // scale estimate at all; one degree of freedom is the widest the formula can say.
+  const boost::math::students_t t(std::max(dof, 1.0));
+  return boost::math::quantile(boost::math::complement(t, 0.025));
 }
+
+namespace {
+
+// A flat direction of the Jacobian (singular value below this share of the largest) leaves
+// every parameter undetermined whose component along it is at least kFlatComponent: moving
+// along the direction then moves that parameter by at least a twentieth of the step.
+constexpr double kFlatShare = 1e-3, kFlatComponent = 0.05;
 
 // The physical value of a unit coordinate, extrapolated beyond the box (for intervals).
 double extrapolated(const Parameter& p, double u) {
@@ -160,8 +168,8 @@ CalibrationResult Calibration::run(
         res.flags.push_back(space[i].path + ": the profile finds a lower objective (" + fmt(lo) +
                             ") than the optimum (" + fmt(d.objective) + "): a local minimum?");
     }
-    std::vector<double> cov, sv;
-    if (!res.stopped && covariance_at(ctx, d.u, &cov, &sv)) {
+    std::vector<double> cov, sv, vectors;
+    if (!res.stopped && covariance_at(ctx, d.u, &cov, &sv, &vectors)) {
       res.uncertainty = true;
       res.singular_values = sv;
       res.uncertainty_relative = !objective_->scaled_by_sd();
@@ -193,28 +201,49 @@ CalibrationResult Calibration::run(
       const double dof = res.uncertainty_relative
                              ? m - static_cast<double>(n)
                              : static_cast<double>(objective_->target().curves()) - 1.0;
-      const double q = t95(dof);
+      const double q = student_t95(dof);
       res.interval_quantile = q;
+      res.interval_dof = std::max(dof, 1.0);
+      res.interval_method = "linearized: the Jacobian's covariance at the optimum, Student's t (" +
+                            fmt(res.interval_dof) +
+                            " degrees of freedom); an undetermined parameter gets the search "
+                            "range";
+      const double smax = sv.empty() ? 0 : sv.front();
+      std::vector<bool> undetermined(n, false);
+      for (std::size_t k = 0; k < sv.size(); ++k) {
+        if (sv[k] > kFlatShare * smax) continue;
+        res.flags.push_back("flat direction: singular value " + fmt(sv[k]) +
+                            " of the Jacobian is < 1e-3 of the largest (" + fmt(smax) + ")");
+        for (std::size_t i = 0; i < n; ++i)
+          if (std::fabs(vectors[i * n + k]) >= kFlatComponent) undetermined[i] = true;
+      }
       for (std::size_t i = 0; i < n; ++i) {
         ParameterEstimate e;
         const double su = std::sqrt(std::max(0.0, cov[i * n + i]));
         e.path = space[i].path;
         e.unit = d.u[i];
         e.value = space.to_physical(i, d.u[i]);
-        e.std_error = su * space.derivative(i, d.u[i]);
-        e.ci_low = extrapolated(space[i], d.u[i] - q * su);
-        e.ci_high = extrapolated(space[i], d.u[i] + q * su);
+        e.undetermined = undetermined[i];
+        if (e.undetermined) {
+          // The pseudo-inverse gives a flat direction no variance at all: the data say nothing
+          // about the parameter, so the interval is everything the search allowed.
+          e.std_error = std::numeric_limits<double>::infinity();
+          e.ci_low = space[i].lower;
+          e.ci_high = space[i].upper;
+          res.flags.push_back(e.path +
+                              ": undetermined (it moves along a flat direction of the Jacobian): "
+                              "its interval is the whole search range");
+        } else {
+          e.std_error = su * space.derivative(i, d.u[i]);
+          e.ci_low = extrapolated(space[i], d.u[i] - q * su);
+          e.ci_high = extrapolated(space[i], d.u[i] + q * su);
+          if (q * su > 0.5)
+            res.flags.push_back(
+                e.path +
+                ": poorly identified (its 95 % interval spans more than half the search range)");
+        }
         res.parameters.push_back(e);
-        if (q * su > 0.5)
-          res.flags.push_back(
-              e.path +
-              ": poorly identified (its 95 % interval spans more than half the search range)");
       }
-      const double smax = sv.empty() ? 0 : sv.front();
-      for (std::size_t k = 0; k < sv.size(); ++k)
-        if (!(sv[k] > 1e-3 * smax))
-          res.flags.push_back("flat direction: singular value " + fmt(sv[k]) +
-                              " of the Jacobian is < 1e-3 of the largest (" + fmt(smax) + ")");
       for (std::size_t i = 0; i < n; ++i)
         for (std::size_t j = i + 1; j < n; ++j)
           if (std::fabs(res.correlation[i * n + j]) > 0.95)

@@ -20,6 +20,10 @@ struct SchemaNode;
 // The `calibration` config section (a study section; calibrate/schema.hpp).
 SchemaNode calibration_schema_section();
 
+// The two-sided 95 % quantile of Student's t with `dof` degrees of freedom (Boost.Math; below
+// one degree of freedom, that of one).
+double student_t95(double dof);
+
 struct ParameterEstimate {
   std::string path;
   double value = 0;      // physical
@@ -27,8 +31,11 @@ struct ParameterEstimate {
   double std_error = 0;  // physical (NaN if unknown)
   // 95 %, physical (through the scale: asymmetric for log), with Student's t for the number
   // of measured curves behind the SD.
+  // An undetermined parameter (it moves along a flat direction of the Jacobian) has the whole
+  // search range as its interval and an infinite standard error, never a zero width.
   double ci_low = 0, ci_high = 0;
   bool at_bound = false;
+  bool undetermined = false;
 };
 
 struct CalibrationResult {
@@ -41,6 +48,8 @@ struct CalibrationResult {
   bool uncertainty = false;           // covariance computed
   bool uncertainty_relative = false;  // residuals not scaled by a measured SD
   double interval_quantile = 1.96;    // Student's t of the 95 % intervals
+  double interval_dof = 0;            // its degrees of freedom
+  std::string interval_method;        // how the intervals were made, for summary.json
   std::vector<double> correlation;    // n x n
   std::vector<double> singular_values;
   std::vector<std::string> flags;  // identifiability and other warnings

@@ -198,7 +198,8 @@ LocalRun run_ceres(const DriverContext& ctx, std::vector<double> u0, int budget,
 }  // namespace detail
 
 bool covariance_at(const DriverContext& ctx, const std::vector<double>& u,
-                   std::vector<double>* covariance, std::vector<double>* singular_values) {
+                   std::vector<double>* covariance, std::vector<double>* singular_values,
+                   std::vector<double>* singular_vectors) {
   const std::size_t n = u.size();
   std::vector<double> r, j;
   if (!residual_jacobian(ctx, u, {2, 0, 0, 0}, &r, &j, nullptr)) return false;
@@ -207,9 +208,13 @@ bool covariance_at(const DriverContext& ctx, const std::vector<double>& u,
   for (std::size_t i = 0; i < m; ++i)
     for (std::size_t k = 0; k < n; ++k)
       J(static_cast<long>(i), static_cast<long>(k)) = j[i * n + k];
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
   singular_values->assign(svd.singularValues().data(),
                           svd.singularValues().data() + svd.singularValues().size());
+  singular_vectors->assign(n * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < n; ++k)
+      (*singular_vectors)[i * n + k] = svd.matrixV()(static_cast<long>(i), static_cast<long>(k));
 
   // Ceres's covariance of a problem whose one residual block returns this r and J.
   class Fixed : public ceres::CostFunction {

@@ -72,8 +72,11 @@ bool residual_jacobian(const DriverContext& ctx, const std::vector<double>& u,
                        std::vector<double>* jacobian, BestSeen* best);
 
 // Ceres's covariance (dense SVD, rank-deficient tolerated) of the unit-box parameters at u
-// for the cost 1/2 sum r^2; also the singular values of the Jacobian. False if it failed.
+// for the cost 1/2 sum r^2; also the singular values of the Jacobian, largest first, and its
+// right singular vectors (n x n row-major, column k belongs to singular value k). False if
+// it failed.
 bool covariance_at(const DriverContext& ctx, const std::vector<double>& u,
-                   std::vector<double>* covariance, std::vector<double>* singular_values);
+                   std::vector<double>* covariance, std::vector<double>* singular_values,
+                   std::vector<double>* singular_vectors);
 
 }  // namespace aggfit

@@ -165,6 +165,47 @@ CalibrationResult small_run(const std::string& extra, int threads,
   return cal.run();
 }
 
+TEST(Calibration, StudentsTQuantileIsTheTablesToSevenDigits) {
+  // Two-sided 95 %: t_{0.975} for 1, 4 and 30 degrees of freedom (Abramowitz & Stegun, table
+  // 26.10, to the digits given there) and the normal limit 1.959964; the hand table it
+  // replaces was 1 % off between 10 and 30 degrees of freedom.
+  EXPECT_NEAR(student_t95(1), 12.706205, 1e-6);
+  EXPECT_NEAR(student_t95(4), 2.776445, 1e-6);
+  EXPECT_NEAR(student_t95(30), 2.042272, 1e-6);
+  EXPECT_NEAR(student_t95(1e9), 1.959964, 1e-6);
+  EXPECT_EQ(student_t95(0), student_t95(1)) << "no scale estimate: the widest the formula says";
+}
+
+TEST(Calibration, AParameterTheCurveDoesNotSeeIsUndeterminedNotExact) {
+  // N between 1e4 and 1e5: no bond of the small aggregate breaks, so the curve does not depend
+  // on N and the Jacobian's N column is zero. The pseudo-inverse gave it a standard error of 0
+  // and an interval of zero width (the README demo before decision 55: N = 57.4 "exactly");
+  // an undetermined parameter's interval is the whole search range instead, flagged.
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  for (const char* o : {"calibration.parameters.0.lower=1e4", "calibration.parameters.0.upper=1e5",
+                        "calibration.driver=ceres", "calibration.max_evaluations=8",
+                        "calibration.profile_points=0", "calibration.fresh_seeds=0"})
+    c.apply_override(o);
+  Calibration cal(c, small_target(), "", 2);
+  const CalibrationResult r = cal.run();
+  ASSERT_TRUE(r.found);
+  ASSERT_TRUE(r.uncertainty);
+  const ParameterEstimate &n = r.parameters[0], &nsf = r.parameters[1];
+  EXPECT_TRUE(n.undetermined);
+  EXPECT_EQ(n.ci_low, 1e4);
+  EXPECT_EQ(n.ci_high, 1e5);
+  EXPECT_TRUE(std::isinf(n.std_error));
+  EXPECT_FALSE(nsf.undetermined) << "the stiffness still moves the curve";
+  EXPECT_GT(nsf.std_error, 0.0);
+  EXPECT_LT(nsf.ci_low, nsf.value);
+  EXPECT_GT(nsf.ci_high, nsf.value);
+  bool flagged = false;
+  for (const auto& f : r.flags)
+    flagged |= f.find("bond.strength_factor: undetermined") != std::string::npos;
+  EXPECT_TRUE(flagged);
+  EXPECT_NE(r.interval_method.find("Student's t"), std::string::npos) << r.interval_method;
+}
+
 TEST(Calibration, SameResultAtOneAndTwoThreads) {
   const std::string c =
       "  driver: global+local\n  max_evaluations: 16\n"
