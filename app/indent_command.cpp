@@ -157,7 +157,7 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
                 r.structure.particle_count, r.bonds_initial,
                 static_cast<unsigned long long>(r.steps), r.time_step, r.time_step_source.c_str(),
                 wall);
-    std::printf("  F_max %.4g N at h %.4g nm; E_el %.4g J, E_pl %.4g J, Ep/Eel %.4g\n", r.max_force,
+    std::printf("  F_max %.4g N, h_max %.4g nm; E_el %.4g J, E_pl %.4g J, Ep/Eel %.4g\n", r.max_force,
                 r.max_displacement * 1e9, r.energies.elastic, r.energies.plastic,
                 r.energies.plastic_over_elastic());
     if (r.breakage.found)
