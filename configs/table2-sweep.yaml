@@ -2,9 +2,10 @@
 # the same aggregate as data/aggregates/paper-random-3300.h5, bonded at paper.yaml's 32 nm
 # creation gap): the bond strength proportionality N at the paper's eleven values times 1e4.
 # aggfit's N is not the paper's (MODEL.md decision 11): with MODEL.md's bond strengths the
-# aggregate stops breaking between N = 30 and 100 where the paper's stops between 0.005 and
+# aggregate stops breaking between N = 50 and 100 where the paper's stops between 0.005 and
 # 0.01, so the paper's rows map onto aggfit's at N_aggfit = 1e4 N_paper (docs/table2.md,
-# docs/decisions.md 54). Reference row 1e4, the paper's N = 1. 11 indentations.
+# docs/decisions.md 54). Reference row 1e4, the paper's N = 1. 11 indentations, about 6 hours
+# of one core (3 on 2 cores).
 #   aggfit sweep configs/table2-sweep.yaml -o out/table2
 #   python3 scripts/table2_shape.py out/table2 --reference 10000 --paper-scale 1e4
 bond:
