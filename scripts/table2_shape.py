@@ -147,6 +147,10 @@ def main(argv):
             print(f"  monotonic from N = {fmt(run[0][0])} to {fmt(run[-1][0])} "
                   f"({fmt(math.log10(run[0][0] / run[-1][0]), 2)} decades), slope "
                   f"{fmt(slope(run))}")
+        # Row to row: where the slope changes, the breakage changes regime (at the peak or early).
+        steps = ", ".join(f"{fmt(a[0])}-{fmt(b[0])}: {fmt(slope([a, b]))}"
+                          for a, b in zip(breaking, breaking[1:]))
+        print(f"  row to row: {steps}")
     else:
         print("- F_b below N*: fewer than two breaking rows")
 
