@@ -38,6 +38,10 @@ SchemaNode calibration_schema_section() {
                   "1-D objective profile through the optimum, points per parameter"),
           section("objective", "residuals (docs/calibration.md)",
                   {
+                      choice("model", "population", {"population", "mean"},
+                             "population: measured and simulated sets compared as samples, "
+                             "both spreads counted (MODEL.md §12a); mean: the simulated mean "
+                             "against the measured one"),
                       number("loading_weight", dim::kNone, 1.0, Rule::nonnegative(),
                              "weight of the loading branch (balanced by point count)"),
                       number("unloading_weight", dim::kNone, 1.0, Rule::nonnegative(),
@@ -51,6 +55,10 @@ SchemaNode calibration_schema_section() {
                              "feature: breakage force / F_max (1 without breakage)"),
                       number("fmax_weight", dim::kNone, 0.0, Rule::nonnegative(),
                              "feature: F_max in newtons (absolute-force fitting)"),
+                      number("spread_weight", dim::kNone, 1.0, Rule::nonnegative(),
+                             "population: the curves' spread against the measured one"),
+                      number("broken_share_weight", dim::kNone, 1.0, Rule::nonnegative(),
+                             "population: the share of curves that broke"),
                   }),
           section("nlopt", "nlopt:ALGORITHM driver, and the local stage of global+local",
                   {

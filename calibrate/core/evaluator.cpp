@@ -26,7 +26,10 @@ std::vector<Evaluation> Evaluator::evaluate(const std::vector<Candidate>& batch,
       continue;
     }
     first_of.emplace(key, i);
-    if (auto hit = journal_.find(key)) {
+    auto hit = journal_.find(key);
+    // A journal entry from before the population objective lacks the seeds' spread: run again.
+    if (hit && hit->ok() && !objective_.scorable(*hit, batch[i].seeds.size())) hit.reset();
+    if (hit) {
       out[i] = *hit;
       out[i].cached = true;
       if (out[i].ok()) objective_.score(out[i], batch[i].seeds.size());  // weights may differ

@@ -47,6 +47,10 @@ std::vector<JournalEntry> read_file(const std::string& path, std::uint64_t* conf
   const auto x = f.read_doubles("/x", &xc);
   const auto curve = f.read_doubles("/curve", &cc);
   const auto features = f.read_doubles("/features", &fc);
+  // The curves' spreads over the seeds (since version 0.11; rows of NaN for one seed).
+  std::size_t sc = 0;
+  const auto curve_sd =
+      f.exists("/curve_sd") ? f.read_doubles("/curve_sd", &sc) : std::vector<double>{};
   const auto objective = f.read_doubles("/objective");
   const auto wall = f.read_doubles("/wall_seconds");
   const auto seeds = f.read_integers("/seeds");
@@ -72,6 +76,9 @@ std::vector<JournalEntry> read_file(const std::string& path, std::uint64_t* conf
                               curve.begin() + static_cast<long>((i + 1) * cc));
     e.evaluation.features.assign(features.begin() + static_cast<long>(i * fc),
                                  features.begin() + static_cast<long>((i + 1) * fc));
+    if (!curve_sd.empty() && e.evaluation.ok())
+      e.evaluation.curve_sd.assign(curve_sd.begin() + static_cast<long>(i * sc),
+                                   curve_sd.begin() + static_cast<long>((i + 1) * sc));
     // A journal of an aggfit with fewer features: the missing ones are unknown (NaN).
     e.evaluation.features.resize(kFeatureCount, std::nan(""));
     e.evaluation.wall_seconds = wall[i];
@@ -153,7 +160,7 @@ void Journal::write_locked() const {
     f.write_attribute("/", "parameters", join(paths_));
     f.write("/config_hash", std::vector<std::int64_t>{static_cast<std::int64_t>(config_hash_)});
     std::vector<std::int64_t> keys, seeds, offsets{0}, order;
-    std::vector<double> x, curve, features, objective, wall;
+    std::vector<double> x, curve, curve_sd, features, objective, wall;
     std::vector<std::string> status, phase;
     std::size_t oc = 0, cc = 0;
     for (const auto& e : v) {
@@ -169,6 +176,9 @@ void Journal::write_locked() const {
         order.push_back(k < e.candidate.order.size() ? e.candidate.order[k] : 0);
       for (std::size_t k = 0; k < cc; ++k)
         curve.push_back(k < e.evaluation.curve.size() ? e.evaluation.curve[k] : 0.0);
+      for (std::size_t k = 0; k < cc; ++k)
+        curve_sd.push_back(k < e.evaluation.curve_sd.size() ? e.evaluation.curve_sd[k]
+                                                            : std::nan(""));
       features.insert(features.end(), e.evaluation.features.begin(), e.evaluation.features.end());
       objective.push_back(e.evaluation.objective);
       wall.push_back(e.evaluation.wall_seconds);
@@ -181,6 +191,7 @@ void Journal::write_locked() const {
     f.write("/seed_offsets", offsets);
     f.write("/order", order, std::max<std::size_t>(oc, 1));
     f.write("/curve", curve, std::max<std::size_t>(cc, 1));
+    f.write("/curve_sd", curve_sd, std::max<std::size_t>(cc, 1));
     f.write("/features", features, kFeatureCount);
     f.write("/objective", objective);
     f.write("/wall_seconds", wall, 1, "s");

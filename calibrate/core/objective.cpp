@@ -76,6 +76,7 @@ MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>
     t.e_el.push_back(f.elastic_energy);
     t.e_pl.push_back(f.plastic_energy);
     t.breakage_ratio.push_back(f.breakage_ratio());
+    t.breakage_force.push_back(f.breakage_force.value_or(std::nan("")));
     t.h_ref += f.max_displacement / static_cast<double>(seeds.size());
     t.f_ref += f.max_force / static_cast<double>(seeds.size());
   }
@@ -130,6 +131,10 @@ ObjectiveOptions ObjectiveOptions::from_config(const Config& c) {
   o.ep_over_eel_weight = c.number(p + "ep_over_eel_weight");
   o.breakage_weight = c.number(p + "breakage_weight");
   o.fmax_weight = c.number(p + "fmax_weight");
+  o.model = c.text(p + "model");
+  o.spread_weight = c.number(p + "spread_weight");
+  o.broken_share_weight = c.number(p + "broken_share_weight");
+  o.seeds = static_cast<std::size_t>(c.integer("calibration.aggregate_seeds"));
   return o;
 }
 
@@ -159,6 +164,18 @@ Objective::Objective(Config base, ParameterSpace space, MeasuredTarget target, O
   fmax_mean_ = mean(target_.f_max), fmax_sd_ = sd(target_.f_max);
   for (double w : {o_.ep_over_eel_weight, o_.breakage_weight, o_.fmax_weight})
     if (w > 0) ++residual_count_;
+  if (o_.population() && target_.curves() > 0) {
+    double broke = 0;
+    for (std::size_t k = 0; k < target_.curves(); ++k) broke += target_.broke(k) ? 1.0 : 0.0;
+    broken_share_ = broke / static_cast<double>(target_.curves());
+    if (o_.broken_share_weight > 0) ++residual_count_;
+    loading_spread_ = rms_spread(false, target_.loading_sd, 0);
+    unloading_spread_ = rms_spread(true, target_.unloading_sd, 0);
+    // The spreads are compared where both sides have one: measured SDs and two fitted seeds.
+    if (o_.spread_weight > 0 && scaled_by_sd_ && o_.seeds >= 2)
+      residual_count_ += (o_.loading_weight > 0 && loading_spread_ > 0 ? 1 : 0) +
+                         (o_.unloading_weight > 0 && unloading_spread_ > 0 ? 1 : 0);
+  }
   if (residual_count_ == 0 && target_.source != "none")
     throw ConfigError("calibration.objective: no residuals (all weights 0 or no measured points)");
 }
@@ -172,6 +189,19 @@ bool Objective::fitted(bool unloading, std::size_t g) const {
   // says little about the mean; with SD scaling it needs an SD (two curves at least).
   if (!valid(m) || 2 * n < curves) return false;
   return !scaled_by_sd_ || (n >= 2 && valid(sd));
+}
+
+double Objective::rms_spread(bool unloading, const std::vector<double>& sd_v,
+                             std::size_t offset) const {
+  // The root mean square of the (floored) SD over the fitted points of a branch: the branch's
+  // spread as one number. sd_v[offset + g] is the SD at grid point g.
+  double s = 0, n = 0;
+  for (std::size_t g = 0; g < target_.grid.size(); ++g) {
+    if (!fitted(unloading, g)) continue;
+    const double v = std::max(valid(sd_v[offset + g]) ? sd_v[offset + g] : 0.0, o_.sd_floor);
+    s += v * v, n += 1;
+  }
+  return n > 0 ? std::sqrt(s / n) : 0.0;
 }
 
 std::shared_ptr<const Aggregate> Objective::aggregate(const Config& c, std::int64_t seed) const {
@@ -253,6 +283,7 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
   const double n = static_cast<double>(cand.seeds.size());
   double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0, broke = 0;
   double kinetic = 0, unrelaxed = 0, drift = 0;
+  std::vector<double> fmaxes, log_ratios, ratios;
   for (const SeedRun& s : runs) {
     for (std::size_t g = 0; g < G; ++g) {
       e.curve[g] += s.loading[g] / n;
@@ -267,7 +298,21 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
     kinetic = std::max(kinetic, s.kinetic_to_work);
     unrelaxed += s.unrelaxed_holds;
     drift = std::max(drift, s.drift);
+    fmaxes.push_back(s.f_max);
+    log_ratios.push_back(log_ratio(s.e_pl, s.e_el));
+    ratios.push_back(s.breakage_ratio);
   }
+  // The spread over the seeds (MODEL.md §12a): point by point and of the features.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool spread = runs.size() >= 2;
+  e.curve_sd.assign(2 * G, nan);
+  if (spread)
+    for (std::size_t g = 0; g < G; ++g) {
+      std::vector<double> up, down;
+      for (const SeedRun& s : runs) up.push_back(s.loading[g]), down.push_back(s.unloading[g]);
+      e.curve_sd[g] = sd(up);
+      e.curve_sd[G + g] = sd(down);
+    }
   e.features = {f_max / n,
                 e_el / n,
                 e_pl / n,
@@ -277,7 +322,11 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
                 broke > 0 ? bf / broke : std::nan(""),  // over the seeds that broke
                 kinetic,
                 unrelaxed,
-                drift};
+                drift,
+                broke / n,
+                spread ? sd(fmaxes) : nan,
+                spread ? sd(log_ratios) : nan,
+                spread ? sd(ratios) : nan};
   try {
     score(e, cand.seeds.size());
     e.set_status(RunStatus::kOk);
@@ -289,13 +338,28 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
   return e;
 }
 
+bool Objective::scorable(const Evaluation& e, std::size_t seed_count) const {
+  if (!o_.population() || target_.curves() == 0) return true;
+  if (e.features.size() <= kBrokenShare || !valid(e.features[kBrokenShare])) return false;
+  return seed_count < 2 || e.curve_sd.size() == 2 * target_.grid.size();
+}
+
 void Objective::score(Evaluation& e, std::size_t seed_count) const {
   const std::size_t G = target_.grid.size();
   const double M = static_cast<double>(std::max<std::size_t>(1, target_.curves()));
   const double K = static_cast<double>(std::max<std::size_t>(1, seed_count));
   // The difference of two means (M measured curves, K simulated) has the variance
-  // sd^2 (1/M + 1/K) if both scatter alike.
+  // s_m^2 / M + s_s^2 / K (Welch). The population model estimates s_s from the seeds where
+  // there are two; the mean model (and one seed) takes the measured s_m for both sides.
+  const bool population = o_.population() && target_.curves() > 0;
+  const bool sim_spread = population && seed_count >= 2 && e.curve_sd.size() == 2 * G;
   const double mean_factor = std::sqrt(1.0 / M + 1.0 / K);
+  auto welch = [&](double measured, double simulated, double floor) {
+    const double sm = std::max(valid(measured) ? measured : 0.0, floor);
+    if (!sim_spread) return sm * mean_factor;
+    const double ss = std::max(valid(simulated) ? simulated : 0.0, floor);
+    return std::sqrt(sm * sm / M + ss * ss / K);
+  };
   std::size_t n_load = 0, n_unload = 0;
   for (std::size_t g = 0; g < G; ++g) {
     n_load += fitted(false, g);
@@ -316,22 +380,51 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
       if (!fitted(unloading, g)) continue;
       double scale = 1.0;
       if (scaled_by_sd_)
-        scale =
-            std::max(count[g] >= 2 && valid(sd_v[g]) ? sd_v[g] : 0.0, o_.sd_floor) * mean_factor;
+        scale = welch(count[g] >= 2 ? sd_v[g] : 0.0, sim_spread ? e.curve_sd[offset + g] : 0.0,
+                      o_.sd_floor);
       e.residuals.push_back(w * (e.curve[offset + g] - mean_v[g]) / scale);
     }
   };
   add_branch(target_.loading, target_.loading_sd, target_.loading_count, 0, wl);
   add_branch(target_.unloading, target_.unloading_sd, target_.unloading_count, G, wu);
-  auto feature = [&](double w, double sim, double meas, double spread, double floor) {
+  auto feature = [&](double w, double sim, double meas, double spread, double sim_sd,
+                     double floor) {
     if (w <= 0) return;
-    const double scale = scaled_by_sd_ ? std::max(spread, floor) * mean_factor : floor;
+    const double scale = scaled_by_sd_ ? welch(spread, sim_sd, floor) : floor;
     e.residuals.push_back(std::sqrt(w) * (sim - meas) / scale);
   };
-  feature(o_.ep_over_eel_weight, log_ratio(e.features[2], e.features[1]), ep_mean_, ep_sd_, 0.05);
-  feature(o_.breakage_weight, e.features[4], br_mean_, br_sd_, 0.02);
-  feature(o_.fmax_weight, e.features[0], fmax_mean_, fmax_sd_,
+  const std::vector<double>& f = e.features;
+  feature(o_.ep_over_eel_weight, log_ratio(f[2], f[1]), ep_mean_, ep_sd_, f[kLogEpOverEelSd], 0.05);
+  feature(o_.breakage_weight, f[4], br_mean_, br_sd_, f[kBreakageRatioSd], 0.02);
+  feature(o_.fmax_weight, f[0], fmax_mean_, fmax_sd_, f[kFmaxSd],
           0.01 * std::fabs(fmax_mean_) + 1e-300);
+  if (population) {
+    // Whether the curves broke: two binomial shares, M measured and K simulated, compared
+    // with the pooled share's variance (kept off 0 and 1 by half a curve, so that two sets
+    // that both never or always break compare as equal, not as undefined).
+    if (o_.broken_share_weight > 0) {
+      const double ps = f[kBrokenShare], pm = broken_share_;
+      const double half = 0.5 / (M + K);
+      const double p = std::clamp((pm * M + ps * K) / (M + K), half, 1.0 - half);
+      e.residuals.push_back(std::sqrt(o_.broken_share_weight) * (ps - pm) /
+                            std::sqrt(p * (1.0 - p) * (1.0 / M + 1.0 / K)));
+    }
+    // The spread of the curves: log of the ratio of the branches' RMS SDs, whose standard
+    // error for normal samples is sqrt(1 / (2 (M - 1)) + 1 / (2 (K - 1))). A candidate of
+    // fewer seeds than the fit's (the fresh-seed check) has no spread: 0.
+    if (o_.spread_weight > 0 && scaled_by_sd_ && o_.seeds >= 2) {
+      const double se = std::sqrt(0.5 / (M - 1.0) + (K >= 2 ? 0.5 / (K - 1.0) : 0.0));
+      auto spread = [&](bool unloading, double measured, double w) {
+        if (w <= 0 || !(measured > 0)) return;
+        double r = 0;
+        if (sim_spread)
+          r = std::log(rms_spread(unloading, e.curve_sd, unloading ? G : 0) / measured) / se;
+        e.residuals.push_back(std::sqrt(o_.spread_weight) * r);
+      };
+      spread(false, loading_spread_, o_.loading_weight);
+      spread(true, unloading_spread_, o_.unloading_weight);
+    }
+  }
   double s = 0;
   for (double r : e.residuals) s += r * r;
   e.objective = 0.5 * s;

@@ -22,10 +22,18 @@ namespace aggfit {
 struct Aggregate;
 
 struct ObjectiveOptions {
+  // "population" (MODEL.md §12a, docs/calibration.md): the measured and simulated sets are two
+  // samples of populations, compared with both sides' spreads (Welch), their spreads compared
+  // too, and the share of curves that broke; "mean": the simulated mean against the measured
+  // one with the measured spread on both sides (before version 0.11).
+  std::string model = "population";
   double loading_weight = 1, unloading_weight = 1;
   bool use_sd = true;
   double sd_floor = 0.01;
   double ep_over_eel_weight = 0, breakage_weight = 0, fmax_weight = 0;
+  double spread_weight = 1, broken_share_weight = 1;  // population only
+  std::size_t seeds = 1;  // aggregates per fitted candidate (the spread residuals need two)
+  bool population() const { return model == "population"; }
   static ObjectiveOptions from_config(const Config& c);
 };
 
@@ -36,9 +44,10 @@ struct Candidate {
   std::vector<std::int64_t> order;  // canonical position (journal order), e.g. {stage, run, step}
 };
 
-// Stable names of the feature slots of an Evaluation: means over the seeds, except the last
-// three, MODEL.md §6a's checks of the runs (the largest over the seeds, and the seeds' total
-// of unrelaxed holds).
+// Stable names of the feature slots of an Evaluation: means over the seeds; then MODEL.md §6a's
+// checks of the runs (the largest over the seeds, and the seeds' total of unrelaxed holds);
+// then the spread over the seeds (MODEL.md §12a): the share of seeds whose aggregate broke and
+// the sample SDs of F_max, log10(E_pl/E_el) and the breakage ratio (NaN below two seeds).
 inline constexpr const char* kFeatureNames[] = {"F_max",
                                                 "E_el",
                                                 "E_pl",
@@ -48,8 +57,15 @@ inline constexpr const char* kFeatureNames[] = {"F_max",
                                                 "breakage_force",
                                                 "kinetic_to_work_max",
                                                 "unrelaxed_holds",
-                                                "drift_over_diameter_max"};
-inline constexpr std::size_t kFeatureCount = 10;
+                                                "drift_over_diameter_max",
+                                                "broken_share",
+                                                "F_max_sd",
+                                                "log_Ep_over_Eel_sd",
+                                                "breakage_ratio_sd"};
+inline constexpr std::size_t kFeatureCount = 14;
+// Slots the population objective reads (kFeatureNames).
+inline constexpr std::size_t kBrokenShare = 10, kFmaxSd = 11, kLogEpOverEelSd = 12,
+                             kBreakageRatioSd = 13;
 
 struct Evaluation {
   RunStatus status = RunStatus::kNotRun;
@@ -57,6 +73,9 @@ struct Evaluation {
   double objective = 0;
   std::vector<double> residuals;
   std::vector<double> curve;  // mean normalized force: loading then unloading on the grid
+  // Its sample SD over the seeds, point by point (NaN below two seeds; empty in a journal
+  // written before version 0.11).
+  std::vector<double> curve_sd;
   std::vector<double> features = std::vector<double>(kFeatureCount, 0.0);  // means over seeds
   double wall_seconds = 0;
   bool cached = false;
@@ -100,9 +119,12 @@ class Objective {
   // so the bits, are those of evaluate).
   SeedRun run_seed(const Candidate& c, std::size_t k) const;
   Evaluation combine(const Candidate& c, const std::vector<SeedRun>& runs) const;
-  // Residuals and objective of a simulated mean curve and features (the part of evaluate
-  // after the simulations; public for tests).
+  // Residuals and objective of a simulated mean curve, its spread and the features (the part of
+  // evaluate after the simulations; public for tests).
   void score(Evaluation& e, std::size_t seed_count) const;
+  // Whether a journaled evaluation of `seed_count` seeds has what score needs (a journal from
+  // before the population objective lacks the spreads: its candidates run again).
+  bool scorable(const Evaluation& e, std::size_t seed_count) const;
 
   std::size_t residual_count() const { return residual_count_; }
   // Journal key: config (model part), data grid, parameter values and seeds.
@@ -120,6 +142,8 @@ class Objective {
   std::shared_ptr<const Aggregate> aggregate(const Config& c, std::int64_t seed) const;
   // Whether grid point g of a branch enters the residuals.
   bool fitted(bool unloading, std::size_t g) const;
+  // The RMS of a branch's floored SD (sd_v[offset + g]) over its fitted points.
+  double rms_spread(bool unloading, const std::vector<double>& sd_v, std::size_t offset) const;
 
   Config base_;
   ParameterSpace space_;
@@ -131,6 +155,9 @@ class Objective {
   bool aggregate_depends_on_parameters_ = false;
   // Measured feature means and spreads: log10 Ep/Eel, breakage ratio, F_max.
   double ep_mean_ = 0, ep_sd_ = 0, br_mean_ = 0, br_sd_ = 0, fmax_mean_ = 0, fmax_sd_ = 0;
+  // The population model: the measured share of curves that broke, and per branch the RMS of
+  // the measured SD over the fitted points.
+  double broken_share_ = 0, loading_spread_ = 0, unloading_spread_ = 0;
   mutable std::mutex mutex_;
   mutable std::map<std::int64_t, std::shared_ptr<const Aggregate>> aggregates_;
 };

@@ -28,6 +28,7 @@ void add_curve(MeasuredTarget& t, const CurveFeatures& c) {
   t.e_el.push_back(c.e_el);
   t.e_pl.push_back(c.e_pl);
   t.breakage_ratio.push_back(breakage_ratio(c.breakage_force, c.f_max));
+  t.breakage_force.push_back(c.breakage_force > 0 ? c.breakage_force : std::nan(""));
 }
 
 }  // namespace
@@ -78,9 +79,11 @@ void write_target_file(const std::string& path, const MeasuredTarget& t) {
     f.write_attribute("/", "source", t.source);
     std::vector<CurveFeatures> averaged(t.curves());
     for (std::size_t k = 0; k < t.curves(); ++k) {
-      // Ratio 1 stands for "no breakage" (a breakage at F_max itself scores the same).
-      averaged[k] = {t.names[k], t.f_max[k], t.e_el[k], t.e_pl[k],
-                     t.breakage_ratio[k] < 1.0 ? t.breakage_ratio[k] * t.f_max[k] : std::nan("")};
+      // The breakage force as measured (a breakage at F_max is one, with ratio 1).
+      const double force = t.breakage_force.size() == t.curves()
+                               ? t.breakage_force[k]
+                               : (t.broke(k) ? t.breakage_ratio[k] * t.f_max[k] : std::nan(""));
+      averaged[k] = {t.names[k], t.f_max[k], t.e_el[k], t.e_pl[k], force};
       const std::string g = "/curves/" + t.names[k] + "/clean";
       f.create_group(g);
       write_curve_features(f, g, averaged[k]);

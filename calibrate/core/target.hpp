@@ -18,10 +18,17 @@ struct ImportResult;
 // curves' features as the objective uses them.
 struct MeasuredTarget : MeanCurve {
   std::string source;  // the file or directory it came from
-  // The averaged curves: names and features (SI); breakage as a ratio to F_max, 1 for none.
+  // The averaged curves: names and features (SI); breakage as a ratio to F_max, 1 for none,
+  // and as the force (NaN for none: a breakage at F_max has ratio 1 too).
   std::vector<std::string> names;
-  std::vector<double> f_max, e_el, e_pl, breakage_ratio;
+  std::vector<double> f_max, e_el, e_pl, breakage_ratio, breakage_force;
   std::size_t curves() const { return names.size(); }
+  // Whether curve k broke: its breakage force, or where a target was built without forces,
+  // a ratio below 1.
+  bool broke(std::size_t k) const {
+    return breakage_force.size() == names.size() ? breakage_force[k] == breakage_force[k]
+                                                 : breakage_ratio[k] < 1.0;
+  }
 };
 
 MeasuredTarget target_from_import(const ImportResult& r, const std::string& source);

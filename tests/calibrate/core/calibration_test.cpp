@@ -365,7 +365,9 @@ TEST(Objective, ResidualsByHandAndPointsFewCurvesReach) {
     t.e_pl.push_back(1e-12);
     t.breakage_ratio.push_back(1.0);
   }
-  const Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  // The mean model (before version 0.11): the measured spread on both sides.
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.objective.model=mean");
   const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
   ASSERT_EQ(o.residual_count(), 5u);  // loading 0 and 0.5; unloading 0, 0.5, 1
   Evaluation e;
@@ -378,6 +380,155 @@ TEST(Objective, ResidualsByHandAndPointsFewCurvesReach) {
   EXPECT_TRUE(IsClose(e.residuals[1], r, 1e-12));
   EXPECT_TRUE(IsClose(e.objective, 0.5 * r * r, 1e-12));
   EXPECT_TRUE(o.scaled_by_sd());
+}
+
+// Five measured curves, two of which broke (one of them at its F_max: ratio 1, but broken), on
+// three grid points; SD 0.1 everywhere the curves reach.
+MeasuredTarget population_target() {
+  MeasuredTarget t;
+  t.normalization = "per-curve";
+  t.grid = {0.0, 0.5, 1.0};
+  t.loading = {0.0, 0.5, 0.9};
+  t.loading_sd = {0.1, 0.1, 0.1};
+  t.loading_count = {5, 5, 5};
+  t.unloading = {0.0, 0.2, 1.0};
+  t.unloading_sd = {0.1, 0.1, 0.1};
+  t.unloading_count = {5, 5, 5};
+  for (int k = 0; k < 5; ++k) {
+    t.names.push_back("c" + std::to_string(k));
+    t.f_max.push_back(1e-5);
+    t.e_el.push_back(1e-12);
+    t.e_pl.push_back(1e-12);
+    t.breakage_ratio.push_back(k == 0 ? 0.5 : 1.0);
+    t.breakage_force.push_back(k == 0 ? 0.5e-5 : (k == 1 ? 1e-5 : std::nan("")));
+  }
+  return t;
+}
+
+TEST(Objective, PopulationResidualsAreWelchsTwoSampleStatisticsByHand) {
+  // MODEL.md §12a, docs/calibration.md: M = 5 measured curves against K = 3 seeds. A point's
+  // residual is the difference of the means over sqrt(s_m^2 / M + s_s^2 / K); the share of
+  // curves that broke is a two-sample binomial comparison; each branch's spread enters as
+  // log(RMS SD simulated / RMS SD measured) over its standard error.
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.aggregate_seeds=3");
+  const MeasuredTarget t = population_target();
+  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  // 6 points, the broken share, two spreads.
+  ASSERT_EQ(o.residual_count(), 9u);
+  Evaluation e;
+  e.curve = {0.0, 0.6, 0.9, 0.0, 0.2, 1.0};  // loading off by 0.1 at 0.5 only
+  e.curve_sd = {0.2, 0.2, 0.2, 0.05, 0.005, 0.05};
+  e.features.assign(kFeatureCount, 0.0);
+  e.features[kBrokenShare] = 1.0 / 3.0;
+  o.score(e, 3);
+  ASSERT_EQ(e.residuals.size(), 9u);
+  const double M = 5, K = 3;
+  EXPECT_TRUE(IsClose(e.residuals[1], 0.1 / std::sqrt(0.01 / M + 0.04 / K), 1e-12));
+  EXPECT_EQ(e.residuals[0], 0.0);
+  EXPECT_EQ(e.residuals[4], 0.0);  // matched, whatever its spread (floored at 0.01)
+  // Broken share: 2/5 measured (the break at F_max counts), 1/3 simulated; pooled 3/8.
+  const double p = 3.0 / 8.0;
+  EXPECT_TRUE(
+      IsClose(e.residuals[6], (1.0 / 3.0 - 0.4) / std::sqrt(p * (1 - p) * (1 / M + 1 / K)), 1e-12));
+  // Spreads: loading RMS 0.2 against 0.1; unloading sqrt((0.05^2 + 0.01^2 + 0.05^2) / 3).
+  const double se = std::sqrt(0.5 / (M - 1) + 0.5 / (K - 1));
+  EXPECT_TRUE(IsClose(e.residuals[7], std::log(2.0) / se, 1e-12));
+  const double rms_u = std::sqrt((0.0025 + 0.0001 + 0.0025) / 3.0);
+  EXPECT_TRUE(IsClose(e.residuals[8], std::log(rms_u / 0.1) / se, 1e-12));
+  double sum = 0;
+  for (double r : e.residuals) sum += r * r;
+  EXPECT_TRUE(IsClose(e.objective, 0.5 * sum, 1e-12));
+
+  // A candidate's larger scatter lowers its curve residuals but is paid for in its spread
+  // residual: the same curve with half the spread scores a larger curve term and a smaller
+  // spread term.
+  Evaluation tight = e;
+  for (double& v : tight.curve_sd) v *= 0.5;
+  o.score(tight, 3);
+  EXPECT_GT(std::fabs(tight.residuals[1]), std::fabs(e.residuals[1]));
+  EXPECT_LT(std::fabs(tight.residuals[7]), std::fabs(e.residuals[7]));
+
+  // One seed (the fresh-seed check) has no spread of its own: the measured SD stands for both
+  // sides and the spread residuals are 0, so the count stays.
+  Evaluation one = e;
+  one.curve_sd.assign(6, std::nan(""));
+  o.score(one, 1);
+  ASSERT_EQ(one.residuals.size(), 9u);
+  EXPECT_TRUE(IsClose(one.residuals[1], 0.1 / (0.1 * std::sqrt(1 / M + 1.0)), 1e-12));
+  EXPECT_EQ(one.residuals[7], 0.0);
+  EXPECT_EQ(one.residuals[8], 0.0);
+  // A journal entry without the spread cannot be scored by this model (it runs again).
+  Evaluation old = e;
+  old.curve_sd.clear();
+  EXPECT_FALSE(o.scorable(old, 3));
+  EXPECT_TRUE(o.scorable(old, 1));
+  EXPECT_TRUE(o.scorable(e, 3));
+}
+
+TEST(Objective, TwoSetsThatNeverBreakCompareAsEqual) {
+  // Neither side breaks: the pooled share is kept off 0 by half a curve, so the residual is
+  // 0 and finite; all simulated seeds broken against none measured is a large residual.
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.aggregate_seeds=3");
+  MeasuredTarget t = population_target();
+  t.breakage_ratio.assign(5, 1.0);
+  t.breakage_force.assign(5, std::nan(""));
+  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  Evaluation e;
+  e.curve = t.loading;
+  e.curve.insert(e.curve.end(), t.unloading.begin(), t.unloading.end());
+  e.curve_sd.assign(6, 0.1);
+  e.features.assign(kFeatureCount, 0.0);
+  o.score(e, 3);
+  EXPECT_EQ(e.residuals[6], 0.0);
+  EXPECT_TRUE(IsClose(e.objective, 0.0, 1e-12)) << e.objective;
+  e.features[kBrokenShare] = 1.0;
+  o.score(e, 3);
+  // Pooled 3/8: (1 - 0) / sqrt(3/8 * 5/8 * (1/5 + 1/3)) = 2.93.
+  EXPECT_TRUE(IsClose(e.residuals[6], 1.0 / std::sqrt(15.0 / 64.0 * (8.0 / 15.0)), 1e-12));
+}
+
+TEST(Objective, TheSeedsSpreadIsTheirSampleSdAndIsJournaled) {
+  // combine() gives the point-by-point sample SD over the seeds and the broken share; the
+  // journal keeps the SD, so a resumed study scores the candidate as it was scored.
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.aggregate_seeds=2");
+  const MeasuredTarget t = population_target();
+  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  SeedRun a, b;
+  a.loading = {0.0, 0.4, 0.8};
+  a.unloading = {0.0, 0.1, 0.9};
+  b.loading = {0.0, 0.6, 1.0};
+  b.unloading = {0.0, 0.3, 1.0};
+  a.f_max = 1e-5, b.f_max = 2e-5;
+  a.e_el = b.e_el = 1e-12;
+  a.e_pl = b.e_pl = 1e-12;
+  a.breakage_force = 0.5e-5;  // broke
+  b.breakage_force = std::nan("");
+  Candidate cand{{8.0, 0.5}, {1, 2}, "design", {0, 0, 0, 0}};
+  const Evaluation e = o.combine(cand, {a, b});
+  ASSERT_TRUE(e.ok()) << e.reason;
+  ASSERT_EQ(e.curve_sd.size(), 6u);
+  EXPECT_TRUE(IsClose(e.curve_sd[1], std::sqrt(0.02), 1e-12));   // 0.4 and 0.6
+  EXPECT_TRUE(IsClose(e.curve_sd[5], std::sqrt(0.005), 1e-12));  // 0.9 and 1.0
+  EXPECT_EQ(e.features[kBrokenShare], 0.5);
+  EXPECT_TRUE(IsClose(e.features[kFmaxSd], std::sqrt(0.5e-10), 1e-12));
+
+  const std::string path = test_temp("aggfit_calibration_", "spread_journal.h5").string();
+  std::filesystem::remove(path);
+  {
+    Journal j(path, 7, {"bond.strength_factor", "bond.stiffness_factor"}, "test");
+    j.add(o.key(cand), cand, e);
+  }
+  const std::vector<JournalEntry> back = Journal::read(path, nullptr);
+  ASSERT_EQ(back.size(), 1u);
+  const std::vector<double>& sd = back[0].evaluation.curve_sd;
+  ASSERT_EQ(sd.size(), e.curve_sd.size());
+  EXPECT_EQ(std::memcmp(sd.data(), e.curve_sd.data(), sd.size() * sizeof(double)), 0);
+  Evaluation rescored = back[0].evaluation;
+  o.score(rescored, 2);
+  EXPECT_EQ(rescored.objective, e.objective);
 }
 
 }  // namespace

@@ -83,18 +83,25 @@ TEST(DataFile, NoBreakageIsNaNInTheFileAndRatioOneInTheTarget) {
   t.loading = t.unloading = {0, 0.5, 1};
   t.loading_sd = t.unloading_sd = {std::nan(""), std::nan(""), std::nan("")};
   t.loading_count = t.unloading_count = {1, 1, 1};
-  t.names = {"broke", "intact"};
-  t.f_max = {2e-6, 3e-6};
-  t.e_el = {1e-13, 2e-13};
-  t.e_pl = {3e-13, 4e-13};
-  t.breakage_ratio = {0.25, 1.0};
+  t.names = {"broke", "intact", "at_peak"};
+  t.f_max = {2e-6, 3e-6, 4e-6};
+  t.e_el = {1e-13, 2e-13, 3e-13};
+  t.e_pl = {3e-13, 4e-13, 5e-13};
+  // The third broke at its F_max: ratio 1 like the intact one, but a breakage.
+  t.breakage_ratio = {0.25, 1.0, 1.0};
+  t.breakage_force = {0.5e-6, std::nan(""), 4e-6};
   const std::string path = test_temp("aggfit_data_file_", "target.h5").string();
   write_target_file(path, t);
   const TargetLayout layout = read_target_layout(path);
-  ASSERT_EQ(layout.averaged.size(), 2u);
+  ASSERT_EQ(layout.averaged.size(), 3u);
   EXPECT_EQ(layout.averaged[0].breakage_force, 0.25 * 2e-6);
   EXPECT_TRUE(std::isnan(layout.averaged[1].breakage_force));
-  EXPECT_EQ(read_target_file(path).breakage_ratio, t.breakage_ratio);
+  EXPECT_EQ(layout.averaged[2].breakage_force, 4e-6);
+  const MeasuredTarget back = read_target_file(path);
+  EXPECT_EQ(back.breakage_ratio, t.breakage_ratio);
+  EXPECT_TRUE(back.broke(0));
+  EXPECT_FALSE(back.broke(1));
+  EXPECT_TRUE(back.broke(2));
 }
 
 TEST(DataFile, AnotherHdf5FileIsRefusedByName) {
