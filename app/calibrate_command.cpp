@@ -71,6 +71,7 @@ int run_calibrate(const CommonOptions& o) {
     std::ostringstream extra;
     extra.precision(4);
     extra << p.phase;
+    if (cal.objective().options().adaptive()) extra << " K=" << p.seeds;
     if (std::isfinite(p.best))
       extra << ", best " << p.best << " at " << short_params(space, p.best_x);
     progress.update(static_cast<double>(p.done), extra.str());
@@ -88,6 +89,11 @@ int run_calibrate(const CommonOptions& o) {
     params[e.path] = {{"value", e.value},
                       {"std_error", num(e.std_error)},
                       {"ci95", {num(e.ci_low), num(e.ci_high)}},
+                      {"ci95_linearized",
+                       r.posterior ? nlohmann::ordered_json{num(e.linear_low), num(e.linear_high)}
+                                   : nlohmann::ordered_json{num(e.ci_low), num(e.ci_high)}},
+                      {"posterior_median", num(e.posterior_median)},
+                      {"open", {e.open_low, e.open_high}},
                       {"at_bound", e.at_bound},
                       {"undetermined", e.undetermined}};
   j["parameters"] = params;
@@ -101,12 +107,32 @@ int run_calibrate(const CommonOptions& o) {
   j["threads"] = r.threads;
   write_backend(j, r.backend, r.lost_workers, r.lost_runs);
   j["aggregate_seeds"] = r.best_candidate.seeds;
+  {
+    const ObjectiveOptions& oo = cal.objective().options();
+    j["adaptive_seeds"] = {
+        {"on", oo.adaptive()},
+        {"max", oo.max_seeds},
+        {"tolerance", oo.se_tolerance},
+        {"relative_tolerance", oo.se_relative},
+        {"best_candidate", r.best_seeds},
+        {"per_candidate", {{"min", r.seeds_min}, {"mean", r.seeds_mean}, {"max", r.seeds_max}}}};
+  }
   j["flags"] = r.flags;
   j["uncertainty"] = r.uncertainty ? (r.uncertainty_relative ? "relative" : "absolute") : "none";
   j["interval_method"] = r.uncertainty ? r.interval_method : "none";
   j["interval_quantile"] =
       num(r.uncertainty ? r.interval_quantile : std::numeric_limits<double>::quiet_NaN());
   j["correlation"] = r.correlation;
+  {
+    nlohmann::ordered_json samples = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < r.posterior_samples.size(); i += 2)
+      samples.push_back(r.posterior_samples[i]);
+    j["posterior"] = {{"on", r.posterior},
+                      {"evaluations", r.posterior_points},
+                      {"surrogate_error", r.surrogate_error},
+                      {"correlation", r.posterior_correlation},
+                      {"samples", samples}};
+  }
   j["singular_values"] = r.singular_values;
   nlohmann::ordered_json features = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < kFeatureCount && k < r.best.features.size(); ++k)
@@ -154,6 +180,9 @@ int run_calibrate(const CommonOptions& o) {
         r.driver.c_str(), r.evaluations, r.simulated, r.cache_hits, r.wall_seconds, r.threads,
         mpi_ranks_text(r.backend).c_str());
     std::printf("  %s\n", r.termination.c_str());
+    if (cal.objective().options().adaptive())
+      std::printf("  aggregate seeds per candidate %zu to %zu (mean %.2g); %zu at the optimum\n",
+                  r.seeds_min, r.seeds_max, r.seeds_mean, r.best_seeds);
     for (const ParameterEstimate& e : r.parameters)
       std::printf("  %-26s %12.5g   95 %% interval [%.4g, %.4g]%s%s\n", e.path.c_str(), e.value,
                   e.ci_low, e.ci_high, e.undetermined ? "  UNDETERMINED (the search range)" : "",

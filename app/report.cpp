@@ -106,6 +106,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   const JournalEntry* best = nullptr;
   for (const auto& e : entries)
     if (e.evaluation.ok() && e.candidate.phase != "fresh-seed" && e.candidate.phase != "profile" &&
+        e.candidate.phase != "seed" &&
         (best == nullptr || e.evaluation.objective < best->evaluation.objective))
       best = &e;
 
@@ -122,7 +123,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     << escape(t.normalization) << " normalization)</p>";
 
   h << "<h2>Parameters</h2><table><tr><th>parameter</th><th>value</th><th>std. error</th><th>95 % "
-       "interval</th></tr>";
+       "interval</th><th>posterior median</th><th>linearized 95 %</th></tr>";
   if (summary.contains("parameters")) {
     for (auto& [name, p] : summary["parameters"].items()) {
       auto val = [](const json& v) {
@@ -130,7 +131,12 @@ std::string build_report(const std::string& dir, const json* summary_in) {
       };
       h << "<tr><td style='text-align:left'>" << escape(name) << "</td><td>" << val(p["value"])
         << "</td><td>" << val(p["std_error"]) << "</td><td>" << val(p["ci95"][0]) << " … "
-        << val(p["ci95"][1]) << "</td></tr>";
+        << val(p["ci95"][1]) << "</td><td>" << val(p.value("posterior_median", json()))
+        << "</td><td>"
+        << (p.contains("ci95_linearized")
+                ? val(p["ci95_linearized"][0]) + " … " + val(p["ci95_linearized"][1])
+                : std::string("–"))
+        << "</td></tr>";
     }
   } else if (best) {
     for (std::size_t k = 0; k < paths.size(); ++k)
@@ -195,12 +201,15 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     h << "<h2>Measured and simulated curves</h2>" << plot(work, "curves", s);
   }
   if (gp && !entries.empty()) {
-    std::vector<double> idx, obj, running;
+    std::vector<double> idx, obj, running, ks;
     std::vector<std::vector<double>> xs(paths.size());
     double r = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const auto& e = entries[i];
-      if (e.candidate.phase == "profile" || e.candidate.phase == "fresh-seed") continue;
+      // One-seed runs of adaptive seeds are parts of candidates, which are plotted whole.
+      if (e.candidate.phase == "profile" || e.candidate.phase == "fresh-seed" ||
+          e.candidate.phase == "seed")
+        continue;
       idx.push_back(static_cast<double>(idx.size() + 1));
       const double f =
           e.evaluation.ok() ? e.evaluation.objective : std::numeric_limits<double>::quiet_NaN();
@@ -208,18 +217,60 @@ std::string build_report(const std::string& dir, const json* summary_in) {
       if (std::isfinite(f)) r = std::min(r, f);
       running.push_back(r);
       for (std::size_t k = 0; k < paths.size(); ++k) xs[k].push_back(e.candidate.x[k]);
+      ks.push_back(static_cast<double>(e.candidate.seeds.size()));
     }
     const std::string s =
         block("H", {idx, obj, running}) +
         "set logscale y\nset xlabel 'evaluation (canonical order)'\nset ylabel 'objective'\n"
         "plot $H u 1:2 w p pt 7 ps 0.6 t 'candidate', $H u 1:3 w l lw 2 t 'best so far'";
     h << "<h2>Objective over evaluations</h2>" << plot(work, "history", s);
+    // Adaptive seeds (MODEL.md §12a): how many aggregates each candidate got.
+    if (!ks.empty() &&
+        *std::min_element(ks.begin(), ks.end()) != *std::max_element(ks.begin(), ks.end())) {
+      const std::string ks_plot = block("K", {idx, ks}) +
+                                  "set xlabel 'evaluation (canonical order)'\nset ylabel "
+                                  "'aggregate seeds'\nplot $K u 1:2 w p pt 7 ps 0.6 notitle";
+      h << "<h3>Aggregate seeds per candidate (adaptive)</h3>" << plot(work, "seeds", ks_plot);
+    }
     for (std::size_t k = 0; k < paths.size(); ++k) {
       const std::string ps = block("P", {idx, xs[k]}) +
                              "set logscale y\nset xlabel 'evaluation'\nset ylabel '" + paths[k] +
                              "'\nplot $P u 1:2 w lp pt 7 ps 0.5 notitle";
       h << "<h3>" << escape(paths[k]) << " over evaluations</h3>"
         << plot(work, "param" + std::to_string(k), ps);
+    }
+  }
+  // The posterior's corner plot: its samples for every pair of parameters, and each
+  // parameter's marginal density (MODEL.md §12a).
+  if (gp && summary.contains("posterior") && summary["posterior"].value("on", false) &&
+      summary["posterior"].contains("samples") && !summary["posterior"]["samples"].empty()) {
+    const json& smp = summary["posterior"]["samples"];
+    const std::size_t n = paths.size();
+    std::vector<std::vector<double>> cols(n);
+    for (const auto& row : smp)
+      for (std::size_t k = 0; k < n && k < row.size(); ++k)
+        cols[k].push_back(row[k].is_number() ? row[k].get<double>()
+                                             : std::numeric_limits<double>::quiet_NaN());
+    h << "<h2>Posterior (corner plot)</h2><p class='note'>" << smp.size()
+      << " samples of the posterior on the surrogate; "
+      << summary["posterior"].value("evaluations", 0) << " evaluations behind it.</p>";
+    auto positive = [](const std::vector<double>& v) {
+      return !v.empty() && *std::min_element(v.begin(), v.end()) > 0;
+    };
+    for (std::size_t a = 0; a < n; ++a) {
+      const std::string la = positive(cols[a]) ? "set logscale x\n" : "";
+      const std::string m = block("S", {cols[a]}) + la + "set xlabel '" + paths[a] +
+                            "'\nset ylabel 'density'\nplot $S u 1:(1.0) smooth "
+                            "kdensity w l lw 2 notitle";
+      h << "<h3>" << escape(paths[a]) << "</h3>" << plot(work, "marginal" + std::to_string(a), m);
+      for (std::size_t b = a + 1; b < n; ++b) {
+        const std::string lb = positive(cols[b]) ? "set logscale y\n" : "";
+        const std::string c = block("S", {cols[a], cols[b]}) + la + lb + "set xlabel '" + paths[a] +
+                              "'\nset ylabel '" + paths[b] +
+                              "'\nplot $S u 1:2 w p pt 7 ps 0.3 notitle";
+        h << "<h3>" << escape(paths[a]) << " against " << escape(paths[b]) << "</h3>"
+          << plot(work, "corner" + std::to_string(a) + "_" + std::to_string(b), c);
+      }
     }
   }
   if (gp && summary.contains("profiles")) {

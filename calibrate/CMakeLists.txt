@@ -21,8 +21,12 @@ add_library(aggfit_calibrate STATIC
   core/evaluator.cpp
   drivers/nlopt_driver.cpp
   drivers/ceres_driver.cpp
+  drivers/bayes_driver.cpp
   core/calibration.cpp
   core/calibration_schema.cpp
+  bayes/gaussian_process.cpp
+  bayes/metropolis.cpp
+  bayes/posterior.cpp
   sweep/sensitivity.cpp
   sweep/sweep.cpp
   sweep/sweep_schema.cpp

@@ -45,6 +45,8 @@ target_link_libraries(import_cli_test PRIVATE nlohmann_json::nlohmann_json aggfi
 add_dependencies(import_cli_test aggfit)
 aggfit_test(calibration_test calibrate/core/calibration_test.cpp calibrate/schema_test.cpp)
 target_link_libraries(calibration_test PRIVATE aggfit::calibrate)
+aggfit_test(bayes_test calibrate/bayes/bayes_test.cpp)
+target_link_libraries(bayes_test PRIVATE aggfit::calibrate)
 aggfit_test(calibrate_cli_test app/calibrate_cli_test.cpp)
 target_link_libraries(calibrate_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(calibrate_cli_test aggfit)

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "calibrate/bayes/posterior.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
 
@@ -76,6 +77,69 @@ Calibration::Calibration(const Config& config, MeasuredTarget target,
 
 Calibration::~Calibration() = default;
 
+void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<double>& u_best) {
+  // Every evaluation of the fitted objective so far (this run's and a resumed journal's): the
+  // design, the local search, its stencils and the profiles; not the fresh seeds (another
+  // objective) nor the one-seed parts of adaptive candidates.
+  const ParameterSpace& space = objective_->space();
+  const std::size_t n = space.size();
+  std::vector<std::vector<double>> u;
+  std::vector<double> f;
+  for (const JournalEntry& e : journal_->entries()) {
+    const std::string& ph = e.candidate.phase;
+    if (ph == "fresh-seed" || ph == "seed" || !e.evaluation.ok()) continue;
+    Evaluation ev = e.evaluation;
+    objective_->score(ev, e.candidate.seeds.size());  // the weights of this run
+    u.push_back(space.to_unit(e.candidate.x));
+    f.push_back(ev.objective);
+  }
+  // The likelihood exp(-f / s^2), tempered by (1.96 / t)^2: the residual scale s^2 and
+  // Student's t of the linearized intervals (the SD comes from a few curves), so that in the
+  // Gaussian limit both methods give the same interval.
+  const double temper =
+      std::pow(1.959963984540054 / res.interval_quantile, 2) / std::max(res.variance_scale, 1e-300);
+  for (double& v : f) v *= temper;
+  const SurrogatePosterior p = surrogate_posterior(u, f, u_best, 1);
+  if (!p.ok) {
+    res.flags.push_back("no posterior: " + p.why + "; the intervals are linearized");
+    return;
+  }
+  res.posterior = true;
+  res.posterior_points = p.points;
+  res.surrogate_error = p.loo_rms;
+  res.posterior_correlation = p.correlation;
+  for (const auto& smp : p.samples) res.posterior_samples.push_back(space.to_physical(smp));
+  if (res.parameters.size() != n) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    ParameterEstimate& e = res.parameters[i];
+    e.linear_low = e.ci_low, e.linear_high = e.ci_high;
+    e.posterior_median = space.to_physical(i, p.median[i]);
+    e.open_low = p.open_low[i], e.open_high = p.open_high[i];
+    if (e.undetermined) continue;  // the whole range already
+    e.ci_low = space.to_physical(i, p.low[i]);
+    e.ci_high = space.to_physical(i, p.high[i]);
+    if (e.open_low || e.open_high)
+      res.flags.push_back(e.path + ": the posterior reaches the " +
+                          std::string(e.open_low && e.open_high ? "both sides"
+                                      : e.open_low              ? "lower side"
+                                                                : "upper side") +
+                          " of the search range: the interval is open there");
+  }
+  res.interval_method =
+      "posterior: exp(-objective) on a Gaussian-process surrogate of " + std::to_string(p.points) +
+      " evaluations, flat prior on the search box, the likelihood tempered by the residual "
+      "scale and " +
+      (res.interval_dof > 0 ? "Student's t (" + fmt(res.interval_dof) + " degrees of freedom)"
+                            : std::string("the normal quantile (no covariance at the optimum)")) +
+      ", Metropolis 2.5-97.5 % quantiles (surrogate leave-one-out error " + fmt(p.loo_rms) +
+      " near the optimum)";
+  if (p.loo_rms > 1.0)
+    res.flags.push_back("the surrogate's leave-one-out error near the optimum is " +
+                        fmt(p.loo_rms) +
+                        " (objective units, > 1): the posterior intervals are rough; more "
+                        "evaluations near the optimum would sharpen them");
+}
+
 CalibrationResult Calibration::run(
     const std::function<void(const CalibrationProgress&)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -88,6 +152,8 @@ CalibrationResult Calibration::run(
   const std::size_t n = space.size();
 
   std::mutex mutex;
+  double seeds_sum = 0;
+  long seeds_n = 0;
   CalibrationProgress p;
   p.budget = options_.max_evaluations;
   p.best = std::numeric_limits<double>::infinity();
@@ -96,6 +162,12 @@ CalibrationResult Calibration::run(
                       std::lock_guard<std::mutex> lock(mutex);
                       ++p.done;
                       p.phase = c.phase;
+                      p.seeds = c.seeds.size();
+                      if (c.phase != "fresh-seed" && e.ok()) {
+                        res.seeds_min = seeds_n == 0 ? p.seeds : std::min(res.seeds_min, p.seeds);
+                        res.seeds_max = std::max(res.seeds_max, p.seeds);
+                        seeds_sum += static_cast<double>(p.seeds), ++seeds_n;
+                      }
                       if (e.ok() && e.objective < p.best) {
                         p.best = e.objective;
                         p.best_x = c.x;
@@ -117,6 +189,7 @@ CalibrationResult Calibration::run(
     res.objective = d.objective;
     res.best_candidate = {space.to_physical(d.u), options_.seeds, "local", {1, 0, 0, 0}};
     res.best = evaluator_->evaluate({res.best_candidate})[0];  // cached: its curve
+    res.best_seeds = res.best.seeds;
     // 1-D profiles through the optimum and fresh seeds: one parallel batch.
     std::vector<Candidate> batch;
     if (!res.stopped) {
@@ -190,6 +263,7 @@ CalibrationResult Calibration::run(
         }
       }
       for (double& c : cov) c *= s2;
+      res.variance_scale = s2;
       res.correlation.assign(n * n, 0.0);
       for (std::size_t i = 0; i < n; ++i)
         for (std::size_t j = 0; j < n; ++j) {
@@ -265,12 +339,14 @@ CalibrationResult Calibration::run(
       if (!res.stopped)
         res.flags.push_back("no uncertainty: a finite-difference simulation at the optimum failed");
     }
+    if (!res.stopped) posterior_intervals(res, d.u);
     for (ParameterEstimate& e : res.parameters) {
       e.at_bound = e.unit < 0.01 || e.unit > 0.99;
       if (e.at_bound)
         res.flags.push_back(e.path + ": at a bound of the search range (" + fmt(e.value) + ")");
     }
   }
+  res.seeds_mean = seeds_n > 0 ? seeds_sum / static_cast<double>(seeds_n) : 0.0;
   res.simulated = evaluator_->stats().simulated;
   res.cache_hits = evaluator_->stats().cache_hits;
   res.failed = evaluator_->stats().failed;

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,11 @@ struct ParameterEstimate {
   double ci_low = 0, ci_high = 0;
   bool at_bound = false;
   bool undetermined = false;
+  // The linearized interval (the Jacobian's covariance), kept beside the posterior's when that
+  // is the one reported; and the posterior median (NaN without a posterior).
+  double linear_low = 0, linear_high = 0;
+  double posterior_median = std::numeric_limits<double>::quiet_NaN();
+  bool open_low = false, open_high = false;  // the posterior reaches the search range's side
 };
 
 struct CalibrationResult {
@@ -49,8 +55,15 @@ struct CalibrationResult {
   bool uncertainty_relative = false;  // residuals not scaled by a measured SD
   double interval_quantile = 1.96;    // Student's t of the 95 % intervals
   double interval_dof = 0;            // its degrees of freedom
+  double variance_scale = 1;          // s^2 of the residuals (relative fits, fresh seeds)
   std::string interval_method;        // how the intervals were made, for summary.json
   std::vector<double> correlation;    // n x n
+  // The posterior on the surrogate of the evaluations (calibrate/bayes/posterior.hpp).
+  bool posterior = false;
+  std::size_t posterior_points = 0;
+  double surrogate_error = 0;  // its leave-one-out RMS near the optimum, objective units
+  std::vector<double> posterior_correlation;
+  std::vector<std::vector<double>> posterior_samples;  // physical, thinned (corner plot)
   std::vector<double> singular_values;
   std::vector<std::string> flags;  // identifiability and other warnings
   // Per parameter: physical values and objectives along the 1-D profile.
@@ -58,6 +71,10 @@ struct CalibrationResult {
   std::vector<std::int64_t> fresh_seeds;
   std::vector<double> fresh_objective;
   int evaluations = 0;  // requested by the driver
+  // Aggregate seeds per evaluated candidate (all phases but the fresh seeds): with adaptive
+  // seeds they differ; min, mean, max, and those of the best candidate.
+  std::size_t seeds_min = 0, seeds_max = 0, best_seeds = 0;
+  double seeds_mean = 0;
   long simulated = 0, cache_hits = 0, failed = 0;
   std::size_t journal_loaded = 0;
   double wall_seconds = 0;
@@ -73,6 +90,7 @@ struct CalibrationProgress {
   double best = 0;  // best objective so far
   std::vector<double> best_x;
   std::string phase;
+  std::size_t seeds = 0;  // of the candidate just evaluated
 };
 
 class Calibration {
@@ -95,6 +113,9 @@ class Calibration {
   const Journal& journal() const { return *journal_; }
 
  private:
+  // The posterior on a surrogate of the journal's evaluations: intervals, correlations, flags.
+  void posterior_intervals(CalibrationResult& res, const std::vector<double>& u_best);
+
   std::unique_ptr<Objective> objective_;
   std::unique_ptr<Journal> journal_;
   std::unique_ptr<Evaluator> evaluator_;

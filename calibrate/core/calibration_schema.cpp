@@ -23,9 +23,21 @@ SchemaNode calibration_schema_section() {
                 number("initial", dim::kNone, 0.0, Rule::any(),
                        "start (SI); 0 = the centre of the box in the search space")}),
           text("driver", "global+local",
-               "global+local, ceres, or nlopt:ALGORITHM (any NLopt name)"),
+               "global+local, bayes, ceres, or nlopt:ALGORITHM (any NLopt name)"),
           integer("aggregate_seeds", 1, Rule::closed(1, 1000),
                   "aggregates per candidate (common random numbers: the same for all)"),
+          section(
+              "adaptive_seeds",
+              "more aggregates where the objective's Monte-Carlo error is large (MODEL.md §12a)",
+              {
+                  integer("max", 0, Rule::closed(0, 1000),
+                          "most seeds a candidate gets, one at a time (0: off; at least "
+                          "aggregate_seeds)"),
+                  number("tolerance", dim::kNone, 1.0, Rule::positive(),
+                         "jackknife standard error of the objective that is enough"),
+                  number("relative_tolerance", dim::kNone, 0.05, Rule::nonnegative(),
+                         "... or this share of the objective, if larger"),
+              }),
           integer("first_seed", 1, Rule::closed(0, 9.007199254740992e15),
                   "aggregate.seed of the first; the others count up"),
           integer("fresh_seeds", 3, Rule::closed(0, 1000),
@@ -83,6 +95,16 @@ SchemaNode calibration_schema_section() {
                   integer("starts", 1, Rule::closed(1, 1000),
                           "ceres driver: runs from the start and a Sobol design, at once"),
               }),
+          section("bayes", "bayes driver (MODEL.md §12a, docs/calibration.md)",
+                  {
+                      integer("initial", 0, Rule::closed(0, 1e6),
+                              "Sobol design points first (0: 4 (n + 1))"),
+                      integer("batch", 4, Rule::closed(1, 1e4),
+                              "candidates chosen per round, run at once (results do not depend "
+                              "on the threads)"),
+                      integer("pool", 2048, Rule::closed(16, 1e6),
+                              "Sobol points the batches are chosen from"),
+                  }),
           section("global", "global+local driver",
                   {
                       choice("design", "sobol", {"sobol", "latin-hypercube"}, "global design"),

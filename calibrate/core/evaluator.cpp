@@ -13,6 +13,81 @@ Evaluator::Evaluator(const Objective& objective, Journal& journal, const std::at
 
 std::vector<Evaluation> Evaluator::evaluate(const std::vector<Candidate>& batch,
                                             const OnEvaluated& on_evaluated) {
+  return objective_.options().adaptive() ? evaluate_adaptive(batch, on_evaluated)
+                                         : evaluate_plain(batch, on_evaluated);
+}
+
+std::vector<Evaluation> Evaluator::evaluate_adaptive(const std::vector<Candidate>& batch,
+                                                     const OnEvaluated& on_evaluated) {
+  const std::size_t G = objective_.target().grid.size();
+  std::vector<Candidate> current = batch;  // their seeds grow
+  std::vector<Evaluation> out(batch.size());
+  std::vector<bool> open(batch.size(), true);
+  // A finite-difference stencil compares its points: they keep common seeds, so all of the
+  // batch gets another seed when one of them needs it.
+  bool common = false;
+  for (const Candidate& c : batch) common |= c.phase == "jacobian";
+  for (;;) {
+    // The open candidates' seeds as one-seed candidates, each once; cached ones are free.
+    std::vector<Candidate> singles;
+    std::map<std::uint64_t, std::size_t> index;
+    std::vector<std::vector<std::size_t>> of(batch.size());
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      if (!open[i]) continue;
+      for (std::int64_t seed : current[i].seeds) {
+        Candidate one{current[i].x, {seed}, "seed", current[i].order};
+        const std::uint64_t key = objective_.key(one);
+        auto [it, added] = index.emplace(key, singles.size());
+        if (added) singles.push_back(std::move(one));
+        of[i].push_back(it->second);
+      }
+    }
+    const std::vector<Evaluation> runs = evaluate_plain(singles, {});
+    std::vector<bool> more(batch.size(), false);
+    bool any = false;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      if (!open[i]) continue;
+      std::vector<SeedRun> r;
+      Evaluation abandoned;
+      for (std::size_t s : of[i]) {
+        const RunStatus st = runs[s].status;
+        if (st == RunStatus::kCancelled || st == RunStatus::kLost) abandoned = runs[s];
+        r.push_back(Objective::seed_run_of(runs[s], G));
+      }
+      if (abandoned.status != RunStatus::kNotRun) {
+        out[i] = abandoned;  // not journaled: a resumed study runs it again
+        open[i] = false;
+        continue;
+      }
+      out[i] = objective_.combine(current[i], r);
+      more[i] = !stopped() && current[i].phase != "fresh-seed" &&
+                objective_.needs_more_seeds(current[i], out[i], r);
+      any |= more[i];
+    }
+    if (!any) break;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      if (!open[i]) continue;
+      const bool grow = more[i] || (common && out[i].ok() &&
+                                    current[i].seeds.size() < objective_.options().max_seeds);
+      if (grow)
+        current[i].seeds.push_back(current[i].seeds.back() + 1);
+      else
+        open[i] = false;
+    }
+  }
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    // The candidate as evaluated, under its final seeds, for reports; its runs are in the
+    // journal already as one-seed entries.
+    const RunStatus st = out[i].status;
+    if (st != RunStatus::kCancelled && st != RunStatus::kLost && current[i].seeds.size() > 1)
+      journal_.add(objective_.key(current[i]), current[i], out[i]);
+    if (on_evaluated) on_evaluated(i, current[i], out[i]);
+  }
+  return out;
+}
+
+std::vector<Evaluation> Evaluator::evaluate_plain(const std::vector<Candidate>& batch,
+                                                  const OnEvaluated& on_evaluated) {
   std::vector<Evaluation> out(batch.size());
   std::vector<std::size_t> todo;
   std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (index, first index of its key)

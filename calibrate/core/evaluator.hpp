@@ -38,7 +38,11 @@ class Evaluator {
   Evaluator(const Evaluator&) = delete;
   Evaluator& operator=(const Evaluator&) = delete;
 
-  // Results in batch order. May be called concurrently (multi-start drivers).
+  // Results in batch order. May be called concurrently (multi-start drivers). With adaptive
+  // seeds (ObjectiveOptions::adaptive) a candidate's seeds run as one-seed candidates of their
+  // own, each journaled as it finishes, and the candidate gets one more seed at a time while
+  // its objective's standard error is too large; its evaluation is then of the seeds it got
+  // (the journal holds it under those seeds), and `on_evaluated` is called when it is final.
   std::vector<Evaluation> evaluate(const std::vector<Candidate>& batch,
                                    const OnEvaluated& on_evaluated = {});
   // Candidates run at once (threads, or the worker ranks' threads).
@@ -59,6 +63,10 @@ class Evaluator {
   EvaluatorStats stats_;
 
  private:
+  std::vector<Evaluation> evaluate_plain(const std::vector<Candidate>& batch,
+                                         const OnEvaluated& on_evaluated);
+  std::vector<Evaluation> evaluate_adaptive(const std::vector<Candidate>& batch,
+                                            const OnEvaluated& on_evaluated);
   const std::atomic<bool>* stop_;
 };
 

@@ -82,6 +82,7 @@ std::vector<JournalEntry> read_file(const std::string& path, std::uint64_t* conf
     // A journal of an aggfit with fewer features: the missing ones are unknown (NaN).
     e.evaluation.features.resize(kFeatureCount, std::nan(""));
     e.evaluation.wall_seconds = wall[i];
+    e.evaluation.seeds = e.candidate.seeds.size();
     out.push_back(std::move(e));
   }
   return out;

@@ -135,6 +135,14 @@ ObjectiveOptions ObjectiveOptions::from_config(const Config& c) {
   o.spread_weight = c.number(p + "spread_weight");
   o.broken_share_weight = c.number(p + "broken_share_weight");
   o.seeds = static_cast<std::size_t>(c.integer("calibration.aggregate_seeds"));
+  const std::string a = "calibration.adaptive_seeds.";
+  o.max_seeds = static_cast<std::size_t>(c.integer(a + "max"));
+  o.se_tolerance = c.number(a + "tolerance");
+  o.se_relative = c.number(a + "relative_tolerance");
+  if (o.max_seeds != 0 && o.max_seeds < o.seeds)
+    throw ConfigError(a + "max: " + std::to_string(o.max_seeds) +
+                      " is below calibration.aggregate_seeds (" + std::to_string(o.seeds) +
+                      "); 0 turns adaptive seeds off");
   return o;
 }
 
@@ -268,6 +276,7 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
   Evaluation e;
   const std::size_t G = target_.grid.size();
   e.curve.assign(2 * G, 0.0);
+  e.seeds = runs.size();
   for (const SeedRun& s : runs) e.wall_seconds += s.wall_seconds;
   for (const SeedRun& s : runs)
     if (!s.error.empty()) {  // the first failing seed, in seed order
@@ -428,6 +437,56 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
   double s = 0;
   for (double r : e.residuals) s += r * r;
   e.objective = 0.5 * s;
+}
+
+double Objective::seed_standard_error(const Candidate& c, const std::vector<SeedRun>& runs) const {
+  const std::size_t K = runs.size();
+  if (K < 3 || c.seeds.size() != K) return std::numeric_limits<double>::infinity();
+  std::vector<double> f;
+  for (std::size_t j = 0; j < K; ++j) {
+    Candidate cj = c;
+    cj.seeds.erase(cj.seeds.begin() + static_cast<long>(j));
+    std::vector<SeedRun> rj = runs;
+    rj.erase(rj.begin() + static_cast<long>(j));
+    const Evaluation e = combine(cj, rj);
+    if (!e.ok()) return std::numeric_limits<double>::infinity();
+    f.push_back(e.objective);
+  }
+  const double m = mean(f);
+  double s = 0;
+  for (double v : f) s += (v - m) * (v - m);
+  return std::sqrt(static_cast<double>(K - 1) / static_cast<double>(K) * s);
+}
+
+bool Objective::needs_more_seeds(const Candidate& c, const Evaluation& e,
+                                 const std::vector<SeedRun>& runs) const {
+  if (!o_.adaptive() || !e.ok() || c.seeds.size() >= o_.max_seeds) return false;
+  const double se = seed_standard_error(c, runs);
+  return !(se <= std::max(o_.se_tolerance, o_.se_relative * std::fabs(e.objective)));
+}
+
+SeedRun Objective::seed_run_of(const Evaluation& e, std::size_t grid_size) {
+  SeedRun s;
+  s.wall_seconds = e.wall_seconds;
+  if (!e.ok()) {
+    s.error = e.reason.empty() ? e.status_text() : e.reason;
+    return s;
+  }
+  const std::size_t G = grid_size;
+  s.loading.assign(e.curve.begin(), e.curve.begin() + static_cast<long>(G));
+  s.unloading.assign(e.curve.begin() + static_cast<long>(G),
+                     e.curve.begin() + static_cast<long>(2 * G));
+  const std::vector<double>& f = e.features;
+  s.f_max = f[0];
+  s.e_el = f[1];
+  s.e_pl = f[2];
+  s.breakage_ratio = f[4];
+  s.intact = f[5];
+  s.breakage_force = f[6];
+  s.kinetic_to_work = f[7];
+  s.unrelaxed_holds = f[8];
+  s.drift = f[9];
+  return s;
 }
 
 std::uint64_t Objective::key(const Candidate& c) const {

@@ -33,7 +33,13 @@ struct ObjectiveOptions {
   double ep_over_eel_weight = 0, breakage_weight = 0, fmax_weight = 0;
   double spread_weight = 1, broken_share_weight = 1;  // population only
   std::size_t seeds = 1;  // aggregates per fitted candidate (the spread residuals need two)
+  // Adaptive seeds (MODEL.md §12a, calibration.adaptive_seeds): a candidate gets one more seed
+  // at a time, up to max_seeds, while the jackknife standard error of its objective over its
+  // seeds exceeds max(tolerance, relative_tolerance x objective). max_seeds 0: off.
+  std::size_t max_seeds = 0;
+  double se_tolerance = 1.0, se_relative = 0.05;
   bool population() const { return model == "population"; }
+  bool adaptive() const { return max_seeds > seeds; }
   static ObjectiveOptions from_config(const Config& c);
 };
 
@@ -78,6 +84,7 @@ struct Evaluation {
   std::vector<double> curve_sd;
   std::vector<double> features = std::vector<double>(kFeatureCount, 0.0);  // means over seeds
   double wall_seconds = 0;
+  std::size_t seeds = 0;  // aggregate seeds combined (adaptive seeds: those it got)
   bool cached = false;
   bool ok() const { return status == RunStatus::kOk; }
   void set_status(RunStatus s, std::string why = "") {
@@ -125,6 +132,16 @@ class Objective {
   // Whether a journaled evaluation of `seed_count` seeds has what score needs (a journal from
   // before the population objective lacks the spreads: its candidates run again).
   bool scorable(const Evaluation& e, std::size_t seed_count) const;
+
+  // The jackknife standard error of a candidate's objective over its seeds' runs (leave one
+  // seed out, score the rest): the Monte-Carlo error of the objective. Infinite below three
+  // seeds or if a leave-one-out combination fails.
+  double seed_standard_error(const Candidate& c, const std::vector<SeedRun>& runs) const;
+  // Whether an evaluated candidate should get another seed (adaptive seeds).
+  bool needs_more_seeds(const Candidate& c, const Evaluation& e,
+                        const std::vector<SeedRun>& runs) const;
+  // A one-seed evaluation as the run it was made of (exact: combine of one run copies it).
+  static SeedRun seed_run_of(const Evaluation& e, std::size_t grid_size);
 
   std::size_t residual_count() const { return residual_count_; }
   // Journal key: config (model part), data grid, parameter values and seeds.

@@ -1,9 +1,10 @@
 // Calibration drivers (MODEL.md §12): nlopt:<ALGORITHM> (multi-start, each start its own
 // optimizer, run at the same time), ceres (bounded trust-region least squares with a parallel
-// finite-difference Jacobian) and global+local (a space-filling design in parallel, then the
-// best points refined). All work in the unit box; every simulation goes through the
-// Evaluator. Budgets count every requested candidate, cached or not, so a resumed study makes
-// exactly the decisions of an uninterrupted one.
+// finite-difference Jacobian), global+local (a space-filling design in parallel, then the
+// best points refined) and bayes (a design, then batches chosen on a Gaussian-process
+// surrogate where they inform the posterior most; MODEL.md §12a). All work in the unit box; every
+// simulation goes through the Evaluator. Budgets count every requested candidate, cached or not, so
+// a resumed study makes exactly the decisions of an uninterrupted one.
 #pragma once
 
 #include <atomic>
@@ -35,6 +36,8 @@ struct DriverOptions {
   int design_points = 12, refine = 1;
   std::string local = "ceres";
   std::uint64_t design_seed = 1;
+  // bayes: design points (0: 4 (n + 1)), candidates per batch, the candidate pool's size
+  int bayes_initial = 0, bayes_batch = 4, bayes_pool = 2048;
   // Validates names (driver, NLopt algorithm): throws ConfigError naming the key.
   static DriverOptions from_config(const Config& c);
 };

@@ -30,4 +30,7 @@ Evaluation evaluate_point(const DriverContext& ctx, const std::vector<double>& u
 
 inline constexpr double kPenalty = 1e30;
 
+// driver: bayes (calibrate/drivers/bayes_driver.cpp).
+DriverResult run_bayes(const DriverContext& ctx);
+
 }  // namespace aggfit::detail

@@ -32,10 +32,14 @@ DriverOptions DriverOptions::from_config(const Config& c) {
   o.refine = static_cast<int>(c.integer("calibration.global.refine"));
   o.local = c.text("calibration.global.local");
   o.design_seed = static_cast<std::uint64_t>(c.integer("calibration.global.seed"));
+  o.bayes_initial = static_cast<int>(c.integer("calibration.bayes.initial"));
+  o.bayes_batch = static_cast<int>(c.integer("calibration.bayes.batch"));
+  o.bayes_pool = static_cast<int>(c.integer("calibration.bayes.pool"));
   auto check_method = [](const std::string& m, const std::string& key) {
     if (m == "ceres") return;
     if (m.rfind("nlopt:", 0) != 0)
-      throw ConfigError(key + ": '" + m + "': expected global+local, ceres or nlopt:ALGORITHM");
+      throw ConfigError(key + ": '" + m +
+                        "': expected global+local, bayes, ceres or nlopt:ALGORITHM");
     const std::string name = m.substr(6);
     const int a = static_cast<int>(nlopt_algorithm_from_string(name.c_str()));
     if (a < 0)
@@ -46,7 +50,8 @@ DriverOptions DriverOptions::from_config(const Config& c) {
                         " needs gradients, which a DEM objective does not "
                         "have; use an LN_ or GN_ algorithm");
   };
-  if (o.driver != "global+local") check_method(o.driver, "calibration.driver");
+  if (o.driver != "global+local" && o.driver != "bayes")
+    check_method(o.driver, "calibration.driver");
   check_method(o.local, "calibration.global.local");
   if (o.driver == "global+local" && o.design_points >= o.max_evaluations)
     throw ConfigError("calibration.global.points: " + std::to_string(o.design_points) +
@@ -176,6 +181,7 @@ DriverResult multi_start(const DriverContext& ctx, const std::string& method,
 
 DriverResult run_driver(const DriverContext& ctx) {
   const DriverOptions& o = ctx.options;
+  if (o.driver == "bayes") return detail::run_bayes(ctx);
   const std::size_t n = ctx.objective.space().size();
   const std::vector<double> initial = ctx.objective.space().initial_unit();
   if (o.driver == "global+local") {

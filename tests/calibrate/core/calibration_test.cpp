@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 
 #include "calibrate/core/journal.hpp"
 #include "calibrate/schema.hpp"
@@ -529,6 +530,166 @@ TEST(Objective, TheSeedsSpreadIsTheirSampleSdAndIsJournaled) {
   Evaluation rescored = back[0].evaluation;
   o.score(rescored, 2);
   EXPECT_EQ(rescored.objective, e.objective);
+}
+
+// Adaptive seeds (MODEL.md §12a): the small problem against four other aggregates.
+const MeasuredTarget& four_curve_target() {
+  static const MeasuredTarget t =
+      simulated_target(Config::from_yaml(kSmall, "small.yaml", aggfit_schema()), {11, 12, 13, 14},
+                       40, "fixed-reference");
+  return t;
+}
+
+Config adaptive(std::size_t max, double tolerance) {
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.aggregate_seeds=3");
+  c.apply_override("calibration.adaptive_seeds.max=" + std::to_string(max));
+  std::ostringstream t;
+  t.precision(17);
+  t << tolerance;
+  c.apply_override("calibration.adaptive_seeds.tolerance=" + t.str());
+  c.apply_override("calibration.adaptive_seeds.relative_tolerance=0");
+  return c;
+}
+
+TEST(AdaptiveSeeds, ACandidateGetsSeedsUntilItsErrorIsSmallOrTheCapAndTheBitsOfOneRun) {
+  const Candidate a{{5.0, 0.3}, {1, 2, 3}, "design", {0, 0, 0, 0}};
+  const Candidate b{{20.0, 1.0}, {1, 2, 3}, "design", {0, 1, 0, 0}};
+  const std::string path = test_temp("aggfit_adaptive_", "journal.h5").string();
+  std::filesystem::remove(path);
+  const Config c = adaptive(5, 1e-12);  // never small enough: the cap
+  const Objective o(c, ParameterSpace::from_config(c), four_curve_target(),
+                    ObjectiveOptions::from_config(c));
+  std::vector<Evaluation> first;
+  {
+    Journal j(path, o.config_hash(), {"bond.strength_factor", "bond.stiffness_factor"}, "test");
+    auto ev = openmp_evaluator()(o, j, 2, nullptr);
+    first = ev->evaluate({a, b});
+    // Five seeds each, one at a time, every one a simulation of its own.
+    EXPECT_EQ(ev->stats().simulated, 10);
+    std::size_t seed_entries = 0;
+    for (const JournalEntry& e : j.entries()) seed_entries += e.candidate.phase == "seed";
+    EXPECT_EQ(seed_entries, 10u);
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_TRUE(first[i].ok()) << first[i].reason;
+    EXPECT_EQ(first[i].seeds, 5u);
+    // Bitwise the candidate run on seeds 1-5 at once: the one-seed runs combine exactly.
+    Candidate whole = i == 0 ? a : b;
+    whole.seeds = {1, 2, 3, 4, 5};
+    const Evaluation direct = o.evaluate(whole);
+    EXPECT_EQ(std::memcmp(&direct.objective, &first[i].objective, sizeof(double)), 0);
+    ASSERT_EQ(direct.curve.size(), first[i].curve.size());
+    EXPECT_EQ(std::memcmp(direct.curve.data(), first[i].curve.data(),
+                          direct.curve.size() * sizeof(double)),
+              0);
+  }
+  {
+    // Resumed: everything from the journal, the same bits.
+    Journal j(path, o.config_hash(), {"bond.strength_factor", "bond.stiffness_factor"}, "test");
+    auto ev = openmp_evaluator()(o, j, 1, nullptr);
+    const std::vector<Evaluation> again = ev->evaluate({a, b});
+    EXPECT_EQ(ev->stats().simulated, 0);
+    for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(again[i].objective, first[i].objective);
+  }
+  {
+    // A tolerance every candidate meets: no seed beyond the three.
+    const Config loose = adaptive(5, 1e12);
+    const Objective ol(loose, ParameterSpace::from_config(loose), four_curve_target(),
+                       ObjectiveOptions::from_config(loose));
+    Journal j("", ol.config_hash(), {"bond.strength_factor", "bond.stiffness_factor"}, "test");
+    auto ev = openmp_evaluator()(ol, j, 2, nullptr);
+    for (const Evaluation& e : ev->evaluate({a, b})) EXPECT_EQ(e.seeds, 3u);
+  }
+}
+
+TEST(AdaptiveSeeds, AStencilKeepsCommonSeedsWhereADesignDoesNot) {
+  // Two candidates whose standard errors at three seeds straddle the tolerance: in a design
+  // batch only the noisier gets a fourth seed; in a finite-difference stencil both do, so the
+  // stencil's differences stay on common aggregates.
+  Candidate a{{5.0, 0.3}, {1, 2, 3}, "design", {0, 0, 0, 0}};
+  Candidate b{{20.0, 1.0}, {1, 2, 3}, "design", {0, 1, 0, 0}};
+  const Config probe = adaptive(4, 1.0);
+  const Objective op(probe, ParameterSpace::from_config(probe), four_curve_target(),
+                     ObjectiveOptions::from_config(probe));
+  auto runs_of = [&](const Candidate& c) {
+    std::vector<SeedRun> r;
+    for (std::size_t k = 0; k < c.seeds.size(); ++k) r.push_back(op.run_seed(c, k));
+    return r;
+  };
+  const double sa = op.seed_standard_error(a, runs_of(a));
+  const double sb = op.seed_standard_error(b, runs_of(b));
+  ASSERT_TRUE(std::isfinite(sa) && std::isfinite(sb));
+  ASSERT_NE(sa, sb);
+  const Config c = adaptive(4, std::sqrt(sa * sb));  // between the two
+  const Objective o(c, ParameterSpace::from_config(c), four_curve_target(),
+                    ObjectiveOptions::from_config(c));
+  const std::size_t noisier = sa > sb ? 0 : 1;
+  for (const char* phase : {"design", "jacobian"}) {
+    a.phase = b.phase = phase;
+    Journal j("", o.config_hash(), {"bond.strength_factor", "bond.stiffness_factor"}, "test");
+    auto ev = openmp_evaluator()(o, j, 2, nullptr);
+    const std::vector<Evaluation> e = ev->evaluate({a, b});
+    ASSERT_TRUE(e[0].ok() && e[1].ok());
+    EXPECT_EQ(e[noisier].seeds, 4u) << phase;
+    EXPECT_EQ(e[1 - noisier].seeds, std::string(phase) == "jacobian" ? 4u : 3u) << phase;
+  }
+  // The cap below the fitted seeds is refused by name.
+  Config bad = adaptive(2, 1.0);
+  try {
+    ObjectiveOptions::from_config(bad);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& ex) {
+    EXPECT_NE(std::string(ex.what()).find("calibration.adaptive_seeds.max"), std::string::npos);
+  }
+}
+
+TEST(Calibration, BayesDriverPosteriorIsNeverOfZeroWidthAndHoldsTheTruthOrSaysSo) {
+  // driver: bayes on the small problem's exact twin (data from aggregates 1 and 2, fitted on
+  // the same two: the objective is 0 at the truth N = 8, Nsf = 0.5): a design of 12, then
+  // batches of 4 chosen on the surrogate, 28 candidates in all. The intervals are the
+  // posterior's (MODEL.md §12a): never of zero width, the truth inside or the parameter
+  // flagged; bitwise the same at one and two threads (the batches do not depend on the
+  // threads). Whether they cover the truth when the fit's aggregates are not the data's is
+  // the coverage study's question (bench/, docs/calibration.md), not a test's.
+  static const MeasuredTarget twin2 = simulated_target(
+      Config::from_yaml(kSmall, "small.yaml", aggfit_schema()), {1, 2}, 40, "fixed-reference");
+  auto run = [](int threads) {
+    Config c = Config::from_yaml(std::string(kSmall) + "  driver: bayes\n  max_evaluations: 28\n",
+                                 "small.yaml", aggfit_schema());
+    c.apply_override("calibration.aggregate_seeds=2");
+    c.apply_override("calibration.profile_points=0");
+    c.apply_override("calibration.fresh_seeds=0");
+    c.apply_override("calibration.bayes.initial=12");
+    Calibration cal(c, twin2, "", threads);
+    CalibrationResult r = cal.run();
+    std::size_t bayes = 0;
+    for (const JournalEntry& e : cal.journal().entries()) bayes += e.candidate.phase == "bayes";
+    EXPECT_EQ(bayes, 16u);
+    return r;
+  };
+  const CalibrationResult r = run(2);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.evaluations, 28);
+  ASSERT_TRUE(r.posterior) << (r.flags.empty() ? "" : r.flags.back());
+  EXPECT_EQ(r.interval_method.rfind("posterior", 0), 0u) << r.interval_method;
+  const double truth[] = {8.0, 0.5};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const ParameterEstimate& e = r.parameters[k];
+    std::printf("  %s = %.4g, posterior [%.4g, %.4g], median %.4g, linearized [%.4g, %.4g]\n",
+                e.path.c_str(), e.value, e.ci_low, e.ci_high, e.posterior_median, e.linear_low,
+                e.linear_high);
+    EXPECT_LT(e.ci_low, e.ci_high);
+    bool flagged = false;
+    for (const auto& f : r.flags) flagged |= f.find(e.path) != std::string::npos;
+    EXPECT_TRUE((truth[k] >= e.ci_low && truth[k] <= e.ci_high) || flagged) << e.path;
+  }
+  const CalibrationResult one = run(1);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(one.parameters[k].value, r.parameters[k].value);
+    EXPECT_EQ(one.parameters[k].ci_low, r.parameters[k].ci_low);
+    EXPECT_EQ(one.parameters[k].ci_high, r.parameters[k].ci_high);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,130 @@
+// Coverage study (MODEL.md §12a, issue 18): repeated twin calibrations with truths drawn inside
+// the search box and measured aggregates the fit never saw. For each driver it prints the
+// fraction of 95 % intervals that hold the truth (per parameter), the median interval width
+// (decades, the parameters are on log scales) and the evaluations used. Not a test: the
+// figures are statistics of a few dozen calibrations, documented in docs/calibration.md.
+//
+//   coverage [repetitions=12] [particles=60] [evaluations=24] [threads=2]
+//   [drivers=global+local,bayes]
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/bench_util.hpp"
+#include "calibrate/core/calibration.hpp"
+#include "calibrate/core/design.hpp"
+#include "calibrate/schema.hpp"
+#include "engine/config/config.hpp"
+
+using namespace aggfit;
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repetitions = argc > 1 ? std::atoi(argv[1]) : 12;
+  const int particles = argc > 2 ? std::atoi(argv[2]) : 60;
+  const int evaluations = argc > 3 ? std::atoi(argv[3]) : 24;
+  const int threads = argc > 4 ? std::atoi(argv[4]) : 2;
+  std::vector<std::string> drivers;
+  {
+    std::stringstream in(argc > 5 ? argv[5] : "global+local,bayes");
+    std::string d;
+    while (std::getline(in, d, ',')) drivers.push_back(d);
+  }
+  // The box: N in [4, 40], Nsf in [0.2, 2]; the truths are Sobol points of its inner half (in
+  // log space), so no truth sits on a bound.
+  const double lo[] = {4, 0.2}, hi[] = {40, 2};
+  const std::string base =
+      "aggregate: {structure: random, particle_count: " + std::to_string(particles) +
+      "}\n"
+      "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0, "
+      "inertial_limit: 0, force_balance: 0}, equilibrate: {kinetic_tolerance: 1e-10}}\n"
+      "calibration:\n"
+      "  parameters:\n"
+      "    - {path: bond.strength_factor, lower: 4, upper: 40, scale: log}\n"
+      "    - {path: bond.stiffness_factor, lower: 0.2, upper: 2, scale: log}\n"
+      "  aggregate_seeds: 3\n"
+      "  max_evaluations: " +
+      std::to_string(evaluations) +
+      "\n"
+      "  profile_points: 0\n"
+      "  fresh_seeds: 0\n"
+      "  global: {points: " +
+      std::to_string(std::max(4, evaluations / 2)) + ", refine: 1, local: ceres}\n";
+  std::printf("machine: %s, %u hardware threads\n", bench::cpu_model().c_str(),
+              static_cast<unsigned>(omp_get_num_procs()));
+  std::printf(
+      "model: random aggregates of %d particles, 50 nm; data: 5 aggregates (seeds 1000 + 10 r "
+      "...), fit on seeds 1-3; %d truths; %d evaluations per calibration\n",
+      particles, repetitions, evaluations);
+  const Design truths = sobol(repetitions, 2, 1);
+  for (const std::string& driver : drivers) {
+    std::vector<int> covered(2, 0), covered_linear(2, 0);
+    std::vector<std::vector<double>> width(2);
+    std::vector<double> evals;
+    int done = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repetitions; ++r) {
+      double truth[2];
+      for (int k = 0; k < 2; ++k)
+        truth[k] = std::pow(10.0, std::log10(lo[k]) + (0.25 + 0.5 * truths[r][k]) *
+                                                          (std::log10(hi[k]) - std::log10(lo[k])));
+      Config c =
+          Config::from_yaml(base + "  driver: " + driver + "\n", "coverage", aggfit_schema());
+      c.apply_override("bond.strength_factor=" + num(truth[0]));
+      c.apply_override("bond.stiffness_factor=" + num(truth[1]));
+      std::vector<std::int64_t> data_seeds;
+      for (int k = 0; k < 5; ++k) data_seeds.push_back(1000 + 10 * r + k);
+      const MeasuredTarget target = simulated_target(c, data_seeds, 40, "fixed-reference");
+      Calibration cal(c, target, "", threads);
+      const CalibrationResult res = cal.run();
+      if (!res.found || res.parameters.size() != 2) continue;
+      ++done;
+      evals.push_back(static_cast<double>(res.simulated));
+      std::printf("  %-12s truth N %.3g Nsf %.3g:", driver.c_str(), truth[0], truth[1]);
+      for (int k = 0; k < 2; ++k) {
+        const ParameterEstimate& e = res.parameters[static_cast<std::size_t>(k)];
+        covered[k] += truth[k] >= e.ci_low && truth[k] <= e.ci_high;
+        const double ll = res.posterior ? e.linear_low : e.ci_low;
+        const double lh = res.posterior ? e.linear_high : e.ci_high;
+        covered_linear[k] += truth[k] >= ll && truth[k] <= lh;
+        width[k].push_back(std::log10(e.ci_high / e.ci_low));
+        std::printf("  %.3g [%.3g, %.3g] (lin. [%.3g, %.3g])", e.value, e.ci_low, e.ci_high, ll,
+                    lh);
+      }
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf(
+        "%s: %d calibrations in %.0f s; coverage of the 95 %% intervals: N %d/%d, Nsf %d/%d "
+        "(linearized: N %d/%d, Nsf %d/%d); median width N %.2f, Nsf %.2f decades; median "
+        "simulated candidates %.0f\n",
+        driver.c_str(), done, wall, covered[0], done, covered[1], done, covered_linear[0], done,
+        covered_linear[1], done, median(width[0]), median(width[1]), median(evals));
+  }
+  return 0;
+}
