@@ -3,9 +3,12 @@
 # (data/measured/synthetic-silica-300: made with N = 25, Nsf = 1 on aggregate seeds 101-105;
 # the calibration uses its own seeds 1-3, so it never sees those aggregates). The curves are
 # normalized by fixed references (the set's mean h_max and F_max), which keeps the absolute
-# force scale that the stiffness needs. A Sobol design in parallel, then Ceres from the best
-# point; about 2 minutes on 2 cores. Measured: N = 34.9 [19.1, 63.5], Nsf = 1.04 [0.91, 1.18]
-# (README: the fit depends on the aggregate realization, and the report flags it).
+# force scale that the stiffness needs. The population objective (MODEL.md §12a), the bayes
+# driver (a Sobol design of 12, then rounds of 4 candidates chosen on a Gaussian-process
+# surrogate), the posterior's 95 % intervals; about 15 minutes on 2 cores. Measured (README):
+# N = 41.2 [35.1, 60.3], Nsf = 1.21 [0.85, 2.11]: the truth's N is outside, and the report
+# flags the dependence on the aggregate realization (three seeds are too few for this mixed
+# population; `adaptive_seeds: {max: 8}` gives candidates more where it matters).
 aggregate:
   structure: random
   particle_count: 300
@@ -18,9 +21,9 @@ calibration:
   parameters:
     - {path: bond.strength_factor, lower: 3, upper: 300, scale: log}
     - {path: bond.stiffness_factor, lower: 0.1, upper: 10, scale: log}
-  driver: global+local
+  driver: bayes
   aggregate_seeds: 3
   max_evaluations: 30
   profile_points: 5
   fresh_seeds: 2
-  global: {design: sobol, points: 8, refine: 1, local: ceres}
+  bayes: {initial: 12, batch: 4}

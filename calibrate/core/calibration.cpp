@@ -179,7 +179,9 @@ CalibrationResult Calibration::run(
   res.termination = d.termination;
   res.found = d.found;
   res.stopped = stop_ && stop_->load();
-  if (d.termination == "evaluation budget used" || d.termination == "nlopt MAXEVAL_REACHED")
+  // (The bayes driver spends its whole budget by design.)
+  if (options_.driver != "bayes" &&
+      (d.termination == "evaluation budget used" || d.termination == "nlopt MAXEVAL_REACHED"))
     res.flags.push_back(
         "the local search used its whole evaluation budget: the optimum may not be "
         "converged (raise calibration.max_evaluations)");
