@@ -123,6 +123,8 @@ int run_calibrate(const CommonOptions& o) {
   j["interval_quantile"] =
       num(r.uncertainty ? r.interval_quantile : std::numeric_limits<double>::quiet_NaN());
   j["correlation"] = r.correlation;
+  j["residual_correlation"] = r.residual_correlation;
+  j["independent_share"] = r.independent_share;
   {
     nlohmann::ordered_json samples = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < r.posterior_samples.size(); i += 2)

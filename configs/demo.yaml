@@ -6,9 +6,9 @@
 # force scale that the stiffness needs. The population objective (MODEL.md §12a), the bayes
 # driver (a Sobol design of 12, then rounds of 4 candidates chosen on a Gaussian-process
 # surrogate), the posterior's 95 % intervals; about 15 minutes on 2 cores. Measured (README):
-# N = 41.2 [35.1, 60.3], Nsf = 1.21 [0.85, 2.11]: the truth's N is outside, and the report
-# flags the dependence on the aggregate realization (three seeds are too few for this mixed
-# population; `adaptive_seeds: {max: 8}` gives candidates more where it matters).
+# N = 41.2 [21.9, 268], Nsf = 1.21 [0.63, 4.58]: both hold the truth, widely (the curve's
+# residuals are correlated, and three seeds are too few for this mixed population;
+# `adaptive_seeds: {max: 8}` gives candidates more where it matters).
 aggregate:
   structure: random
   particle_count: 300

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <boost/math/distributions/students_t.hpp>
 #include <chrono>
 #include <cmath>
@@ -50,6 +51,26 @@ double extrapolated(const Parameter& p, double u) {
 }
 
 }  // namespace
+
+// The lag-1 autocorrelation of the curve's residuals, within each branch (its mean removed),
+// pooled over the branches; 0 for fewer than three points.
+double lag1_correlation(const std::vector<double>& r, std::size_t n_load, std::size_t n_unload) {
+  double num = 0, den = 0;
+  std::size_t begin = 0;
+  for (std::size_t len : {n_load, n_unload}) {
+    if (len >= 3 && begin + len <= r.size()) {
+      double m = 0;
+      for (std::size_t i = begin; i < begin + len; ++i) m += r[i];
+      m /= static_cast<double>(len);
+      for (std::size_t i = begin; i < begin + len; ++i) {
+        den += (r[i] - m) * (r[i] - m);
+        if (i + 1 < begin + len) num += (r[i] - m) * (r[i + 1] - m);
+      }
+    }
+    begin += len;
+  }
+  return den > 0 ? num / den : 0.0;
+}
 
 Calibration::Calibration(const Config& config, const std::string& config_dir,
                          const std::string& journal_path, int threads,
@@ -119,10 +140,10 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
     e.ci_low = space.to_physical(i, p.low[i]);
     e.ci_high = space.to_physical(i, p.high[i]);
     if (e.open_low || e.open_high)
-      res.flags.push_back(e.path + ": the posterior reaches the " +
+      res.flags.push_back(e.path + ": the posterior reaches " +
                           std::string(e.open_low && e.open_high ? "both sides"
-                                      : e.open_low              ? "lower side"
-                                                                : "upper side") +
+                                      : e.open_low              ? "the lower side"
+                                                                : "the upper side") +
                           " of the search range: the interval is open there");
   }
   res.interval_method =
@@ -262,6 +283,29 @@ CalibrationResult Calibration::run(
           res.flags.push_back("intervals widened by " + fmt(std::sqrt(s2_fresh / s2)) +
                               "x for the scatter between aggregates (fresh seeds)");
           s2 = s2_fresh;
+        }
+      }
+      // Neighbouring points of a curve are not independent (a curve is smooth on the scale
+      // of its grid), so half the sum of squares over them counts too much information: with
+      // the lag-1 correlation rho of the residuals at the optimum, the curve's n points carry
+      // as much as n (1 - rho) / (1 + rho) independent ones would (AR(1)), and the variance
+      // scale grows by the inverse of the independent share of all residuals.
+      {
+        const double nl = static_cast<double>(objective_->loading_residuals());
+        const double nu = static_cast<double>(objective_->unloading_residuals());
+        const double rho =
+            std::clamp(lag1_correlation(res.best.residuals, objective_->loading_residuals(),
+                                        objective_->unloading_residuals()),
+                       0.0, 0.98);
+        res.residual_correlation = rho;
+        if (rho > 0 && m > 0) {
+          const double share = ((nl + nu) * (1 - rho) / (1 + rho) + (m - nl - nu)) / m;
+          res.independent_share = share;
+          s2 /= share;
+          res.flags.push_back("intervals widened by " + fmt(std::sqrt(1 / share)) +
+                              "x for the correlation of neighbouring residuals (lag-1 " + fmt(rho) +
+                              ": the curve's " + fmt(nl + nu) + " points count as " +
+                              fmt((nl + nu) * (1 - rho) / (1 + rho)) + ")");
         }
       }
       for (double& c : cov) c *= s2;

@@ -25,6 +25,12 @@ SchemaNode calibration_schema_section();
 // one degree of freedom, that of one).
 double student_t95(double dof);
 
+// The lag-1 autocorrelation of a residual vector's curve part: the loading branch's n_load
+// residuals, then the unloading's n_unload, each with its mean removed, pooled; 0 for fewer
+// than three points. The calibration's intervals count a curve of n points as n (1 - rho) /
+// (1 + rho) independent ones (AR(1)).
+double lag1_correlation(const std::vector<double>& r, std::size_t n_load, std::size_t n_unload);
+
 struct ParameterEstimate {
   std::string path;
   double value = 0;      // physical
@@ -56,8 +62,11 @@ struct CalibrationResult {
   double interval_quantile = 1.96;    // Student's t of the 95 % intervals
   double interval_dof = 0;            // its degrees of freedom
   double variance_scale = 1;          // s^2 of the residuals (relative fits, fresh seeds)
-  std::string interval_method;        // how the intervals were made, for summary.json
-  std::vector<double> correlation;    // n x n
+  // The lag-1 correlation of the curve's residuals at the optimum and the share of the
+  // residuals that count as independent (the variance scale is divided by it).
+  double residual_correlation = 0, independent_share = 1;
+  std::string interval_method;      // how the intervals were made, for summary.json
+  std::vector<double> correlation;  // n x n
   // The posterior on the surrogate of the evaluations (calibrate/bayes/posterior.hpp).
   bool posterior = false;
   std::size_t posterior_points = 0;

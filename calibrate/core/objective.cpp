@@ -159,8 +159,8 @@ Objective::Objective(Config base, ParameterSpace space, MeasuredTarget target, O
   const bool has_sd = target_.curves() >= 2;
   scaled_by_sd_ = o_.use_sd && has_sd;
   for (std::size_t g = 0; g < target_.grid.size(); ++g) {
-    if (o_.loading_weight > 0 && fitted(false, g)) ++residual_count_;
-    if (o_.unloading_weight > 0 && fitted(true, g)) ++residual_count_;
+    if (o_.loading_weight > 0 && fitted(false, g)) ++residual_count_, ++loading_residuals_;
+    if (o_.unloading_weight > 0 && fitted(true, g)) ++residual_count_, ++unloading_residuals_;
   }
   std::vector<double> ep, br;
   for (std::size_t k = 0; k < target_.curves(); ++k) {

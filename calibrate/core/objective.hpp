@@ -144,6 +144,9 @@ class Objective {
   static SeedRun seed_run_of(const Evaluation& e, std::size_t grid_size);
 
   std::size_t residual_count() const { return residual_count_; }
+  // The curve's residuals among them: the loading branch's first, then the unloading's.
+  std::size_t loading_residuals() const { return loading_residuals_; }
+  std::size_t unloading_residuals() const { return unloading_residuals_; }
   // Journal key: config (model part), data grid, parameter values and seeds.
   std::uint64_t key(const Candidate& c) const;
   std::uint64_t config_hash() const { return config_hash_; }
@@ -166,7 +169,7 @@ class Objective {
   ParameterSpace space_;
   MeasuredTarget target_;
   ObjectiveOptions o_;
-  std::size_t residual_count_ = 0;
+  std::size_t residual_count_ = 0, loading_residuals_ = 0, unloading_residuals_ = 0;
   std::uint64_t config_hash_ = 0, target_hash_ = 0;
   bool scaled_by_sd_ = false;
   bool aggregate_depends_on_parameters_ = false;

@@ -14,6 +14,7 @@
 #include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/random.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/close.hpp"
@@ -175,6 +176,29 @@ TEST(Calibration, StudentsTQuantileIsTheTablesToSevenDigits) {
   EXPECT_NEAR(student_t95(30), 2.042272, 1e-6);
   EXPECT_NEAR(student_t95(1e9), 1.959964, 1e-6);
   EXPECT_EQ(student_t95(0), student_t95(1)) << "no scale estimate: the widest the formula says";
+}
+
+TEST(Calibration, TheLagOneCorrelationOfAnAr1SeriesIsItsCoefficient) {
+  // x_i = rho x_(i-1) + e_i with rho = 0.8 over 4,000 points in two branches: the estimate is
+  // within 0.03 (its standard error is about sqrt((1 - rho^2) / n) = 0.01); white noise gives
+  // |rho| < 0.05; a branch mean is removed (a constant offset is not a correlation).
+  Random g(11);
+  auto normal = [&] {
+    return std::sqrt(-2 * std::log(1 - g.uniform())) * std::cos(2 * M_PI * g.uniform());
+  };
+  std::vector<double> ar, white;
+  for (int b = 0; b < 2; ++b) {
+    double x = 0;
+    for (int i = 0; i < 2000; ++i) {
+      x = 0.8 * x + normal();
+      ar.push_back(x + 5.0 * b);
+      white.push_back(normal() + 3.0);
+    }
+  }
+  ar.push_back(100.0);  // a feature residual after the curve: not part of it
+  EXPECT_NEAR(lag1_correlation(ar, 2000, 2000), 0.8, 0.03);
+  EXPECT_LT(std::fabs(lag1_correlation(white, 2000, 2000)), 0.05);
+  EXPECT_EQ(lag1_correlation({1.0, 2.0}, 2, 0), 0.0);
 }
 
 TEST(Calibration, AParameterTheCurveDoesNotSeeIsUndeterminedNotExact) {
