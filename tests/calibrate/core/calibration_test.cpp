@@ -371,42 +371,6 @@ TEST(Calibration, BadConfigsNameTheKey) {
             std::string::npos);
 }
 
-TEST(Objective, ResidualsByHandAndPointsFewCurvesReach) {
-  // Three grid points; the last is reached by one curve of five (the end of a fixed-reference
-  // grid): it must not enter, or its floor-sized scale would dominate the objective.
-  MeasuredTarget t;
-  t.normalization = "per-curve";
-  t.grid = {0.0, 0.5, 1.0};
-  t.loading = {0.0, 0.5, 0.9};
-  t.loading_sd = {0.0, 0.1, std::nan("")};
-  t.loading_count = {5, 5, 1};
-  t.unloading = {0.0, 0.2, 1.0};
-  t.unloading_sd = {0.0, 0.1, 0.1};
-  t.unloading_count = {5, 5, 5};
-  for (int k = 0; k < 5; ++k) {
-    t.names.push_back("c" + std::to_string(k));
-    t.f_max.push_back(1e-5);
-    t.e_el.push_back(1e-12);
-    t.e_pl.push_back(1e-12);
-    t.breakage_ratio.push_back(1.0);
-  }
-  // The mean model (before version 0.11): the measured spread on both sides.
-  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
-  c.apply_override("calibration.objective.model=mean");
-  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
-  ASSERT_EQ(o.residual_count(), 5u);  // loading 0 and 0.5; unloading 0, 0.5, 1
-  Evaluation e;
-  e.curve = {0.0, 0.6, 0.5, 0.0, 0.2, 1.0};  // loading off by 0.1 at 0.5 only
-  o.score(e, 1);
-  // n = 5 points, loading branch 2 of them: w = sqrt(5 / (2 * 2)); scale = max(0.1, floor)
-  // x sqrt(1/5 + 1/1). Unloading matches.
-  const double r = std::sqrt(5.0 / 4.0) * 0.1 / (0.1 * std::sqrt(1.2));
-  ASSERT_EQ(e.residuals.size(), 5u);
-  EXPECT_TRUE(IsClose(e.residuals[1], r, 1e-12));
-  EXPECT_TRUE(IsClose(e.objective, 0.5 * r * r, 1e-12));
-  EXPECT_TRUE(o.scaled_by_sd());
-}
-
 // Five measured curves, two of which broke (one of them at its F_max: ratio 1, but broken), on
 // three grid points; SD 0.1 everywhere the curves reach.
 MeasuredTarget population_target() {
@@ -428,6 +392,30 @@ MeasuredTarget population_target() {
     t.breakage_force.push_back(k == 0 ? 0.5e-5 : (k == 1 ? 1e-5 : std::nan("")));
   }
   return t;
+}
+
+TEST(Objective, ResidualsByHandAndPointsFewCurvesReach) {
+  // Three grid points; the last is reached by one curve of five (the end of a fixed-reference
+  // grid): it must not enter, or its floor-sized scale would dominate the objective.
+  MeasuredTarget t = population_target();
+  t.loading_sd = {0.0, 0.1, std::nan("")};
+  t.loading_count = {5, 5, 1};
+  t.unloading_sd = {0.0, 0.1, 0.1};
+  // The mean model (before version 0.11): the measured spread on both sides.
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.objective.model=mean");
+  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  ASSERT_EQ(o.residual_count(), 5u);  // loading 0 and 0.5; unloading 0, 0.5, 1
+  Evaluation e;
+  e.curve = {0.0, 0.6, 0.5, 0.0, 0.2, 1.0};  // loading off by 0.1 at 0.5 only
+  o.score(e, 1);
+  // n = 5 points, loading branch 2 of them: w = sqrt(5 / (2 * 2)); scale = max(0.1, floor)
+  // x sqrt(1/5 + 1/1). Unloading matches.
+  const double r = std::sqrt(5.0 / 4.0) * 0.1 / (0.1 * std::sqrt(1.2));
+  ASSERT_EQ(e.residuals.size(), 5u);
+  EXPECT_TRUE(IsClose(e.residuals[1], r, 1e-12));
+  EXPECT_TRUE(IsClose(e.objective, 0.5 * r * r, 1e-12));
+  EXPECT_TRUE(o.scaled_by_sd());
 }
 
 TEST(Objective, PopulationResidualsAreWelchsTwoSampleStatisticsByHand) {
