@@ -13,8 +13,9 @@ Evaluator::Evaluator(const Objective& objective, Journal& journal, const std::at
 
 std::vector<Evaluation> Evaluator::evaluate(const std::vector<Candidate>& batch,
                                             const OnEvaluated& on_evaluated) {
-  return objective_.options().adaptive() ? evaluate_adaptive(batch, on_evaluated)
-                                         : evaluate_plain(batch, on_evaluated);
+  // Adaptive seeds judge a candidate by its objective against data: a sweep has none.
+  const bool adaptive = objective_.options().adaptive() && objective_.target().curves() > 0;
+  return adaptive ? evaluate_adaptive(batch, on_evaluated) : evaluate_plain(batch, on_evaluated);
 }
 
 std::vector<Evaluation> Evaluator::evaluate_adaptive(const std::vector<Candidate>& batch,
