@@ -18,29 +18,13 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
+#include "calibrate/bayes/metropolis.hpp"
 #include "calibrate/core/calibration.hpp"
 #include "calibrate/core/design.hpp"
 #include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 
 using namespace aggfit;
-
-namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::atoi(argv[1]) : 12;
@@ -93,8 +77,8 @@ int main(int argc, char** argv) {
                                                           (std::log10(hi[k]) - std::log10(lo[k])));
       Config c =
           Config::from_yaml(base + "  driver: " + driver + "\n", "coverage", aggfit_schema());
-      c.apply_override("bond.strength_factor=" + num(truth[0]));
-      c.apply_override("bond.stiffness_factor=" + num(truth[1]));
+      c.set_number("bond.strength_factor", truth[0]);
+      c.set_number("bond.stiffness_factor", truth[1]);
       std::vector<std::int64_t> data_seeds;
       for (int k = 0; k < 5; ++k) data_seeds.push_back(1000 + 10 * r + k);
       const MeasuredTarget target = simulated_target(c, data_seeds, 40, "fixed-reference");
@@ -124,7 +108,8 @@ int main(int argc, char** argv) {
         "(linearized: N %d/%d, Nsf %d/%d); median width N %.2f, Nsf %.2f decades; median "
         "simulated candidates %.0f\n",
         driver.c_str(), done, wall, covered[0], done, covered[1], done, covered_linear[0], done,
-        covered_linear[1], done, median(width[0]), median(width[1]), median(evals));
+        covered_linear[1], done, quantile(width[0], 0.5), quantile(width[1], 0.5),
+        quantile(evals, 0.5));
   }
   return 0;
 }

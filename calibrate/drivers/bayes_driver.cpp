@@ -100,6 +100,7 @@ DriverResult run_bayes(const DriverContext& ctx) {
         const double a = std::exp(-(fhat - f_min)) * std::sqrt(gp.variance(candidates[i]));
         if (a > best_a) best_a = a, best_i = i;
       }
+      if (best_a < 0) break;  // every point of the pool has been evaluated
       chosen.push_back(candidates[best_i]);
       // Kriging believer: the chosen point enters the surrogate at its predicted value, so
       // the next choice goes where the surrogate is still unsure.
@@ -107,6 +108,10 @@ DriverResult run_bayes(const DriverContext& ctx) {
       g.push_back(gp.mean(candidates[best_i]));
       candidates.erase(candidates.begin() + static_cast<long>(best_i));
       gp = GaussianProcess(x, g, h);
+    }
+    if (chosen.empty()) {
+      r.termination = "the candidate pool is exhausted (raise calibration.bayes.pool)";
+      break;
     }
     run_batch(chosen, 1, round, "bayes");
   }

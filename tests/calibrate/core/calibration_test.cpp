@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <sstream>
 
 #include "calibrate/core/journal.hpp"
 #include "calibrate/schema.hpp"
@@ -556,10 +555,7 @@ Config adaptive(std::size_t max, double tolerance) {
   Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
   c.apply_override("calibration.aggregate_seeds=3");
   c.apply_override("calibration.adaptive_seeds.max=" + std::to_string(max));
-  std::ostringstream t;
-  t.precision(17);
-  t << tolerance;
-  c.apply_override("calibration.adaptive_seeds.tolerance=" + t.str());
+  c.set_number("calibration.adaptive_seeds.tolerance", tolerance);
   c.apply_override("calibration.adaptive_seeds.relative_tolerance=0");
   return c;
 }
