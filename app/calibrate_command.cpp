@@ -52,11 +52,16 @@ int run_calibrate(const CommonOptions& o) {
       return mpi::WorkerStudy{cal, &cal->objective(), cal->threads()};
     });
   const Config config = load_config(o);
-  OutputDir out(o.output);
+  OutputDir out(o.output, lock_mode(o.wait));
   const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
   Calibration cal(config, config_dir, journal, threads_of(config), StopSignals::flag(),
                   mpi::backend({o.worker_timeout}));
-  write_target_file((std::filesystem::path(o.output) / "target.h5").string(),
+  // target.h5 belongs with the summary: into a directory that already holds a finished
+  // calibration's it goes with the new summary at commit, so a run killed on the way leaves
+  // the earlier result whole. Into a new directory it is written now, for aggfit report on
+  // the running calibration.
+  const bool finished_before = std::filesystem::exists(out.final_path("summary.json"));
+  write_target_file(finished_before ? out.stage("target.h5") : out.final_path("target.h5"),
                     cal.objective().target());
 
   std::optional<StopSignals> stop_signals(std::in_place);

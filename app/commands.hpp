@@ -1,9 +1,12 @@
 // The aggfit subcommands. Each returns the process exit code (0 success, 2 usage or config
-// error, 3 data error, 4 simulation failure); errors are printed by main().
+// error, 3 data error, 4 simulation failure, 5 output or I/O error, 130 stopped by a signal);
+// errors are printed by main().
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "engine/io/output_dir.hpp"
 
 namespace aggfit::cli {
 
@@ -16,6 +19,7 @@ struct CommonOptions {
   int threads = 0;                // --threads (0: from config)
   bool progress = true;           // --no-progress disables it
   double worker_timeout = 0;      // --worker-timeout (calibrate, sweep under MPI; 0: automatic)
+  bool wait = false;              // --wait: wait for another run's lock on -o instead of failing
 };
 
 // `aggfit import FILE... -o DIR`: the config is optional (--config).
@@ -27,7 +31,12 @@ struct ImportCommandOptions {
   std::string format;                // --format (empty: from config)
   std::vector<std::string> exclude;  // --exclude NAME
   bool json = false;
+  bool wait = false;  // --wait
 };
+
+inline OutputDir::Lock lock_mode(bool wait) {
+  return wait ? OutputDir::Lock::kWait : OutputDir::Lock::kExclusive;
+}
 
 int run_simulate(const CommonOptions& options);
 int run_generate(const CommonOptions& options);

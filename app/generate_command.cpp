@@ -28,7 +28,7 @@ void add_structure(nlohmann::ordered_json& j, const AggregateStructure& s, const
 
 int run_generate(const CommonOptions& o) {
   const Config config = load_config(o);
-  OutputDir out(o.output);
+  OutputDir out(o.output, lock_mode(o.wait));
   Progress progress("generate", 1.0, "", o.progress);
   const auto t0 = std::chrono::steady_clock::now();
   const Aggregate a =
@@ -44,6 +44,7 @@ int run_generate(const CommonOptions& o) {
     h5.write_attribute("/aggregate", "coordination_number", s.coordination_number);
     h5.write_attribute("/", "aggfit_command", "generate");
     h5.write_attribute("/", "config", config.to_yaml());
+    h5.close();
   }
   out.write_text("config.resolved.yaml", config.to_yaml());
   nlohmann::ordered_json j;

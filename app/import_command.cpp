@@ -32,7 +32,7 @@ int run_import(const ImportCommandOptions& o) {
   const ImportResult r = import_curves(o.files, options);
   const Dataset& ds = r.dataset;
 
-  OutputDir out(o.output);
+  OutputDir out(o.output, lock_mode(o.wait));
   write_data_file(out.stage("data.h5"), r);
   out.write_text("config.resolved.yaml", config.to_yaml());
 

@@ -112,7 +112,7 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   const Config config = load_config(o);
   const auto t0 = std::chrono::steady_clock::now();
   Aggregate aggregate;
-  OutputDir out(o.output);
+  OutputDir out(o.output, lock_mode(o.wait));
   Progress progress("indent", 100.0, "%", o.progress);
   if (!aggregate_file.empty()) {
     aggregate = load_aggregate(aggregate_file);
@@ -123,7 +123,6 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   }
   namespace fs = std::filesystem;
   const fs::path partial = fs::path(out.path()) / "run.partial.h5";
-  const fs::path partial_tmp = fs::path(out.path()) / ".run.partial.h5.tmp";
   auto last_partial = std::chrono::steady_clock::now();
   const IndentationResult r =
       run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {
@@ -137,8 +136,8 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
         progress.update(100.0 * f, extra);
         const auto now = std::chrono::steady_clock::now();
         if (now - last_partial > std::chrono::seconds(3)) {
-          write_run_h5(partial_tmp.string(), config, aggregate, so_far, false);
-          fs::rename(partial_tmp, partial);  // atomic: a reader sees the old or the new file
+          // Atomic (Hdf5File::close): a reader sees the old or the new file.
+          write_run_h5(partial.string(), config, aggregate, so_far, false);
           last_partial = now;
         }
       });
@@ -157,8 +156,8 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
                 r.structure.particle_count, r.bonds_initial,
                 static_cast<unsigned long long>(r.steps), r.time_step, r.time_step_source.c_str(),
                 wall);
-    std::printf("  F_max %.4g N, h_max %.4g nm; E_el %.4g J, E_pl %.4g J, Ep/Eel %.4g\n", r.max_force,
-                r.max_displacement * 1e9, r.energies.elastic, r.energies.plastic,
+    std::printf("  F_max %.4g N, h_max %.4g nm; E_el %.4g J, E_pl %.4g J, Ep/Eel %.4g\n",
+                r.max_force, r.max_displacement * 1e9, r.energies.elastic, r.energies.plastic,
                 r.energies.plastic_over_elastic());
     if (r.breakage.found)
       std::printf("  breakage at %.4g N (h/hmax %.3f)\n", r.breakage.force,

@@ -1,12 +1,15 @@
 // aggfit: calibrate DEM models of nanostructured aggregates against nanoindentation.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/commands.hpp"
 #include "app/report.hpp"
 #include "calibrate/mpi/cluster.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/suggest.hpp"
 
 #ifndef AGGFIT_VERSION
 #define AGGFIT_VERSION "unknown"
@@ -22,6 +25,8 @@ void add_common(CLI::App* cmd, aggfit::cli::CommonOptions& o) {
   cmd->add_option("--threads", o.threads, "OpenMP threads (overrides parallel.threads)")
       ->check(CLI::Range(1, 1024));
   cmd->add_flag("!--no-progress", o.progress, "do not show progress on stderr");
+  cmd->add_flag("--wait", o.wait,
+                "if another aggfit run is writing to the output directory, wait for it");
 }
 
 // Studies that spread over MPI ranks (docs/cluster.md).
@@ -29,7 +34,63 @@ void add_mpi(CLI::App* cmd, aggfit::cli::CommonOptions& o) {
   cmd->add_option("--worker-timeout", o.worker_timeout,
                   "under MPI: seconds without an answer before a worker rank is declared lost "
                   "(default: automatic)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            char* end = nullptr;
+            const double t = std::strtod(v.c_str(), &end);
+            return end != v.c_str() && *end == '\0' && t > 0 && t < 1e9
+                       ? ""
+                       : "--worker-timeout: must be a number of seconds > 0";
+          },
+          "SECONDS"));
+}
+
+// A command-line error in one line, in aggfit's words, with the closest command or option
+// when a word is misspelt ("did you mean").
+std::string usage_error(CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  std::vector<std::string> commands;
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+    commands.push_back(c->get_name());
+  const CLI::App* command = nullptr;
+  for (int k = 1; k < argc && !command; ++k) {
+    const std::string word = argv[k];
+    if (word.empty() || word[0] == '-') continue;
+    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (c->get_name() == word) command = c;
+    if (!command) {
+      const std::string best = aggfit::closest(word, commands);
+      std::string all;
+      for (const auto& c : commands) all += (all.empty() ? "" : ", ") + c;
+      return "aggfit: unknown command '" + word + "'" +
+             (best.empty() ? "" : " (did you mean '" + best + "'?)") + "; the commands are " + all;
+    }
+    break;
+  }
+  if (command) {
+    std::vector<std::string> options;
+    for (const CLI::Option* o : command->get_options()) {
+      for (const auto& n : o->get_lnames()) options.push_back("--" + n);
+      for (const auto& n : o->get_snames()) options.push_back("-" + n);
+    }
+    for (int k = 1; k < argc; ++k) {
+      std::string word = argv[k];
+      if (word.size() < 2 || word[0] != '-' || word == "--") continue;
+      if (const auto eq = word.find('='); eq != std::string::npos) word.resize(eq);
+      if (std::find(options.begin(), options.end(), word) != options.end()) continue;
+      if (word == "--help" || word == "-h" || word == "--version") continue;
+      const std::string best = aggfit::closest(word, options);
+      return "aggfit " + command->get_name() + ": unknown option '" + word + "'" +
+             (best.empty() ? "" : " (did you mean '" + best + "'?)") + "; aggfit " +
+             command->get_name() + " --help lists them";
+    }
+  }
+  std::string what = e.what();
+  for (char& c : what)
+    if (c == '\n') c = ' ';
+  while (!what.empty() && what.back() == ' ') what.pop_back();
+  if (what == "A subcommand is required") what = "a command is required (aggfit --help lists them)";
+  return std::string("aggfit") + (command ? " " + command->get_name() : "") +
+         ": usage error: " + what;
 }
 
 }  // namespace
@@ -92,6 +153,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "hysitron-txt", "hysitron-hld", "csv"}));
   imp->add_option("--exclude", import.exclude, "leave the curve NAME out of the mean (repeatable)");
   imp->add_flag("--json", import.json, "print the summary JSON to stdout");
+  imp->add_flag("--wait", import.wait,
+                "if another aggfit run is writing to the output directory, wait for it");
 
   aggfit::cli::CommonOptions synthesize;
   CLI::App* syn = app.add_subcommand(
@@ -118,8 +181,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "%s\n", usage_error(app, e, argc, argv).c_str());
+    return 2;
   }
 
   if (aggfit::mpi::active() && !cal->parsed() && !swp->parsed()) {
@@ -150,6 +214,9 @@ int main(int argc, char** argv) {
   } catch (const aggfit::SimulationDiverged& e) {
     std::fprintf(stderr, "aggfit: simulation failed: %s\n", e.what());
     return 4;
+  } catch (const aggfit::IoError& e) {
+    std::fprintf(stderr, "aggfit: output error: %s\n", e.what());
+    return 5;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "aggfit: error: %s\n", e.what());
     return 4;

@@ -1,11 +1,15 @@
 #include "app/report.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -44,19 +48,66 @@ std::string g(double v) {
   return b;
 }
 
-bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+namespace {
 
-// Runs a gnuplot script whose data blocks are inline; returns the SVG (empty on failure).
+std::string gnuplot_on_path() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  std::size_t at = 0;
+  while (at <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', at), dirs.size());
+    const std::string dir = end > at ? dirs.substr(at, end - at) : ".";
+    const std::string exe = dir + "/gnuplot";
+    if (::access(exe.c_str(), X_OK) == 0) return exe;
+    at = end + 1;
+  }
+  return "";
+}
+
+}  // namespace
+
+bool have_gnuplot() { return !gnuplot_on_path().empty(); }
+
+ScratchDir::ScratchDir() {
+  std::string tmpl = (fs::temp_directory_path() / "aggfit_plots_XXXXXX").string();
+  if (!::mkdtemp(tmpl.data()))
+    throw IoError(tmpl + ": cannot make a scratch directory: " + std::strerror(errno));
+  path_ = tmpl;
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
 std::string plot(const fs::path& work, const std::string& name, const std::string& script) {
-  const fs::path gp = work / (name + ".gp"), svg = work / (name + ".svg");
-  std::ofstream(gp)
-      << "set terminal svg size 720,420 dynamic noenhanced font 'sans,11'\nset output '"
-      << svg.string() << "'\n"
-      << script << "\n";
-  const std::string cmd =
-      "gnuplot '" + gp.string() + "' 2>'" + (work / (name + ".err")).string() + "'";
-  if (std::system(cmd.c_str()) != 0) return "";
-  std::ifstream in(svg);
+  const std::string exe = gnuplot_on_path();
+  if (exe.empty()) return "";
+  {
+    std::ofstream gp(work / (name + ".gp"));
+    gp << "set terminal svg size 720,420 dynamic noenhanced font 'sans,11'\nset output '" << name
+       << ".svg'\n"
+       << script << "\n";
+    if (!gp) return "";
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, work.c_str());
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  const std::string err = name + ".err";
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  std::string arg0 = "gnuplot", arg1 = name + ".gp";
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return "";
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "";
+  std::ifstream in(work / (name + ".svg"));
   std::stringstream ss;
   ss << in.rdbuf();
   std::string s = ss.str();
@@ -85,6 +136,47 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using namespace html;
+
+// summary.json as read: a value that is missing, null or of another type reads as NaN (a
+// calibration writes null for what it could not estimate), never as an exception.
+double number(const json& v) {
+  return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+double number_at(const json& v, std::size_t i) {
+  return v.is_array() && i < v.size() ? number(v[i]) : std::numeric_limits<double>::quiet_NaN();
+}
+std::string text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
+// Keeps of summary.json what has the layout the report reads (app/calibrate_command.cpp) and
+// drops the rest, so that an edited, truncated or older summary still gives a report.
+json sanitized(json s) {
+  if (!s.is_object()) return json::object();
+  auto keep_if = [&](const char* key, auto ok) {
+    if (s.contains(key) && !ok(s[key])) s.erase(key);
+  };
+  auto objects_of = [](const json& v) {
+    if (!v.is_object()) return false;
+    for (const auto& [k, e] : v.items())
+      if (!e.is_object()) return false;
+    return true;
+  };
+  keep_if("parameters", objects_of);
+  keep_if("profiles", objects_of);
+  keep_if("flags", [](const json& v) { return v.is_array(); });
+  keep_if("correlation", [](const json& v) { return v.is_array(); });
+  keep_if("uncertainty", [](const json& v) { return v.is_string(); });
+  keep_if("interval_method", [](const json& v) { return v.is_string(); });
+  keep_if("posterior", [](const json& v) {
+    if (!v.is_object() || !v.contains("on") || !v["on"].is_boolean()) return false;
+    if (v.contains("evaluations") && !v["evaluations"].is_number()) return false;
+    if (!v.contains("samples")) return true;
+    if (!v["samples"].is_array()) return false;
+    for (const auto& row : v["samples"])
+      if (!row.is_array()) return false;
+    return true;
+  });
+  return s;
+}
 }  // namespace
 
 std::string build_report(const std::string& dir, const json* summary_in) {
@@ -102,6 +194,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     summary = json::parse(in, nullptr, false);
     if (summary.is_discarded()) summary = json();
   }
+  summary = sanitized(summary);
   // Best successful entry of the search (design, local, jacobian phases).
   const JournalEntry* best = nullptr;
   for (const auto& e : entries)
@@ -110,8 +203,8 @@ std::string build_report(const std::string& dir, const json* summary_in) {
         (best == nullptr || e.evaluation.objective < best->evaluation.objective))
       best = &e;
 
-  const fs::path work = fs::temp_directory_path() / ("aggfit_report_" + std::to_string(::getpid()));
-  fs::create_directories(work);
+  const ScratchDir scratch;
+  const fs::path& work = scratch.path();
   std::ostringstream h;
   h << "<!doctype html><html><head><meta charset='utf-8'><title>aggfit calibration</title><style>"
        "body{font-family:sans-serif;max-width:980px;margin:2em auto;color:#222}"
@@ -129,13 +222,15 @@ std::string build_report(const std::string& dir, const json* summary_in) {
       auto val = [](const json& v) {
         return v.is_number() ? g(v.get<double>()) : std::string("–");
       };
-      h << "<tr><td style='text-align:left'>" << escape(name) << "</td><td>" << val(p["value"])
-        << "</td><td>" << val(p["std_error"]) << "</td><td>" << val(p["ci95"][0]) << " … "
-        << val(p["ci95"][1]) << "</td><td>" << val(p.value("posterior_median", json()))
-        << "</td><td>"
-        << (p.contains("ci95_linearized")
-                ? val(p["ci95_linearized"][0]) + " … " + val(p["ci95_linearized"][1])
-                : std::string("–"))
+      const json none;
+      auto at = [&](const char* key) -> const json& { return p.contains(key) ? p[key] : none; };
+      auto pair = [&](const char* key) {
+        return g(number_at(at(key), 0)) + " … " + g(number_at(at(key), 1));
+      };
+      h << "<tr><td style='text-align:left'>" << escape(name) << "</td><td>" << val(at("value"))
+        << "</td><td>" << val(at("std_error")) << "</td><td>" << pair("ci95") << "</td><td>"
+        << val(at("posterior_median")) << "</td><td>"
+        << (p.contains("ci95_linearized") ? pair("ci95_linearized") : std::string("–"))
         << "</td></tr>";
     }
   } else if (best) {
@@ -153,11 +248,11 @@ std::string build_report(const std::string& dir, const json* summary_in) {
       << ".</p>";
   if (summary.contains("flags") && !summary["flags"].empty()) {
     h << "<h2>Identifiability and warnings</h2><ul>";
-    for (const auto& f : summary["flags"])
-      h << "<li class='flag'>" << escape(f.get<std::string>()) << "</li>";
+    for (const auto& f : summary["flags"]) h << "<li class='flag'>" << escape(text(f)) << "</li>";
     h << "</ul>";
   }
-  if (summary.contains("correlation") && !summary["correlation"].empty()) {
+  if (summary.contains("correlation") && summary["correlation"].is_array() &&
+      summary["correlation"].size() == paths.size() * paths.size() && !paths.empty()) {
     const std::size_t n = paths.size();
     h << "<h2>Correlation</h2><table><tr><th></th>";
     for (const auto& p : paths) h << "<th>" << escape(p) << "</th>";
@@ -165,8 +260,9 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     for (std::size_t i = 0; i < n; ++i) {
       h << "<tr><th>" << escape(paths[i]) << "</th>";
       for (std::size_t k = 0; k < n; ++k) {
-        const double c = summary["correlation"][i * n + k].get<double>();
-        const int shade = static_cast<int>(255 - 120 * std::min(1.0, std::fabs(c)));
+        const double c = number_at(summary["correlation"], i * n + k);
+        const int shade =
+            std::isfinite(c) ? static_cast<int>(255 - 120 * std::min(1.0, std::fabs(c))) : 255;
         h << "<td style='background:rgb(255," << shade << "," << shade << ")'>" << g(c) << "</td>";
       }
       h << "</tr>";
@@ -248,9 +344,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     const std::size_t n = paths.size();
     std::vector<std::vector<double>> cols(n);
     for (const auto& row : smp)
-      for (std::size_t k = 0; k < n && k < row.size(); ++k)
-        cols[k].push_back(row[k].is_number() ? row[k].get<double>()
-                                             : std::numeric_limits<double>::quiet_NaN());
+      for (std::size_t k = 0; k < n; ++k) cols[k].push_back(number_at(row, k));
     h << "<h2>Posterior (corner plot)</h2><p class='note'>" << smp.size()
       << " samples of the posterior on the surrogate; "
       << summary["posterior"].value("evaluations", 0) << " evaluations behind it.</p>";
@@ -277,10 +371,11 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     int k = 0;
     for (auto& [name, p] : summary["profiles"].items()) {
       std::vector<double> x, f;
-      for (std::size_t i = 0; i < p["x"].size(); ++i) {
-        x.push_back(p["x"][i].get<double>());
-        f.push_back(p["objective"][i].is_number() ? p["objective"][i].get<double>()
-                                                  : std::numeric_limits<double>::quiet_NaN());
+      const std::size_t count = p.contains("x") && p["x"].is_array() ? p["x"].size() : 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        x.push_back(number_at(p["x"], i));
+        f.push_back(p.contains("objective") ? number_at(p["objective"], i)
+                                            : std::numeric_limits<double>::quiet_NaN());
       }
       if (x.empty()) continue;
       const std::string s = block("F", {x, f}) + "set logscale xy\nset xlabel '" + name +
@@ -297,18 +392,15 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   row("journal entries", std::to_string(entries.size()));
   for (const char* key : {"driver", "termination", "evaluations", "simulated", "cache_hits",
                           "failed", "wall_seconds", "threads", "aggregate_seeds", "fresh_seeds"})
-    if (summary.contains(key))
-      row(key, summary[key].is_string() ? summary[key].get<std::string>() : summary[key].dump());
+    if (summary.contains(key)) row(key, text(summary[key]));
   h << "</table><p class='note'>Regenerate with: aggfit report " << escape(dir)
     << "</p></body></html>\n";
-  std::error_code ec;
-  fs::remove_all(work, ec);
   return h.str();
 }
 
 int run_report(const std::string& dir) {
   const std::string html = build_report(dir);
-  OutputDir out(dir);
+  OutputDir out(dir, OutputDir::Lock::kNone);  // beside a running calibration
   out.write_text("report.html", html);
   out.commit();
   std::printf("aggfit report: wrote %s/report.html\n", dir.c_str());

@@ -65,7 +65,10 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
       f.write(g + "/bond_normal_force", sn.bond_normal_force, 1, "N");
     }
   }
-  if (!complete) return;
+  if (!complete) {
+    f.close();
+    return;
+  }
 
   f.create_group("/analysis");
   f.write("/analysis/loading_h", r.loading.h, 1, "m");
@@ -133,6 +136,7 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
     f.write("/analysis/radial_forces/mean_force", radial.mean_force, 1, "N");
     f.write("/analysis/radial_forces/count", radial.count);
   }
+  f.close();
 }
 
 std::string run_xdmf(const std::string& h5, const IndentationResult& r) {

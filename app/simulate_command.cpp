@@ -12,6 +12,7 @@
 #include "app/progress.hpp"
 #include "app/summary.hpp"
 #include "engine/analysis/series_recorder.hpp"
+#include "engine/core/checked.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
 #include "engine/protocol/simulate_scenario.hpp"
@@ -25,13 +26,15 @@ int run_simulate(const CommonOptions& o) {
 
   const double duration = config.number("simulate.duration");
   // ceil, forgiving round-off: 0.05 us / 1e-11 s is 5000 steps, not 5001.
-  const auto steps =
-      static_cast<std::uint64_t>(std::ceil(duration / system->time_step() * (1.0 - 1e-12)));
+  const auto steps = checked_count(duration / system->time_step() * (1.0 - 1e-12), kMaxSteps,
+                                   config.origin() + ": simulate.duration", "time steps",
+                                   "of " + std::to_string(system->time_step()) +
+                                       " s: shorten simulate.duration or check time.step");
   const auto records = static_cast<std::uint64_t>(config.integer("simulate.records"));
   SeriesRecorder recorder(std::max<std::uint64_t>(1, steps / records));
   recorder.record(*system);
 
-  OutputDir out(o.output);  // created only once the inputs are known to be good
+  OutputDir out(o.output, lock_mode(o.wait));  // created only once the inputs are known to be good
   Progress progress("simulate", static_cast<double>(steps), "steps", o.progress);
   const auto t0 = std::chrono::steady_clock::now();
   system->run(steps, [&](const System& s) {
@@ -90,6 +93,7 @@ int run_simulate(const CommonOptions& o) {
     h5.write_attribute("/", "time_step", system->time_step());
     h5.write_attribute("/", "time_step_source", system->time_step_source());
     h5.write_attribute("/", "aggfit_command", "simulate");
+    h5.close();
   }
   out.write_text("config.resolved.yaml", config.to_yaml());
 

@@ -81,7 +81,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
                            0.0});
   for (double z : zetas) Config(base).set_number("bond.damping_ratio", z);  // reject bad values now
   for (double a : alphas) Config(base).set_number("damping.local", a);
-  OutputDir out(o.output);
+  OutputDir out(o.output, lock_mode(o.wait));
   const int threads =
       o.threads > 0 ? o.threads : static_cast<int>(base.integer("parallel.threads"));
   Progress progress("speed study", static_cast<double>(cases.size()), "runs", o.progress);
@@ -305,6 +305,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       const std::string key = "local " + shortest(c.alpha) + ", zeta " + shortest(c.zeta);
       if (converged && !recommended.contains(key)) recommended[key] = c.speed;
     }
+    h5.close();
   }
   nlohmann::ordered_json j;
   j["command"] = "indent --speed-study";

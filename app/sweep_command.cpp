@@ -89,9 +89,8 @@ std::string report(const SweepResult& r, const std::string& md) {
   if (!md.empty()) h << "<h2>Table 2 layout</h2><pre>" << escape(md) << "</pre>";
   const bool gp = have_gnuplot();
   if (!gp) h << "<p>Plots need gnuplot (apt install gnuplot-nox); the tables are complete.</p>";
-  const std::filesystem::path work =
-      std::filesystem::temp_directory_path() / ("aggfit_sweep_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(work);
+  const ScratchDir scratch;
+  const std::filesystem::path& work = scratch.path();
   int plot_id = 0;
   if (gp) {
     for (std::size_t k = 0; k < r.parameters.size(); ++k) {
@@ -190,8 +189,6 @@ std::string report(const SweepResult& r, const std::string& md) {
         << plot(work, "s" + std::to_string(o), s);
     }
   }
-  std::error_code ec;
-  std::filesystem::remove_all(work, ec);
   h << "</body></html>\n";
   return h.str();
 }
@@ -209,7 +206,7 @@ int run_sweep(const CommonOptions& o) {
       return mpi::WorkerStudy{sweep, &sweep->objective(), sweep->threads()};
     });
   const Config config = load_config(o);
-  OutputDir out(o.output);
+  OutputDir out(o.output, lock_mode(o.wait));
   const std::string journal = (std::filesystem::path(o.output) / "journal.h5").string();
   Sweep sweep(config, journal, threads_of(config), StopSignals::flag(),
               mpi::backend({o.worker_timeout}));
@@ -246,6 +243,7 @@ int run_sweep(const CommonOptions& o) {
       h5.write("/curves", curves, r.runs[0].evaluation.curve.size(),
                "N (loading then unloading on h/h_max)");
     h5.write("/ok", ok);
+    h5.close();
   }
   out.write_text("table.csv", table_csv(r));
   out.write_text("table.md",

@@ -109,7 +109,7 @@ int run_synthesize(const CommonOptions& o) {
   std::vector<Test> tests(count);
   for (std::size_t k = 0; k < count; ++k)
     tests[k].seed = base.integer("synthetic.first_seed") + static_cast<std::int64_t>(k);
-  OutputDir out(o.output);
+  OutputDir out(o.output, lock_mode(o.wait));
   const int threads =
       o.threads > 0 ? o.threads : static_cast<int>(base.integer("parallel.threads"));
   Progress progress("synthesize", static_cast<double>(count), "tests", o.progress);

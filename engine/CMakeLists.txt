@@ -22,6 +22,7 @@ add_library(aggfit_engine STATIC
   bonds/bond_batch.cpp
   packing/random_packing.cpp
   packing/lattice.cpp
+  io/durable_file.cpp
   io/output_dir.cpp
   io/hdf5_file.cpp
   io/particle_table.cpp

@@ -28,6 +28,9 @@ aggfit_test(io_test engine/io/particle_table_test.cpp engine/io/output_dir_test.
 aggfit_test(cli_test app/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json aggfit::calibrate)
 add_dependencies(cli_test aggfit)
+aggfit_test(reliability_test app/reliability_test.cpp)
+target_link_libraries(reliability_test PRIVATE nlohmann_json::nlohmann_json aggfit::calibrate)
+add_dependencies(reliability_test aggfit)
 aggfit_test(bond_test engine/bonds/solid_bond_test.cpp engine/bonds/bonded_system_test.cpp)
 aggfit_test(analysis_test engine/analysis/curve_test.cpp engine/analysis/force_analysis_test.cpp
             engine/analysis/ensemble_test.cpp)

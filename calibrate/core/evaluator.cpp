@@ -6,6 +6,8 @@
 #include <mutex>
 #include <utility>
 
+#include "engine/core/first_error.hpp"
+
 namespace aggfit {
 
 Evaluator::Evaluator(const Objective& objective, Journal& journal, const std::atomic<bool>* stop)
@@ -165,23 +167,28 @@ void OpenMpEvaluator::run(const std::vector<Candidate>& batch, const std::vector
   // Inside another parallel region (a multi-start driver) this runs on the calling thread.
   const int threads =
       omp_in_parallel() ? 1 : std::max(1, std::min<int>(threads_, static_cast<int>(tasks.size())));
+  // A failure to journal (a full disk) stops the batch: the first error is raised after it.
+  FirstError error;
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (std::size_t t = 0; t < tasks.size(); ++t) {
-    const auto [j, k] = tasks[t];
-    const Candidate& c = batch[todo[j]];
-    if (stopped())
-      cancelled[j] = true;
-    else if (k < c.seeds.size())
-      runs[j][k] = objective_.run_seed(c, k);
-    if (left[j].fetch_sub(1) != 1) continue;  // not the candidate's last seed
-    Evaluation e;
-    if (cancelled[j])
-      e.set_status(RunStatus::kCancelled);
-    else
-      e = objective_.combine(c, runs[j]);
-    runs[j].clear();
-    finished(todo[j], std::move(e));
+    error.run([&] {
+      const auto [j, k] = tasks[t];
+      const Candidate& c = batch[todo[j]];
+      if (stopped())
+        cancelled[j] = true;
+      else if (k < c.seeds.size())
+        runs[j][k] = objective_.run_seed(c, k);
+      if (left[j].fetch_sub(1) != 1) return;  // not the candidate's last seed
+      Evaluation e;
+      if (cancelled[j])
+        e.set_status(RunStatus::kCancelled);
+      else
+        e = objective_.combine(c, runs[j]);
+      runs[j].clear();
+      finished(todo[j], std::move(e));
+    });
   }
+  error.rethrow();
 }
 
 EvaluatorFactory openmp_evaluator() {

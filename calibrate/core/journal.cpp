@@ -153,9 +153,8 @@ void Journal::write_locked() const {
   std::vector<JournalEntry> v;
   for (const auto& [k, e] : by_key_) v.push_back(e);
   std::sort(v.begin(), v.end(), before);
-  const std::string tmp = path_ + ".tmp";
   {
-    Hdf5File f(tmp, Hdf5File::Mode::kCreate);
+    Hdf5File f(path_, Hdf5File::Mode::kCreate);  // replaces the file at close()
     f.write_attribute("/", "content", "aggfit journal: every finished candidate");
     f.write_attribute("/", "code_version", version_);
     f.write_attribute("/", "parameters", join(paths_));
@@ -201,8 +200,8 @@ void Journal::write_locked() const {
     f.write_attribute(
         "/", "feature_names",
         join(std::vector<std::string>(std::begin(kFeatureNames), std::end(kFeatureNames))));
+    f.close();
   }
-  std::filesystem::rename(tmp, path_);
 }
 
 std::vector<JournalEntry> Journal::read(const std::string& path, std::vector<std::string>* paths) {

@@ -72,9 +72,8 @@ MeasuredTarget load_target(const std::string& path, const std::string& relative_
 // layout: root attributes, /grid, /mean/* and per averaged curve /curves/NAME/clean
 // attributes (docs/file-formats.md). target.h5 is that subset, so one reader serves both.
 void write_target_file(const std::string& path, const MeasuredTarget& t) {
-  const std::string tmp = path + ".tmp";
   {
-    Hdf5File f(tmp, Hdf5File::Mode::kCreate);
+    Hdf5File f(path, Hdf5File::Mode::kCreate);  // replaces the file at close()
     write_mean_curve(f, "aggfit calibration target: the measured mean curve fitted", t);
     f.write_attribute("/", "source", t.source);
     std::vector<CurveFeatures> averaged(t.curves());
@@ -89,8 +88,8 @@ void write_target_file(const std::string& path, const MeasuredTarget& t) {
       write_curve_features(f, g, averaged[k]);
     }
     write_averaged_names(f, averaged);
+    f.close();
   }
-  std::filesystem::rename(tmp, path);
 }
 
 MeasuredTarget read_target_file(const std::string& path) {

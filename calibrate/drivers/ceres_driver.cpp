@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "calibrate/drivers/local.hpp"
@@ -83,8 +84,21 @@ class DemCost : public ceres::CostFunction {
     mutable_parameter_block_sizes()->push_back(static_cast<int>(n));
   }
 
+  // An exception (a journal that cannot be written) must not cross Ceres: it is kept, the
+  // solver aborts at its next iteration callback, and the driver raises it after Solve.
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
+    if (error_) return false;
+    try {
+      return evaluate(parameters, residuals, jacobians);
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  }
+  const std::exception_ptr& error() const { return error_; }
+
+  bool evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
     const std::vector<double> u(parameters[0], parameters[0] + n_);
     const std::vector<std::int64_t> order{stage_, run_, step_++, 0};
     if (ctx_.stop && ctx_.stop->load()) return false;
@@ -128,12 +142,14 @@ class DemCost : public ceres::CostFunction {
   mutable int evaluations_ = 0;
   mutable double best_ = std::numeric_limits<double>::infinity();
   mutable std::vector<double> best_u_;
+  mutable std::exception_ptr error_;
 };
 
 class Stopper : public ceres::IterationCallback {
  public:
   Stopper(const DemCost& cost, const std::atomic<bool>* stop) : cost_(cost), stop_(stop) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    if (cost_.error()) return ceres::SOLVER_ABORT;
     if ((stop_ && stop_->load()) || cost_.over_budget())
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     return ceres::SOLVER_CONTINUE;
@@ -182,6 +198,7 @@ LocalRun run_ceres(const DriverContext& ctx, std::vector<double> u0, int budget,
   o.callbacks.push_back(&stopper);
   ceres::Solver::Summary summary;
   ceres::Solve(o, &problem, &summary);
+  if (cost->error()) std::rethrow_exception(cost->error());
   out.found = std::isfinite(cost->best());
   out.u = out.found ? cost->best_u() : u0;
   out.objective = cost->best();

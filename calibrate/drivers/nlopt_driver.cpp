@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "calibrate/core/design.hpp"
 #include "calibrate/drivers/local.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/first_error.hpp"
 
 namespace aggfit {
 
@@ -79,13 +81,21 @@ struct NloptState {
   bool found = false;
   bool cancelled = false;
   nlopt_opt opt = nullptr;
+  std::exception_ptr error;  // raised after nlopt_optimize: nothing may cross NLopt's C code
 };
 
 double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   auto* s = static_cast<NloptState*>(data);
   (void)grad;  // only derivative-free algorithms are admitted
   const std::vector<double> u(x, x + n);
-  const Evaluation e = evaluate_point(*s->ctx, u, "local", {s->stage, s->run, s->step++, 0});
+  Evaluation e;
+  try {
+    e = evaluate_point(*s->ctx, u, "local", {s->stage, s->run, s->step++, 0});
+  } catch (...) {
+    s->error = std::current_exception();
+    nlopt_force_stop(s->opt);
+    return kPenalty;
+  }
   if (e.status == RunStatus::kCancelled) {
     s->cancelled = true;
     nlopt_force_stop(s->opt);
@@ -123,6 +133,7 @@ LocalRun run_nlopt(const DriverContext& ctx, const std::string& name, std::vecto
   double f = 0;
   const nlopt_result r = nlopt_optimize(s.opt, u0.data(), &f);
   nlopt_destroy(s.opt);
+  if (s.error) std::rethrow_exception(s.error);
   out.u = s.found ? s.best_u : u0;  // the best point seen, not NLopt's last
   out.objective = s.best;
   out.found = s.found;
@@ -153,10 +164,14 @@ DriverResult multi_start(const DriverContext& ctx, const std::string& method,
   if (starts.size() == 1) {
     runs[0] = detail::run_local(ctx, method, starts[0], budget_each, stage, 0);
   } else {
+    FirstError error;  // nothing may escape the region (a journal that cannot be written)
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
     for (std::size_t k = 0; k < starts.size(); ++k)
-      runs[k] = detail::run_local(ctx, method, starts[k], budget_each, stage,
-                                  static_cast<std::int64_t>(k));
+      error.run([&] {
+        runs[k] = detail::run_local(ctx, method, starts[k], budget_each, stage,
+                                    static_cast<std::int64_t>(k));
+      });
+    error.rethrow();
   }
   DriverResult r;
   r.evaluations = used;

@@ -153,6 +153,45 @@ Branch branch(const CurveData& c, std::size_t first, std::size_t last) {
   return b;
 }
 
+// A cleaned curve must be one indentation: a depth of nanometres to micrometres, a loading
+// branch up to h_max and an unloading branch back from it, each one sweep rather than several
+// cycles, and a work that the unloading does not exceed. Anything else (a depth column in
+// other units, a loading-only record, a cyclic test, all depths negative) is refused with the
+// reason instead of giving energies that mean nothing.
+// `returned`: how far the raw depth comes back after its maximum, over h_max (the unloading
+// of a fragmented aggregate carries no force and is cut as lift-off, but its depth returns).
+template <class Fail>
+void check_is_an_indentation(const CleanedCurve& c, double returned, const Fail& fail) {
+  if (!(c.h_max > 0.0)) fail("the depth never rises above the contact point: not an indentation");
+  if (c.h_max > 1e-3)
+    fail("the maximum depth " + si(c.h_max, "m") +
+         " is beyond a millimetre: check the depth unit (import.depth_unit)");
+  if (!(c.f_max > 0.0)) fail("the force never rises above the baseline: not an indentation");
+  if (c.loading.size() < 3) fail("no loading branch (fewer than 3 points up to h_max)");
+  // The unloading must come back by a tenth of h_max at least (the record may stop early).
+  if (!(returned >= 0.1))
+    fail("no unloading branch: the depth comes back by " +
+         std::to_string(static_cast<int>(100 * std::max(0.0, returned))) +
+         " % of h_max after it (a loading-only record?)");
+  // One sweep each way: the loading may not fall back (nor the unloading rise again) by more
+  // than a fifth of h_max, which no drift or noise does and a second cycle always does.
+  auto backtrack = [](const std::vector<double>& h, double sign) {
+    double extreme = h.empty() ? 0.0 : h[0], worst = 0.0;
+    for (double x : h) {
+      extreme = sign > 0 ? std::max(extreme, x) : std::min(extreme, x);
+      worst = std::max(worst, sign * (extreme - x));
+    }
+    return worst;
+  };
+  if (backtrack(c.loading.h, 1.0) > 0.2 * c.h_max || backtrack(c.unloading.h, -1.0) > 0.2 * c.h_max)
+    fail(
+        "the depth goes down and up again by more than a fifth of h_max: more than one "
+        "loading cycle in one file");
+  if (c.energies.plastic < -0.05 * c.energies.total)
+    fail("the unloading branch returns more work than the loading put in (E_pl " +
+         si(c.energies.plastic, "J") + "): not an indentation");
+}
+
 }  // namespace
 
 CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
@@ -377,6 +416,9 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
   }
   c.energies = curve_energies(work, c.unloading);
   c.breakage = detect_breakage(c.loading, o.breakage_drop_fraction);
+  double lowest_after = d.h[i_hmax];
+  for (std::size_t k = i_hmax; k < n; ++k) lowest_after = std::min(lowest_after, d.h[k]);
+  check_is_an_indentation(c, (d.h[i_hmax] - lowest_after) / (d.h[i_hmax] - cp.depth), fail);
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "calibrate/experiment/data_file.hpp"
 
+#include <cmath>
 #include <string_view>
 
 #include "calibrate/experiment/text_file.hpp"
@@ -37,6 +38,46 @@ void write_curve_features(Hdf5File& f, const std::string& group, const CurveFeat
   f.write_attribute(group, "breakage_force", c.breakage_force);
 }
 
+namespace {
+
+// What the file says must make a target: a calibration against NaN, 1e300 or a negative
+// spread would give a null objective or a meaningless one (docs/testing.md, reliability).
+void validate(const std::string& path, const TargetLayout& t) {
+  const MeanCurve& m = t.mean;
+  auto bad = [&](const std::string& what) { throw DataFormatError(path + ": " + what); };
+  const std::size_t n = m.grid.size();
+  if (n < 2) bad("/grid has fewer than two points");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(m.grid[i]) || (i > 0 && !(m.grid[i] > m.grid[i - 1])))
+      bad("/grid is not finite and increasing (at point " + std::to_string(i) + ")");
+  if (!(m.h_ref > 0.0 && std::isfinite(m.h_ref)) || !(m.f_ref > 0.0 && std::isfinite(m.f_ref)))
+    bad("h_ref and F_ref must be finite and > 0");
+  auto curve = [&](const std::vector<double>& v, const std::vector<double>& sd,
+                   const std::vector<std::int64_t>& count, const std::string& name) {
+    if (v.size() != n || sd.size() != n || count.size() != n)
+      bad("/mean/" + name + ": " + std::to_string(v.size()) + " values for a grid of " +
+          std::to_string(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      // A normalized force beyond 1e3 F_ref is no measured curve; NaN marks no data.
+      if (count[i] < 0) bad("/mean/" + name + "_count is negative at point " + std::to_string(i));
+      if (count[i] == 0) continue;
+      if (!std::isfinite(v[i]) || std::fabs(v[i]) > 1e3)
+        bad("/mean/" + name + " is not a finite normalized force at point " + std::to_string(i));
+      // One curve has no spread (NaN); two or more have a finite one.
+      if (count[i] >= 2 && !(sd[i] >= 0.0 && std::isfinite(sd[i])))
+        bad("/mean/" + name + "_sd is negative or not finite at point " + std::to_string(i));
+    }
+  };
+  curve(m.loading, m.loading_sd, m.loading_count, "loading");
+  curve(m.unloading, m.unloading_sd, m.unloading_count, "unloading");
+  for (const CurveFeatures& c : t.averaged)
+    if (!std::isfinite(c.f_max) || !(c.f_max > 0.0) || !std::isfinite(c.e_el) ||
+        !std::isfinite(c.e_pl))
+      bad("/curves/" + c.name + "/clean: F_max, E_el and E_pl must be finite (F_max > 0)");
+}
+
+}  // namespace
+
 TargetLayout read_target_layout(const std::string& path) {
   TargetLayout t;
   try {
@@ -72,6 +113,7 @@ TargetLayout read_target_layout(const std::string& path) {
   } catch (const std::runtime_error& e) {
     throw DataFormatError(e.what());
   }
+  validate(path, t);
   return t;
 }
 

@@ -175,6 +175,7 @@ void write_data_file(const std::string& path, const ImportResult& r) {
       f.write(g + "/grid/unloading", ds.curves[k].unloading);
     }
   }
+  f.close();
 }
 
 }  // namespace aggfit

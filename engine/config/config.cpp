@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -12,6 +13,7 @@
 
 #include "engine/core/errors.hpp"
 #include "engine/core/format.hpp"
+#include "engine/core/suggest.hpp"
 
 namespace aggfit {
 namespace {
@@ -35,19 +37,6 @@ bool parse_index(const std::string& s, std::size_t& out) {
   if (s.empty()) return false;
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
   return ec == std::errc() && p == s.data() + s.size();
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
 }
 
 std::string join(const std::string& prefix, const std::string& name) {
@@ -193,15 +182,9 @@ class Merger {
   }
 
   static std::string unknown_key_message(const SchemaNode& s, const std::string& key) {
-    std::string best;
-    std::size_t best_d = 3;  // suggest only close matches
-    for (const auto& c : s.children) {
-      std::size_t d = edit_distance(key, c.name);
-      if (d < best_d) {
-        best_d = d;
-        best = c.name;
-      }
-    }
+    std::vector<std::string> names;
+    for (const auto& c : s.children) names.push_back(c.name);
+    const std::string best = closest(key, names);  // only close matches
     std::string msg = "unknown key";
     if (!best.empty()) msg += " (did you mean '" + best + "'?)";
     return msg;
@@ -300,6 +283,18 @@ void Config::fill_defaults(const SchemaNode& node, const std::string& prefix) {
 }
 
 Config Config::from_file(const std::string& path, const SchemaNode& root) {
+  // A device or a FIFO would be read forever or block: a config is a regular file of text.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw ConfigError(path + ": cannot open config file (no such file)");
+  if (!std::filesystem::is_regular_file(status))
+    throw ConfigError(path +
+                      ": not a regular file (a directory, device or pipe): a config is a "
+                      "YAML file");
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  if (std::filesystem::file_size(path, ec) > kMaxBytes)
+    throw ConfigError(path + ": larger than 1 MiB: not a config file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open config file");
   std::stringstream ss;
@@ -318,7 +313,11 @@ Config Config::from_yaml(const std::string& text, const std::string& origin,
 void Config::merge_yaml(const std::string& text) {
   YAML::Node doc;
   try {
-    doc = YAML::Load(text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1)
+      throw ConfigError(origin_ + ":" + std::to_string(docs[1].Mark().line + 1) +
+                        ": a second YAML document (after ---): a config is one document");
+    if (!docs.empty()) doc = docs[0];
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin_ + ":" + std::to_string(e.mark.line + 1) +
                       ": YAML syntax error: " + e.msg);

@@ -26,4 +26,11 @@ class SimulationDiverged : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output could not be written (disk full, read-only, not a directory, ...). what() names
+// the file and the system's reason. Whatever was there before is intact. CLI exit code 5.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace aggfit

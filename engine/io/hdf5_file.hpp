@@ -1,6 +1,13 @@
 // A thin RAII layer over the HDF5 C API for what aggfit writes and reads: groups, 1-D and 2-D
-// double and integer datasets, and scalar attributes. Errors throw std::runtime_error naming
-// the file and object. HDF5 headers stay inside hdf5_file.cpp.
+// double and integer datasets, and scalar attributes. HDF5 headers stay inside hdf5_file.cpp.
+//
+// A file being created lives in memory until close(), which writes it to disk in one checked,
+// synced, atomic replacement (engine/io/durable_file.hpp): HDF5 itself never touches the disk
+// on the write path, so a full disk is an IoError from close() and never a half-written file
+// under the final name. A created file that is not closed (an exception on the way) is
+// discarded. Every dataset carries HDF5's Fletcher32 checksum and the object headers theirs
+// (the 1.8 file format), so a damaged file fails to read instead of reading other numbers.
+// Errors throw: IoError while writing, DataFormatError while reading, naming file and object.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +26,10 @@ class Hdf5File {
   ~Hdf5File();
   Hdf5File(const Hdf5File&) = delete;
   Hdf5File& operator=(const Hdf5File&) = delete;
+
+  // Created files: writes the file to its path (throws IoError; the path keeps what it had).
+  // Read files: closes. Called once; the destructor of a created file not closed discards it.
+  void close();
 
   // Creates a group (and its parents), e.g. "/series".
   void create_group(const std::string& path);
@@ -41,6 +52,7 @@ class Hdf5File {
  private:
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
+  bool create_ = false;
 };
 
 }  // namespace aggfit

@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core/checked.hpp"
+
 namespace aggfit {
 
 std::vector<Vec3> lattice_ball(const LatticeOptions& o) {
   const double s = o.diameter + o.gap;  // nearest-neighbor distance
+  // About 0.74 (2R/s)^3 sites: refused before a loop of (R/s)^3 iterations that cannot end.
+  checked_count(0.74 * std::pow(2.0 * o.ball_radius / s, 3), 1e8, "lattice ball", "sites",
+                "radius " + std::to_string(o.ball_radius) + " m");
   const double r2 = o.ball_radius * o.ball_radius;
   std::vector<Vec3> out;
   auto keep = [&](const Vec3& x) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 
 #include "engine/config/system_from_config.hpp"
 #include "engine/core/errors.hpp"
@@ -140,7 +141,8 @@ Aggregate random_aggregate(const Config& c, const BuildProgress& progress) {
   const auto max_steps = static_cast<std::uint64_t>(c.integer("aggregate.max_steps"));
   // The drift crosses the cloud in ~ side / (2 v); settled at aggregate.settle_energy (1e-4:
   // mean speed 1e-2 v); the relaxation below then quenches what is left.
-  const auto crossing = static_cast<std::uint64_t>(0.5 * side / v / s->time_step());
+  const auto crossing = static_cast<std::uint64_t>(
+      std::min(0.5 * side / v / s->time_step(), static_cast<double>(max_steps)));
   std::uint64_t steps = settle(*s, c.number("aggregate.settle_energy") * e_ref, crossing, max_steps,
                                "aggregating", e_ref, progress);
   // 3. Relaxation without pull and attraction: compressed contacts open to zero force, so the
@@ -201,6 +203,13 @@ Aggregate load_aggregate(const std::string& path) {
   if (ext == ".h5" || ext == ".hdf5") {
     try {
       Hdf5File f(path, Hdf5File::Mode::kRead);
+      // run.h5 and the study files hold an /aggregate too, but are records of a run.
+      if (f.has_attribute("/", "aggfit_command")) {
+        const std::string command = f.read_string_attribute("/", "aggfit_command");
+        if (command != "generate")
+          throw DataFormatError(path + ": the output of aggfit " + command +
+                                ", not an aggregate (aggfit generate writes aggregate.h5)");
+      }
       std::size_t cols = 0;
       const std::vector<double> x = f.read_doubles("/aggregate/position", &cols);
       const std::vector<double> r = f.read_doubles("/aggregate/radius");
@@ -226,6 +235,20 @@ Aggregate load_aggregate(const std::string& path) {
     if (!(a.radius[k] > 0.0) || !std::isfinite(a.position[k].x + a.position[k].y + a.position[k].z))
       throw DataFormatError(path + ": particle " + std::to_string(k) +
                             ": radius must be > 0 and the position finite");
+  // Two spheres at one place would meet with an infinite overlap at the first step.
+  std::vector<std::size_t> order(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  auto key = [&](std::size_t k) {
+    const Vec3& x = a.position[k];
+    return std::tuple(x.x, x.y, x.z);
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    return key(i) < key(j) || (key(i) == key(j) && i < j);
+  });
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (key(order[k]) == key(order[k - 1]))
+      throw DataFormatError(path + ": particles " + std::to_string(order[k - 1]) + " and " +
+                            std::to_string(order[k]) + " are at the same position");
   return a;
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "engine/core/checked.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/system/system.hpp"
 
@@ -91,7 +92,11 @@ void PunchProtocol::start(System& s) {
   const double slowest_back = o_.force_balance > 0.0 ? o_.recovery_min_speed : 1.0;
   const double planned = (leg1_ / slowest + o_.max_displacement / slowest_back + 3.0 * o_.ramp) /
                          (o_.speed * s.time_step());
-  max_steps_ = static_cast<std::uint64_t>(std::min(4.0 * planned, 9e18)) + 1000;
+  max_steps_ =
+      checked_count(4.0 * planned, kMaxSteps,
+                    "indentation.speed, indentation.max_displacement, indentation.ramp",
+                    "time steps", "the punch's travel over its speed, in steps of the time step") +
+      1000;
 }
 
 void PunchProtocol::begin_hold(System& s) {

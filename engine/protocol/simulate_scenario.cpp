@@ -1,9 +1,11 @@
 #include "engine/protocol/simulate_scenario.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include "engine/config/system_from_config.hpp"
+#include "engine/core/checked.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/particle_table.hpp"
 #include "engine/packing/lattice.hpp"
@@ -32,6 +34,8 @@ std::unique_ptr<System> build_simulate_scenario(const Config& c) {
     o.gap = c.number("simulate.lattice.gap");
     o.ball_radius = c.number("simulate.lattice.ball_radius");
     o.centre = c.vector3("simulate.lattice.centre");
+    checked_count(0.74 * std::pow(2.0 * o.ball_radius / (o.diameter + o.gap), 3), 1e8,
+                  c.origin() + ": simulate.lattice.ball_radius", "lattice sites", "");
     const auto sites = lattice_ball(o);
     if (sites.empty())
       throw ConfigError(c.origin() + ": simulate.lattice.ball_radius: the ball holds no site");
@@ -66,6 +70,10 @@ std::unique_ptr<System> build_simulate_scenario(const Config& c) {
     const std::string k = "simulate.walls." + std::to_string(w) + ".";
     PlaneWall wall;
     wall.name = c.text(k + "name");
+    for (std::size_t e = 0; e < w; ++e)  // the summary's forces are by wall name
+      if (c.text("simulate.walls." + std::to_string(e) + ".name") == wall.name)
+        throw ConfigError(c.origin() + ": " + k + "name: '" + wall.name +
+                          "' is the name of simulate.walls." + std::to_string(e) + " too");
     wall.point = c.vector3(k + "point");
     wall.normal = c.vector3(k + "normal");
     if (norm(wall.normal) == 0.0)

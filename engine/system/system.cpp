@@ -162,6 +162,12 @@ void System::stop_particles() {
 }
 
 std::size_t System::create_bonds(double create_gap) {
+  double r_max = 0.0;
+  for (double r : particles_.radius) r_max = std::max(r_max, r);
+  if (create_gap > 4.0 * r_max && r_max > 0.0)
+    throw ConfigError("bond.create_gap: " + shortest(create_gap) +
+                      " m is more than twice the largest particle diameter: every particle would "
+                      "bond to all within reach (MODEL.md §8: about 0.08 diameters)");
   const std::size_t made = bonds_.create(particles_, create_gap, steps_);
   initialized_ = false;
   return made;
@@ -204,6 +210,15 @@ void System::initialize() {
     wall_force_.assign(n * walls_.size(), Vec3{});
     pair_contact_.assign(0);
   }
+  // A pair range beyond two diameters lists nearly every pair of a dense aggregate (a
+  // cut-off of 1 m on 4000 particles: 8e6 pairs and growing); the physics needs 0.03.
+  double r_max = 0.0;
+  for (double r : particles_.radius) r_max = std::max(r_max, r);
+  if (r_max > 0.0 && cohesion_.pair_range() + options_.skin > 4.0 * r_max)
+    throw ConfigError("vdw.cutoff, neighbor.skin: a pair range of " +
+                      shortest(cohesion_.pair_range() + options_.skin) +
+                      " m is more than twice the largest particle diameter (" +
+                      shortest(2.0 * r_max) + " m): the neighbor list would hold every pair");
   rebuild_neighbors();
   // The initial forces belong to no step: nothing is dissipated by evaluating them.
   const std::vector<Losses> before = losses_;

@@ -47,10 +47,7 @@ simulate:
   records: 20
 )";
 
-int count_files(const fs::path& dir) {
-  if (!fs::exists(dir)) return 0;
-  return static_cast<int>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
-}
+int count_files(const fs::path& dir) { return output_file_count(dir); }
 
 TEST(Cli, HelpAndVersion) {
   const CliRun help = aggfit("--help");

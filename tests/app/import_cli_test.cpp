@@ -111,7 +111,8 @@ TEST(ImportCli, BadInputLeavesEarlierOutputsAlone) {
                        ":3: non-numeric value 'x' in column 'F [uN]'\n");
   EXPECT_EQ(read_all(out / "data.h5"), before);
   std::size_t files = 0;
-  for (const auto& e : fs::directory_iterator(out)) files += e.is_regular_file();
+  for (const auto& e : fs::directory_iterator(out))
+    files += e.is_regular_file() && e.path().filename() != ".aggfit.lock";
   EXPECT_EQ(files, 3u);  // data.h5, config.resolved.yaml, summary.json: nothing staged left
 
   EXPECT_EQ(aggfit("import " + kReal + "triboscan_results_export.txt -o " + out.string()).code, 3);

@@ -34,6 +34,16 @@ inline std::filesystem::path test_temp(const std::string& prefix, const std::str
   return dir / name;
 }
 
+// The files a run left in an output directory, without the run lock every run keeps there
+// (engine/io/output_dir.hpp).
+inline int output_file_count(const std::filesystem::path& dir) {
+  if (!std::filesystem::exists(dir)) return 0;
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    n += e.path().filename() != ".aggfit.lock";
+  return n;
+}
+
 inline std::string read_all(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;

@@ -309,6 +309,7 @@ TEST(Calibration, AJournalWithFewerFeaturesLoadsTheMissingOnesAsUnknown) {
     f.write("/wall_seconds", std::vector<double>{1.0}, 1, "s");
     f.write_attribute("/", "status", "ok");
     f.write_attribute("/", "phase", "design");
+    f.close();
   }
   std::vector<std::string> paths;
   const std::vector<JournalEntry> entries = Journal::read(path, &paths);

@@ -109,6 +109,7 @@ TEST(DataFile, AnotherHdf5FileIsRefusedByName) {
   {
     Hdf5File f(path, Hdf5File::Mode::kCreate);
     f.write("/x", std::vector<double>{1.0});
+    f.close();
   }
   try {
     read_target_layout(path);

@@ -125,7 +125,7 @@ TEST(Config, MissingFileIsAnError) {
     Config::from_file("/nonexistent/x.yaml");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml: cannot open config file");
+    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml: cannot open config file (no such file)");
   }
 }
 

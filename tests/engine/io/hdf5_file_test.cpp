@@ -19,6 +19,7 @@ TEST(Hdf5File, WritesAndReadsBackDatasetsExactly) {
     f.write("/particles/position", std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}, "m");
     f.write_attribute("/", "time_step", 3.7e-11);
     f.write_attribute("/", "source", std::string("rayleigh"));
+    f.close();
   }
   Hdf5File f(path, Hdf5File::Mode::kRead);
   EXPECT_EQ(f.read_doubles("/series/time"), (std::vector<double>{0.0, 1e-9, 2e-9}));

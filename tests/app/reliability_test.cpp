@@ -1,0 +1,260 @@
+// The output side of docs/testing.md's reliability table: every command on a full disk, and two
+// runs into one directory.
+//
+// A full disk is injected with the file-size limit (ulimit -f, SIGXFSZ ignored): every write
+// past the limit fails with EFBIG exactly where a full file system fails with ENOSPC. Each
+// command first runs into its directory unlimited; then a run with other inputs into the same
+// directory on the "full disk" must exit 5 with one line naming the file, leave every earlier
+// file byte for byte as it was and nothing of its own; then, unlimited again, it completes,
+// and a study (calibrate, sweep) ends where an uninterrupted run of the same inputs ends.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "calibrate/core/journal.hpp"
+#include "engine/io/hdf5_file.hpp"
+#include "tests/support/cli.hpp"
+#include "tests/support/close.hpp"
+
+namespace aggfit::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp(const std::string& name) { return test_temp("aggfit_reliability_", name); }
+CliRun aggfit(const std::string& args) { return run_aggfit(args, "aggfit_reliability_"); }
+
+// The same command line with every file limited to `blocks` x 512 bytes (dash's unit).
+CliRun aggfit_on_full_disk(const std::string& args, int blocks = 16) {
+  return run_command("ulimit -f " + std::to_string(blocks) + "; trap '' XFSZ; exec " +
+                         std::string(AGGFIT_BINARY) + " " + args,
+                     "aggfit_reliability_");
+}
+
+std::map<std::string, std::string> files_of(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename() != ".aggfit.lock") m[e.path().filename().string()] = read_all(e.path());
+  return m;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const fs::path p = temp(name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// 60-particle models: about 0.1 s an indentation.
+const char* kModel =
+    "aggregate: {structure: random, particle_count: 60}\n"
+    "indentation: {speed: 0.5 m/s, max_displacement: 50 nm, quasi_static: {kinetic_limit: 0, "
+    "inertial_limit: 0, force_balance: 0}, equilibrate: {kinetic_tolerance: 1e-10}}\n";
+
+std::string calibration_config() {
+  return write("cal.yaml", std::string(kModel) + "calibration:\n  data: " + AGGFIT_SOURCE_DIR +
+                               "/data/measured/synthetic-silica-300\n"
+                               "  parameters:\n"
+                               "    - {path: bond.strength_factor, lower: 3, upper: 300, "
+                               "scale: log}\n"
+                               "    - {path: bond.stiffness_factor, lower: 0.1, upper: 10, "
+                               "scale: log}\n"
+                               "  driver: nlopt:LN_SBPLX\n"
+                               "  nlopt: {starts: 1}\n"
+                               "  profile_points: 0\n"
+                               "  fresh_seeds: 0\n");
+}
+
+struct Case {
+  std::string name;
+  std::string first;   // arguments of the good run, before -o
+  std::string second;  // other inputs, run on the full disk and then again unlimited
+};
+
+// The one line of an output error, naming a file in the directory: the last line, the only
+// error (a study announces its design on the line before).
+void expect_output_error(const CliRun& r, const fs::path& dir) {
+  EXPECT_EQ(r.code, 5) << r.err;
+  const std::size_t at = r.err.find("aggfit: output error: " + dir.string() + "/");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_TRUE(at == 0 || r.err[at - 1] == '\n') << r.err;
+  EXPECT_EQ(r.err.find('\n', at), r.err.size() - 1) << r.err;
+  EXPECT_EQ(r.err.find("error"), r.err.find("error", at)) << "one error line: " << r.err;
+}
+
+TEST(Reliability, EveryCommandOnAFullDiskKeepsTheEarlierResultsAndLeavesNothing) {
+  const std::string tiny = write("tiny.yaml", R"(particles: {diameter: 400 nm}
+gravity: [0, 0, -1e9 m/s^2]
+simulate:
+  packing: {count: 60, box_min: [0, 0, 0], box_max: [2 um, 2 um, 2 um], seed: 3, speed: 0.5 m/s}
+  walls:
+    - {name: substrate, normal: [0, 0, 1]}
+    - {name: lid, point: [0, 0, 2 um], normal: [0, 0, -1], material: punch,
+       velocity: [0, 0, -5 m/s], travel: 0.8 um, reverse: true}
+  duration: 0.2 us
+  records: 20
+)");
+  const std::string model = write("model.yaml", kModel);
+  const std::string synth = write("synth.yaml", std::string(kModel) +
+                                                    "synthetic: {curves: 2, first_seed: 5, "
+                                                    "name: s, sample_interval: 0.05 s}\n");
+  const std::string real = std::string(AGGFIT_SOURCE_DIR) + "/tests/data/indentation/";
+  const std::vector<Case> cases = {
+      {"simulate", "simulate " + tiny, "simulate " + tiny + " --set simulate.records=30"},
+      {"generate", "generate " + model, "generate " + model + " --set aggregate.seed=2"},
+      {"indent", "indent " + model, "indent " + model + " --set bond.strength_factor=3"},
+      {"import", "import " + real + "flat_punch_brackets.csv",
+       "import " + real + "flat_punch_brackets.csv " + real + "flat_punch_semicolon_comma.csv"},
+      {"synthesize", "synthesize " + synth,
+       "synthesize " + synth + " --set synthetic.noise_seed=9"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = temp(c.name);
+    const std::string o = " -o " + dir.string() + " --no-progress";
+    const std::string oi = " -o " + dir.string();  // import has no progress to silence
+    const std::string tail = c.name == "import" ? oi : o;
+    ASSERT_EQ(aggfit(c.first + tail).code, 0);
+    const auto before = files_of(dir);
+    expect_output_error(aggfit_on_full_disk(c.second + tail), dir);
+    EXPECT_EQ(files_of(dir), before) << "earlier results intact, nothing left behind";
+    const CliRun again = aggfit(c.second + tail);
+    EXPECT_EQ(again.code, 0) << again.err;
+    EXPECT_NE(files_of(dir), before);
+  }
+}
+
+TEST(Reliability, AStudyOnAFullDiskKeepsItsJournalReadableAndResumesToTheSameResult) {
+  const std::string cal = calibration_config();
+  const fs::path dir = temp("calibrate"), whole = temp("calibrate_whole");
+  const fs::path fresh = temp("calibrate_fresh");
+  const std::string six = " --no-progress --set calibration.max_evaluations=6";
+  ASSERT_EQ(aggfit("calibrate " + cal + " -o " + whole.string() + six).code, 0);
+  ASSERT_EQ(aggfit("calibrate " + cal + " -o " + dir.string() +
+                   " --no-progress --set calibration.max_evaluations=3")
+                .code,
+            0);
+  const auto before = files_of(dir);
+  // Three more candidates into a finished directory: the first one's journal write fails.
+  expect_output_error(aggfit_on_full_disk("calibrate " + cal + " -o " + fresh.string() + six, 4),
+                      fresh);
+  expect_output_error(aggfit_on_full_disk("calibrate " + cal + " -o " + dir.string() + six), dir);
+  EXPECT_EQ(files_of(dir), before);
+  // aggfit report on the full disk: report.html stays the earlier one.
+  expect_output_error(aggfit_on_full_disk("report " + dir.string(), 4), dir);
+  EXPECT_EQ(files_of(dir), before);
+  // The disk fills in the middle of a new study: the journal holds what finished before and
+  // reads; unlimited, the study resumes and ends bit for bit where the uninterrupted one ends.
+  const auto journal_size = fs::file_size(whole / "journal.h5");
+  const int blocks = static_cast<int>(journal_size / 512 / 2);
+  fs::remove_all(fresh);
+  expect_output_error(
+      aggfit_on_full_disk("calibrate " + cal + " -o " + fresh.string() + six, std::max(blocks, 48)),
+      fresh);
+  EXPECT_FALSE(fs::exists(fresh / "summary.json"));
+  if (fs::exists(fresh / "journal.h5")) {
+    std::vector<std::string> paths;
+    EXPECT_LE(Journal::read((fresh / "journal.h5").string(), &paths).size(), 6u);
+  }
+  ASSERT_EQ(aggfit("calibrate " + cal + " -o " + fresh.string() + six).code, 0);
+  EXPECT_EQ(read_all(fresh / "summary.json").size() > 0, true);
+  const auto a = nlohmann::json::parse(read_all(fresh / "summary.json"));
+  const auto b = nlohmann::json::parse(read_all(whole / "summary.json"));
+  EXPECT_EQ(a["objective"], b["objective"]);
+  EXPECT_EQ(a["parameters"], b["parameters"]);
+
+  const std::string sweep =
+      write("sweep.yaml", std::string(kModel) +
+                              "sweep:\n  design: sobol-sequence\n  samples: 3\n  parameters:\n"
+                              "    - {path: bond.strength_factor, lower: 2, upper: 50}\n");
+  const fs::path sdir = temp("sweep"), swhole = temp("sweep_whole");
+  ASSERT_EQ(aggfit("sweep " + sweep + " -o " + sdir.string() + " --no-progress").code, 0);
+  const auto sbefore = files_of(sdir);
+  const std::string six_runs = " --no-progress --set sweep.samples=6";
+  expect_output_error(aggfit_on_full_disk("sweep " + sweep + " -o " + sdir.string() + six_runs),
+                      sdir);
+  EXPECT_EQ(files_of(sdir), sbefore);
+  ASSERT_EQ(aggfit("sweep " + sweep + " -o " + sdir.string() + six_runs).code, 0);
+  ASSERT_EQ(aggfit("sweep " + sweep + " -o " + swhole.string() + six_runs).code, 0);
+  Hdf5File fa((sdir / "sweep.h5").string(), Hdf5File::Mode::kRead);
+  Hdf5File fb((swhole / "sweep.h5").string(), Hdf5File::Mode::kRead);
+  EXPECT_TRUE(BitwiseEqual(fa.read_doubles("/outputs"), fb.read_doubles("/outputs")));
+}
+
+// Every leaf of a JSON document replaced by `leaf` (arrays keep their length).
+nlohmann::ordered_json with_leaves(const nlohmann::ordered_json& j,
+                                   const nlohmann::ordered_json& leaf) {
+  if (j.is_object()) {
+    nlohmann::ordered_json o = nlohmann::ordered_json::object();
+    for (const auto& [k, v] : j.items()) o[k] = with_leaves(v, leaf);
+    return o;
+  }
+  if (j.is_array()) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const auto& v : j) a.push_back(with_leaves(v, leaf));
+    return a;
+  }
+  return leaf;
+}
+
+TEST(Reliability, TheReportReadsWhateverSummaryItFinds) {
+  // summary.json as a calibration writes it when it cannot estimate (null), and as an editor
+  // or another version may leave it: the report is still built from the journal.
+  const std::string cal = calibration_config();
+  const fs::path dir = temp("report");
+  ASSERT_EQ(aggfit("calibrate " + cal + " -o " + dir.string() +
+                   " --no-progress --set calibration.max_evaluations=4 "
+                   "--set calibration.profile_points=2")
+                .code,
+            0);
+  const auto good = nlohmann::ordered_json::parse(read_all(dir / "summary.json"));
+  auto with_correlation = good;
+  with_correlation["correlation"] = nlohmann::ordered_json::array({nullptr});
+  const std::vector<nlohmann::ordered_json> summaries = {
+      with_correlation, with_leaves(good, nullptr), with_leaves(good, "x"),
+      with_leaves(good, nlohmann::ordered_json::array({nullptr})), nlohmann::ordered_json(3)};
+  for (const auto& s : summaries) {
+    std::ofstream(dir / "summary.json") << s.dump();
+    const CliRun r = aggfit("report " + dir.string());
+    EXPECT_EQ(r.code, 0) << s.dump().substr(0, 200) << "\n" << r.err;
+  }
+  std::ofstream(dir / "summary.json") << "{\"parameters\": [";  // truncated
+  EXPECT_EQ(aggfit("report " + dir.string()).code, 0);
+}
+
+TEST(Reliability, ASecondRunIntoADirectoryInUseIsRefusedInOneLine) {
+  // A slow indentation holds the directory; a second one into it is refused at once and
+  // takes nothing from the first, which then completes.
+  const std::string slow = write("slow.yaml", kModel);
+  const fs::path dir = temp("busy");
+  fs::remove_all(dir);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string out = dir.string();
+    execl(AGGFIT_BINARY, AGGFIT_BINARY, "indent", slow.c_str(), "-o", out.c_str(), "--no-progress",
+          "--set", "indentation.speed=0.01", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int k = 0; k < 200 && !fs::exists(dir / ".aggfit.lock"); ++k) usleep(50000);
+  usleep(200000);
+  const CliRun second = aggfit("indent " + slow + " -o " + dir.string() + " --no-progress");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_EQ(second.code, 5) << second.err;
+  EXPECT_NE(second.err.find("another aggfit run is writing to this directory"), std::string::npos)
+      << second.err;
+  EXPECT_EQ(std::count(second.err.begin(), second.err.end(), '\n'), 1) << second.err;
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_TRUE(fs::exists(dir / "run.h5"));
+  // --wait queues behind a run instead.
+  EXPECT_EQ(aggfit("indent " + slow + " -o " + dir.string() + " --no-progress --wait").code, 0);
+}
+
+}  // namespace
+}  // namespace aggfit::testing
