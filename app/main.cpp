@@ -75,6 +75,9 @@ std::string usage_error(CLI::App& app, const CLI::ParseError& e, int argc, char*
     for (int k = 1; k < argc; ++k) {
       std::string word = argv[k];
       if (word.size() < 2 || word[0] != '-' || word == "--") continue;
+      char* end = nullptr;
+      std::strtod(word.c_str(), &end);
+      if (*end == '\0') continue;  // a negative number, an option's value
       if (const auto eq = word.find('='); eq != std::string::npos) word.resize(eq);
       if (std::find(options.begin(), options.end(), word) != options.end()) continue;
       if (word == "--help" || word == "-h" || word == "--version") continue;

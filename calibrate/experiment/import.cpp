@@ -51,6 +51,11 @@ ImportResult import_curves(const std::vector<std::string>& files, const ImportOp
   if (files.empty()) throw ConfigError("no input files");
   for (const std::string& f : files) {
     MeasuredCurve m = read_measured_curve(f, o.format, o.columns);
+    // The name becomes an HDF5 group (/curves/NAME) and a CLI word (--exclude NAME).
+    if (m.name.empty() || m.name == "." || m.name == ".." ||
+        m.name.find_first_of("/,\n") != std::string::npos)
+      throw DataFormatError(m.path + ": the file name gives no usable curve name ('" + m.name +
+                            "'): rename the file");
     for (const MeasuredCurve& other : r.raw)
       if (other.name == m.name)
         throw ConfigError("two files give the curve name '" + m.name + "': " + other.path +

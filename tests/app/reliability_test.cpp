@@ -225,6 +225,25 @@ TEST(Reliability, TheReportReadsWhateverSummaryItFinds) {
   }
   std::ofstream(dir / "summary.json") << "{\"parameters\": [";  // truncated
   EXPECT_EQ(aggfit("report " + dir.string()).code, 0);
+
+  // No shell: a $TMPDIR with a quote and a command in it runs nothing, and the report's
+  // scratch directory (mkdtemp in $TMPDIR) is gone afterwards, on success and on failure.
+  const fs::path odd = temp("tmp'; touch pwned; '");
+  fs::create_directories(odd);
+  const fs::path pwned = fs::current_path() / "pwned";
+  fs::remove(pwned);
+  const std::string env = "TMPDIR=\"" + odd.string() + "\" ";
+  const CliRun r =
+      run_command(env + AGGFIT_BINARY + " report " + dir.string(), "aggfit_reliability_");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(pwned));
+  EXPECT_FALSE(fs::exists(odd / "pwned"));
+  EXPECT_TRUE(fs::is_empty(odd)) << "no scratch directory left";
+  const CliRun full = run_command(
+      "ulimit -f 4; trap '' XFSZ; " + env + "exec " + AGGFIT_BINARY + " report " + dir.string(),
+      "aggfit_reliability_");
+  EXPECT_EQ(full.code, 5) << full.err;
+  EXPECT_TRUE(fs::is_empty(odd)) << "none left by a failed report either";
 }
 
 TEST(Reliability, ASecondRunIntoADirectoryInUseIsRefusedInOneLine) {
