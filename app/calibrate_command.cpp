@@ -106,6 +106,7 @@ int run_calibrate(const CommonOptions& o) {
   j["evaluations"] = r.evaluations;
   j["simulated"] = r.simulated;
   j["cache_hits"] = r.cache_hits;
+  j["resumed"] = r.resumed;
   j["failed"] = r.failed;
   j["journal_entries_at_start"] = r.journal_loaded;
   j["wall_seconds"] = r.wall_seconds;
@@ -182,10 +183,10 @@ int run_calibrate(const CommonOptions& o) {
   out.write_text("report.html", build_report(o.output, &j));
   if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf(
-        "aggfit calibrate: %s, %d evaluations (%ld simulated, %ld from the journal), %.3g s on %d "
-        "threads%s\n",
-        r.driver.c_str(), r.evaluations, r.simulated, r.cache_hits, r.wall_seconds, r.threads,
-        mpi_ranks_text(r.backend).c_str());
+        "aggfit calibrate: %s, %d evaluations (%ld simulated, %ld repeated, %ld from an earlier "
+        "run's journal), %.3g s on %d threads%s\n",
+        r.driver.c_str(), r.evaluations, r.simulated, r.cache_hits - r.resumed, r.resumed,
+        r.wall_seconds, r.threads, mpi_ranks_text(r.backend).c_str());
     std::printf("  %s\n", r.termination.c_str());
     if (cal.objective().options().adaptive())
       std::printf("  aggregate seeds per candidate %zu to %zu (mean %.2g); %zu at the optimum\n",

@@ -390,8 +390,9 @@ std::string build_report(const std::string& dir, const json* summary_in) {
       << escape(v) << "</td></tr>";
   };
   row("journal entries", std::to_string(entries.size()));
-  for (const char* key : {"driver", "termination", "evaluations", "simulated", "cache_hits",
-                          "failed", "wall_seconds", "threads", "aggregate_seeds", "fresh_seeds"})
+  for (const char* key :
+       {"driver", "termination", "evaluations", "simulated", "cache_hits", "resumed", "failed",
+        "wall_seconds", "threads", "aggregate_seeds", "fresh_seeds"})
     if (summary.contains(key)) row(key, text(summary[key]));
   h << "</table><p class='note'>Regenerate with: aggfit report " << escape(dir)
     << "</p></body></html>\n";

@@ -84,8 +84,8 @@ std::string report(const SweepResult& r, const std::string& md) {
        "7px;text-align:right}"
        "pre{background:#f6f6f6;padding:1em}</style></head><body><h1>aggfit sweep: "
     << escape(r.design) << "</h1><p>" << r.runs.size() << " runs (" << r.simulated << " simulated, "
-    << r.cache_hits << " from the journal), " << g(r.wall_seconds) << " s on " << r.threads
-    << " threads.</p>";
+    << r.cache_hits - r.resumed << " repeated, " << r.resumed << " from an earlier run's journal), "
+    << g(r.wall_seconds) << " s on " << r.threads << " threads.</p>";
   if (!md.empty()) h << "<h2>Table 2 layout</h2><pre>" << escape(md) << "</pre>";
   const bool gp = have_gnuplot();
   if (!gp) h << "<p>Plots need gnuplot (apt install gnuplot-nox); the tables are complete.</p>";
@@ -257,6 +257,7 @@ int run_sweep(const CommonOptions& o) {
   j["runs"] = r.runs.size();
   j["simulated"] = r.simulated;
   j["cache_hits"] = r.cache_hits;
+  j["resumed"] = r.resumed;
   j["failed"] = r.failed;
   j["wall_seconds"] = r.wall_seconds;
   j["threads"] = r.threads;
@@ -305,10 +306,10 @@ int run_sweep(const CommonOptions& o) {
   j["outputs"] = {"summary.json", "sweep.h5", "table.csv", "table.md", "report.html", "journal.h5"};
   if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf(
-        "aggfit sweep: %s, %zu runs (%ld simulated, %ld from the journal, %ld failed), %.3g s on "
-        "%d threads%s\n",
-        r.design.c_str(), r.runs.size(), r.simulated, r.cache_hits, r.failed, r.wall_seconds,
-        r.threads, mpi_ranks_text(r.backend).c_str());
+        "aggfit sweep: %s, %zu runs (%ld simulated, %ld repeated, %ld from an earlier run's "
+        "journal, %ld failed), %.3g s on %d threads%s\n",
+        r.design.c_str(), r.runs.size(), r.simulated, r.cache_hits - r.resumed, r.resumed, r.failed,
+        r.wall_seconds, r.threads, mpi_ranks_text(r.backend).c_str());
     if (!md.empty()) std::printf("%s\n", md.c_str());
     std::printf("  wrote %s/{summary.json, sweep.h5, table.csv, table.md, report.html}\n",
                 o.output.c_str());

@@ -395,6 +395,7 @@ CalibrationResult Calibration::run(
   res.seeds_mean = seeds_n > 0 ? seeds_sum / static_cast<double>(seeds_n) : 0.0;
   res.simulated = evaluator_->stats().simulated;
   res.cache_hits = evaluator_->stats().cache_hits;
+  res.resumed = evaluator_->stats().resumed;
   res.failed = evaluator_->stats().failed;
   res.lost_workers = evaluator_->stats().lost_workers;
   res.lost_runs = evaluator_->stats().lost_runs;

@@ -84,7 +84,7 @@ struct CalibrationResult {
   // seeds they differ; min, mean, max, and those of the best candidate.
   std::size_t seeds_min = 0, seeds_max = 0, best_seeds = 0;
   double seeds_mean = 0;
-  long simulated = 0, cache_hits = 0, failed = 0;
+  long simulated = 0, cache_hits = 0, resumed = 0, failed = 0;
   std::size_t journal_loaded = 0;
   double wall_seconds = 0;
   int threads = 1;                       // candidates at once

@@ -11,7 +11,9 @@
 namespace aggfit {
 
 Evaluator::Evaluator(const Objective& objective, Journal& journal, const std::atomic<bool>* stop)
-    : objective_(objective), journal_(journal), stop_(stop) {}
+    : objective_(objective), journal_(journal), stop_(stop) {
+  for (const JournalEntry& e : journal_.entries()) opened_with_.insert(e.key);
+}
 
 std::vector<Evaluation> Evaluator::evaluate(const std::vector<Candidate>& batch,
                                             const OnEvaluated& on_evaluated) {
@@ -112,6 +114,7 @@ std::vector<Evaluation> Evaluator::evaluate_plain(const std::vector<Candidate>& 
       out[i].cached = true;
       if (out[i].ok()) objective_.score(out[i], batch[i].seeds.size());  // weights may differ
       ++stats_.cache_hits;
+      if (opened_with_.count(key)) ++stats_.resumed;
       if (on_evaluated) on_evaluated(i, batch[i], out[i]);
     } else {
       todo.push_back(i);

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "calibrate/core/journal.hpp"
@@ -22,7 +23,10 @@ namespace aggfit {
 using OnEvaluated = std::function<void(std::size_t index, const Candidate&, const Evaluation&)>;
 
 struct EvaluatorStats {
-  std::atomic<long> simulated{0}, cache_hits{0}, failed{0};
+  // cache_hits: candidates not simulated because their result was known; of them, resumed
+  // came from the journal as it was when the study opened (an earlier run), the others are
+  // this run's own repeats (a driver asking for a point again, a duplicate in a batch).
+  std::atomic<long> simulated{0}, cache_hits{0}, resumed{0}, failed{0};
   // MPI: workers declared lost (no answer within the timeout) and the seed runs they lost
   // (run again elsewhere; a candidate with a run lost twice comes back "lost: ..." and is not
   // journaled).
@@ -68,6 +72,7 @@ class Evaluator {
   std::vector<Evaluation> evaluate_adaptive(const std::vector<Candidate>& batch,
                                             const OnEvaluated& on_evaluated);
   const std::atomic<bool>* stop_;
+  std::unordered_set<std::uint64_t> opened_with_;  // keys in the journal when the study began
 };
 
 // Builds the evaluator of a study (Calibration, Sweep): `threads` candidates at once.

@@ -59,8 +59,14 @@ std::vector<JournalEntry> read_file(const std::string& path, std::uint64_t* conf
   oc = order.size() / n;
   const auto status = split_lines(f.read_string_attribute("/", "status"));
   const auto phase = split_lines(f.read_string_attribute("/", "phase"));
-  if (status.size() != n || phase.size() != n || offsets.size() != n + 1)
-    throw DataFormatError(path + ": inconsistent journal");
+  // Sizes and offsets agree before anything is indexed by them (a damaged or edited file).
+  bool consistent = status.size() == n && phase.size() == n && offsets.size() == n + 1 &&
+                    x.size() == n * xc && curve.size() == n * cc && features.size() == n * fc &&
+                    objective.size() == n && wall.size() == n && order.size() == n * oc &&
+                    (curve_sd.empty() || curve_sd.size() == n * sc) && offsets[0] == 0 &&
+                    offsets[n] == static_cast<std::int64_t>(seeds.size());
+  for (std::size_t i = 0; consistent && i < n; ++i) consistent = offsets[i] <= offsets[i + 1];
+  if (!consistent) throw DataFormatError(path + ": inconsistent journal (sizes do not agree)");
   for (std::size_t i = 0; i < n; ++i) {
     JournalEntry e;
     e.key = static_cast<std::uint64_t>(keys[i]);
@@ -79,6 +85,18 @@ std::vector<JournalEntry> read_file(const std::string& path, std::uint64_t* conf
     if (!curve_sd.empty() && e.evaluation.ok())
       e.evaluation.curve_sd.assign(curve_sd.begin() + static_cast<long>(i * sc),
                                    curve_sd.begin() + static_cast<long>((i + 1) * sc));
+    // A finished run's curve is normalized by its F_max: finite or NaN (no data) and not all
+    // zero. Anything else was damaged or edited, and would change objectives silently.
+    if (e.evaluation.ok()) {
+      bool some = false, sane = true;
+      for (double v : e.evaluation.curve) {
+        some = some || (v != 0.0 && v == v);
+        sane = sane && !(std::fabs(v) > 1e3);
+      }
+      if (!some || !sane)
+        throw DataFormatError(path + ": entry " + std::to_string(i) +
+                              ": its curve is not a simulated curve (zeroed or out of range)");
+    }
     // A journal of an aggfit with fewer features: the missing ones are unknown (NaN).
     e.evaluation.features.resize(kFeatureCount, std::nan(""));
     e.evaluation.wall_seconds = wall[i];

@@ -219,6 +219,7 @@ SweepResult Sweep::run(const std::function<void(long, std::size_t)>& progress) {
   }
   r.simulated = evaluator_->stats().simulated;
   r.cache_hits = evaluator_->stats().cache_hits;
+  r.resumed = evaluator_->stats().resumed;
   r.failed = evaluator_->stats().failed;
   r.lost_workers = evaluator_->stats().lost_workers;
   r.lost_runs = evaluator_->stats().lost_runs;

@@ -52,7 +52,7 @@ struct SweepResult {
   std::vector<MorrisIndices> morris;  // per output
   std::vector<SobolIndices> sobol;    // per output
   int sobol_base = 0;
-  long simulated = 0, cache_hits = 0, failed = 0;
+  long simulated = 0, cache_hits = 0, resumed = 0, failed = 0;
   std::size_t journal_loaded = 0;
   double wall_seconds = 0;
   int threads = 1;      // candidates at once

@@ -167,6 +167,8 @@ TEST(Reliability, AStudyOnAFullDiskKeepsItsJournalReadableAndResumesToTheSameRes
   const auto b = nlohmann::json::parse(read_all(whole / "summary.json"));
   EXPECT_EQ(a["objective"], b["objective"]);
   EXPECT_EQ(a["parameters"], b["parameters"]);
+  EXPECT_EQ(b["resumed"], 0) << "a study into an empty directory resumes nothing";
+  EXPECT_GE(a["resumed"].get<int>(), 0);
 
   const std::string sweep =
       write("sweep.yaml", std::string(kModel) +

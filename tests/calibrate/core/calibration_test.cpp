@@ -320,6 +320,36 @@ TEST(Calibration, AJournalWithFewerFeaturesLoadsTheMissingOnesAsUnknown) {
   for (std::size_t k = 7; k < kFeatureCount; ++k) EXPECT_TRUE(std::isnan(f[k])) << kFeatureNames[k];
 }
 
+TEST(Calibration, AJournalWhoseCurvesWereZeroedOrWhoseSizesDisagreeIsRefused) {
+  // Written whole by Journal, so every checksum holds: only the content is wrong.
+  auto journal_with = [](const std::string& name, std::vector<double> curve) {
+    const std::string path = test_temp("aggfit_calibration_", name).string();
+    std::filesystem::remove(path);
+    Journal j(path, 42, {"bond.strength_factor"}, "test");
+    Candidate c{{25.0}, {1}, "design", {0, 0, 0, 0}};
+    Evaluation e;
+    e.status = RunStatus::kOk;
+    e.objective = 3.0;
+    e.curve = std::move(curve);
+    e.features.assign(kFeatureCount, 1.0);
+    j.add(7, c, e);
+    return path;
+  };
+  std::vector<std::string> paths;
+  EXPECT_EQ(Journal::read(journal_with("good.h5", {0.0, 0.5, 1.0}), &paths).size(), 1u);
+  for (const auto& [name, curve] : std::vector<std::pair<std::string, std::vector<double>>>{
+           {"zeroed.h5", {0.0, 0.0, 0.0}}, {"infinite.h5", {0.0, 1e300 * 1e300, 1.0}}}) {
+    const std::string path = journal_with(name, curve);
+    try {
+      Journal::read(path, &paths);
+      FAIL() << name;
+    } catch (const DataFormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a simulated curve"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Calibration, FailingCandidatesAreRecordedAndTheSearchGoesOn) {
   // Time steps beyond the stability limit diverge: those candidates fail, the rest succeed.
   const std::string c = R"(  driver: global+local
