@@ -8,6 +8,7 @@
 // file byte for byte as it was and nothing of its own; then, unlimited again, it completes,
 // and a study (calibrate, sweep) ends where an uninterrupted run of the same inputs ends.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -275,6 +276,65 @@ TEST(Reliability, ASecondRunIntoADirectoryInUseIsRefusedInOneLine) {
   EXPECT_TRUE(fs::exists(dir / "run.h5"));
   // --wait queues behind a run instead.
   EXPECT_EQ(aggfit("indent " + slow + " -o " + dir.string() + " --no-progress --wait").code, 0);
+}
+
+// Every output a killed run can have left under a final name reads: HDF5 files open, JSON
+// parses (a kill leaves the earlier file or the new one, never half of one).
+void expect_readable(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n[0] == '.') continue;  // staging and the lock
+    if (e.path().extension() == ".h5") {
+      EXPECT_NO_THROW(Hdf5File(e.path().string(), Hdf5File::Mode::kRead)) << n;
+    } else if (e.path().extension() == ".json") {
+      EXPECT_FALSE(nlohmann::json::parse(read_all(e.path()), nullptr, false).is_discarded()) << n;
+    }
+  }
+}
+
+TEST(Reliability, KilledRunsLeaveReadableFilesAndTheNextRunCleansUp) {
+  const std::string model = write("kill_model.yaml", kModel);
+  const std::string cal = calibration_config();
+  const std::string sweep =
+      write("kill_sweep.yaml", std::string(kModel) +
+                                   "sweep:\n  design: sobol-sequence\n  samples: 6\n  parameters:\n"
+                                   "    - {path: bond.strength_factor, lower: 2, upper: 50}\n");
+  std::string measured;
+  for (const auto& e : fs::directory_iterator(std::string(AGGFIT_SOURCE_DIR) +
+                                              "/data/measured/synthetic-silica-300"))
+    if (e.path().extension() == ".txt") measured += " " + e.path().string();
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"indent", "indent " + model + " --no-progress --set indentation.speed=0.05"},
+      {"import", "import" + measured},
+      {"sweep", "sweep " + sweep + " --no-progress"},
+      {"calibrate", "calibrate " + cal + " --no-progress --set calibration.max_evaluations=8"},
+  };
+  for (const auto& [name, args] : commands) {
+    SCOPED_TRACE(name);
+    const fs::path dir = temp("killed_" + name);
+    for (const int ms : {30, 120, 400, 900}) {
+      const std::string line = "exec " + std::string(AGGFIT_BINARY) + " " + args + " -o " +
+                               dir.string() + " >/dev/null 2>&1";
+      const pid_t pid = fork();
+      if (pid == 0) {
+        execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+      }
+      usleep(static_cast<useconds_t>(ms) * 1000);
+      kill(pid, SIGKILL);
+      int status = 0;
+      waitpid(pid, &status, 0);
+      if (fs::exists(dir)) expect_readable(dir);
+    }
+    const CliRun done = aggfit(args + " -o " + dir.string());
+    ASSERT_EQ(done.code, 0) << done.err;
+    expect_readable(dir);
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string n = e.path().filename().string();
+      EXPECT_TRUE(n[0] != '.' || n == ".aggfit.lock") << "left behind: " << n;
+      EXPECT_NE(n, "run.partial.h5");
+    }
+  }
 }
 
 }  // namespace
