@@ -124,6 +124,15 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   namespace fs = std::filesystem;
   const fs::path partial = fs::path(out.path()) / "run.partial.h5";
   auto last_partial = std::chrono::steady_clock::now();
+  // run.partial.h5 is the record of a run that is going or was killed; a run that fails in
+  // process says why and takes its partial record with it.
+  struct PartialCleanup {
+    const fs::path& p;
+    ~PartialCleanup() {
+      std::error_code ignored;
+      fs::remove(p, ignored);
+    }
+  } cleanup{partial};
   const IndentationResult r =
       run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {
         char extra[160] = "";
@@ -149,8 +158,6 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   nlohmann::ordered_json j = indentation_summary(r, config, wall);
   j["outputs"] = {"run.h5", "run.xdmf", "config.resolved.yaml", "summary.json"};
   const bool text = commit_with_summary(out, j, "summary.json", o.json);
-  std::error_code ignored;
-  fs::remove(partial, ignored);
   if (text) {
     std::printf("aggfit indent: %zu particles, %zu bonds, %llu steps of %.3g s (%s), %.3g s\n",
                 r.structure.particle_count, r.bonds_initial,

@@ -40,7 +40,7 @@ void add_mpi(CLI::App* cmd, aggfit::cli::CommonOptions& o) {
             const double t = std::strtod(v.c_str(), &end);
             return end != v.c_str() && *end == '\0' && t > 0 && t < 1e9
                        ? ""
-                       : "--worker-timeout: must be a number of seconds > 0";
+                       : "must be a number of seconds > 0";
           },
           "SECONDS"));
 }

@@ -165,7 +165,7 @@ void check_is_an_indentation(const CleanedCurve& c, double returned, const Fail&
   if (!(c.h_max > 0.0)) fail("the depth never rises above the contact point: not an indentation");
   if (c.h_max > 1e-3)
     fail("the maximum depth " + si(c.h_max, "m") +
-         " is beyond a millimetre: check the depth unit (import.depth_unit)");
+         " is beyond a millimetre: check the depth unit (import.columns.depth_unit)");
   if (!(c.f_max > 0.0)) fail("the force never rises above the baseline: not an indentation");
   if (c.loading.size() < 3) fail("no loading branch (fewer than 3 points up to h_max)");
   // The unloading must come back by a tenth of h_max at least (the record may stop early).

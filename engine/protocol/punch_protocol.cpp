@@ -7,6 +7,7 @@
 
 #include "engine/core/checked.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/format.hpp"
 #include "engine/system/system.hpp"
 
 namespace aggfit {
@@ -93,9 +94,11 @@ void PunchProtocol::start(System& s) {
   const double planned = (leg1_ / slowest + o_.max_displacement / slowest_back + 3.0 * o_.ramp) /
                          (o_.speed * s.time_step());
   max_steps_ =
-      checked_count(4.0 * planned, kMaxSteps,
-                    "indentation.speed, indentation.max_displacement, indentation.ramp",
-                    "time steps", "the punch's travel over its speed, in steps of the time step") +
+      checked_count(
+          4.0 * planned, kMaxSteps,
+          "indentation.speed, indentation.max_displacement, indentation.ramp, time.step",
+          "time steps",
+          "the punch's travel over its speed, in steps of " + shortest(s.time_step()) + " s") +
       1000;
 }
 

@@ -235,7 +235,7 @@ TEST(BadInput, EveryBadInputIsRefusedInOneLineAndLeavesTheEarlierResultsAlone) {
       {"indent" + m + " --set material.friction=-0.1", 2, "material.friction"},
       {"indent" + m + " --set material.rolling_friction=-1", 2, "material.rolling_friction"},
       {"indent" + m + " --set time.step=-1e-9", 2, "time.step"},
-      {"indent" + m + " --set 'time.step=1e-300 s'", 2, "indentation.speed"},
+      {"indent" + m + " --set 'time.step=1e-300 s'", 2, "time.step"},
       {"indent" + m + " --set time.rayleigh_fraction=2", 2, "time.rayleigh_fraction"},
       {"indent" + m + " --set time.bond_fraction=0", 2, "time.bond_fraction"},
       {"indent" + m + " --set indentation.speed=-1", 2, "indentation.speed"},
