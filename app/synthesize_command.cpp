@@ -16,6 +16,7 @@
 #include "app/progress.hpp"
 #include "app/summary.hpp"
 #include "engine/analysis/resample.hpp"
+#include "engine/core/checked.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/random.hpp"
 #include "engine/io/output_dir.hpp"
@@ -72,7 +73,10 @@ std::string instrument_file(const Config& c, Test& t) {
   std::size_t points = 0;
   for (const Phase& p : phases) {
     if (p.duration <= 0) continue;
-    const auto n = static_cast<std::size_t>(std::floor(p.duration / dt));
+    const auto n = static_cast<std::size_t>(
+        checked_count(std::floor(p.duration / dt), 1e8,
+                      "synthetic.rate, synthetic.sample_interval, synthetic.hold", "samples",
+                      "in one phase of the test"));
     for (std::size_t k = 0; k < n; ++k, time += dt) {
       const double s = static_cast<double>(k) / static_cast<double>(n);
       const double h = p.h0 + s * (p.h1 - p.h0);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/core/checked.hpp"
 #include "engine/core/random.hpp"
 
 namespace aggfit {
@@ -15,6 +16,11 @@ std::vector<PackedSphere> random_packing(const PackingOptions& o) {
   const Vec3 extent = o.box_max - o.box_min;
   const double rmax = 0.5 * o.diameter_max;
   const double cell = 2.0 * rmax + o.min_gap;
+  // The cells of the box: refused before an allocation that cannot succeed (a box of 1 m).
+  checked_count(std::max(1.0, extent.x / cell) * std::max(1.0, extent.y / cell) *
+                    std::max(1.0, extent.z / cell),
+                1e8, "simulate.packing.box_min, simulate.packing.box_max", "grid cells",
+                "a box of more than 1e8 particle cells");
   auto ncell = [&](double e) { return std::max(1, static_cast<int>(e / cell)); };
   const int nx = ncell(extent.x), ny = ncell(extent.y), nz = ncell(extent.z);
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx) * ny * nz);

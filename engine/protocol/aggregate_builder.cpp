@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "engine/config/system_from_config.hpp"
+#include "engine/core/checked.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/random.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -30,8 +31,9 @@ Aggregate crystalline(const Config& c, Lattice lattice) {
   const auto count = static_cast<std::size_t>(c.integer("aggregate.particle_count"));
   const double vacancy = c.number("aggregate.vacancy_fraction");
   // Sites for `count` particles after the vacancies, nearest to the centre first.
-  const auto sites_needed =
-      static_cast<std::size_t>(std::llround(static_cast<double>(count) / (1.0 - vacancy)));
+  const auto sites_needed = checked_count(
+      std::round(static_cast<double>(count) / (1.0 - vacancy)), 1e8,
+      c.origin() + ": aggregate.particle_count, aggregate.vacancy_fraction", "lattice sites", "");
   LatticeOptions o;
   o.lattice = lattice;
   o.diameter = c.number("aggregate.particle_diameter");

@@ -296,6 +296,11 @@ TEST(BadInput, EveryBadInputIsRefusedInOneLineAndLeavesTheEarlierResultsAlone) {
            " -o OUT --set simulate.source=lattice --set "
            "'simulate.lattice.ball_radius=1 m'",
        2, "simulate.lattice.ball_radius"},
+      {"simulate " + one_wall + " -o OUT --set 'simulate.packing.box_max=[1 m, 1 m, 1 m]'", 2,
+       "simulate.packing.box_max"},
+      {"indent" + m + " --set aggregate.vacancy_fraction=0.9999999999", 2,
+       "aggregate.vacancy_fraction"},
+      {"synthesize" + m + " --set 'synthetic.rate=1e-300 m/s'", 2, "synthetic.rate"},
       // the command line (exit 2, in aggfit's words)
       {"indnet" + m, 2, "did you mean 'indent'"},
       {"calibrat" + m, 2, "did you mean 'calibrate'"},
