@@ -1,7 +1,8 @@
 // aggfit indent CONFIG [--aggregate FILE] -o DIR: the flat-punch indentation of MODEL.md §9
 // with the analysis of §10; writes run.h5, run.xdmf, config.resolved.yaml and summary.json.
 // While it runs, DIR/run.partial.h5 holds what was recorded so far (replaced atomically every
-// few seconds, removed when the run completes).
+// few seconds, removed when the run completes or fails). Ctrl-C or SIGTERM writes it one last
+// time and ends with exit code 130.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,11 +11,13 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
 #include "app/run_file.hpp"
+#include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "engine/io/output_dir.hpp"
 #include "engine/protocol/indentation.hpp"
@@ -128,28 +131,50 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   // process says why and takes its partial record with it.
   struct PartialCleanup {
     const fs::path& p;
+    bool keep = false;
     ~PartialCleanup() {
       std::error_code ignored;
-      fs::remove(p, ignored);
+      if (!keep) fs::remove(p, ignored);
     }
   } cleanup{partial};
-  const IndentationResult r =
-      run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {
-        char extra[160] = "";
-        if (!so_far.series.empty()) {
-          const IndentationSample& x = so_far.series.back();
-          std::snprintf(extra, sizeof extra, "step %llu  h %.1f nm  F %.3g N  bonds %lld",
-                        static_cast<unsigned long long>(so_far.steps), x.h * 1e9, x.punch_force,
-                        static_cast<long long>(x.intact_bonds));
-        }
-        progress.update(100.0 * f, extra);
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_partial > std::chrono::seconds(3)) {
-          // Atomic (Hdf5File::close): a reader sees the old or the new file.
-          write_run_h5(partial.string(), config, aggregate, so_far, false);
-          last_partial = now;
-        }
-      });
+  // Ctrl-C or SIGTERM: the record so far goes to run.partial.h5, the run ends with 130.
+  struct Stopped {
+    std::uint64_t steps;
+    double h;
+  };
+  std::optional<StopSignals> stop_signals(std::in_place);
+  IndentationResult r;
+  try {
+    r = run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {
+      if (StopSignals::flag()->load()) {
+        write_run_h5(partial.string(), config, aggregate, so_far, false);
+        throw Stopped{so_far.steps, so_far.series.empty() ? 0.0 : so_far.series.back().h};
+      }
+      char extra[160] = "";
+      if (!so_far.series.empty()) {
+        const IndentationSample& x = so_far.series.back();
+        std::snprintf(extra, sizeof extra, "step %llu  h %.1f nm  F %.3g N  bonds %lld",
+                      static_cast<unsigned long long>(so_far.steps), x.h * 1e9, x.punch_force,
+                      static_cast<long long>(x.intact_bonds));
+      }
+      progress.update(100.0 * f, extra);
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_partial > std::chrono::seconds(3)) {
+        // Atomic (Hdf5File::close): a reader sees the old or the new file.
+        write_run_h5(partial.string(), config, aggregate, so_far, false);
+        last_partial = now;
+      }
+    });
+  } catch (const Stopped& s) {
+    progress.finish();
+    cleanup.keep = true;
+    std::fprintf(stderr,
+                 "aggfit indent: stopped at step %llu (h = %.1f nm); the record so far is in "
+                 "%s\n",
+                 static_cast<unsigned long long>(s.steps), s.h * 1e9, partial.c_str());
+    return 130;
+  }
+  stop_signals.reset();
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_run_h5(out.stage("run.h5"), config, aggregate, r, true);

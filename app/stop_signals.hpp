@@ -1,4 +1,4 @@
-// The clean stop of long studies (calibrate, sweep): while a StopSignals guard lives, SIGINT,
+// The clean stop of long runs (calibrate, sweep, indent): while a StopSignals guard lives, SIGINT,
 // SIGTERM and SIGUSR1 (which mpirun forwards while it ends every rank on the other two;
 // docs/cluster.md) set the process's stop flag, and the study finishes with the best so far.
 #pragma once

@@ -337,5 +337,33 @@ TEST(Reliability, KilledRunsLeaveReadableFilesAndTheNextRunCleansUp) {
   }
 }
 
+TEST(Reliability, CtrlCStopsAnIndentationWithItsRecordSoFar) {
+  const std::string slow = write("ctrl_c.yaml", kModel);
+  const fs::path dir = temp("ctrl_c");
+  fs::remove_all(dir);
+  const fs::path err = temp("ctrl_c.err");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string line = "exec " + std::string(AGGFIT_BINARY) + " indent " + slow + " -o " +
+                             dir.string() + " --no-progress --set indentation.speed=0.01 2>" +
+                             err.string();
+    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int k = 0; k < 200 && !fs::exists(dir / ".aggfit.lock"); ++k) usleep(50000);
+  usleep(1500000);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string message = read_all(err);
+  EXPECT_NE(message.find("aggfit indent: stopped at step"), std::string::npos) << message;
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  Hdf5File partial((dir / "run.partial.h5").string(), Hdf5File::Mode::kRead);
+  EXPECT_EQ(partial.read_double_attribute("/", "complete"), 0.0);
+  EXPECT_FALSE(fs::exists(dir / "run.h5"));
+}
+
 }  // namespace
 }  // namespace aggfit::testing
