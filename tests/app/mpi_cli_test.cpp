@@ -94,9 +94,12 @@ std::string calibration_config(const std::string& driver) {
 }
 
 // A worker rank's process: its command line names `out` and its environment rank 2.
-pid_t find_rank(const fs::path& out, int rank) {
+pid_t find_rank_once(const fs::path& out, int rank) {
   const std::string want = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
-  for (const auto& e : fs::directory_iterator("/proc")) {
+  std::error_code ec;  // processes come and go while /proc is listed
+  for (auto it = fs::directory_iterator("/proc", ec); !ec && it != fs::directory_iterator();
+       it.increment(ec)) {
+    const fs::directory_entry& e = *it;
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     std::string cmdline = read_all(e.path() / "cmdline");
@@ -112,6 +115,16 @@ pid_t find_rank(const fs::path& out, int rank) {
       if (end == std::string::npos) break;
       at = end + 1;
     }
+  }
+  return -1;
+}
+
+// The rank's process, looked for again for up to 20 s: under a slow (sanitizer) build the
+// launcher may still be starting it when the journal already has entries.
+pid_t find_rank(const fs::path& out, int rank) {
+  for (int k = 0; k < 200; ++k) {
+    if (const pid_t p = find_rank_once(out, rank); p > 0) return p;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   return -1;
 }
