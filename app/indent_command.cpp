@@ -116,6 +116,8 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   const auto t0 = std::chrono::steady_clock::now();
   Aggregate aggregate;
   OutputDir out(o.output, lock_mode(o.wait));
+  // From here on Ctrl-C stops the run at its next progress report (see below).
+  std::optional<StopSignals> stop_signals(std::in_place);
   Progress progress("indent", 100.0, "%", o.progress);
   if (!aggregate_file.empty()) {
     aggregate = load_aggregate(aggregate_file);
@@ -142,7 +144,6 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
     std::uint64_t steps;
     double h;
   };
-  std::optional<StopSignals> stop_signals(std::in_place);
   IndentationResult r;
   try {
     r = run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {

@@ -370,7 +370,8 @@ void Config::apply_override(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set: " + path + ": YAML syntax error in value: " + e.msg);
   }
-  Merger m("--set", values_, list_sizes_,
+  const std::string set_origin = "--set";  // the Merger keeps a reference: it must outlive m
+  Merger m(set_origin, values_, list_sizes_,
            [this](const SchemaNode& s, const std::string& p) { fill_defaults(s, p); });
   if (ends_at_item) {
     // An item was addressed by index: the value is that item's section of keys.

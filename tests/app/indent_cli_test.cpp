@@ -215,9 +215,18 @@ bond: {strength_factor: 100}
     _exit(127);
   }
   const fs::path partial = dir / "run.partial.h5";
-  for (int k = 0; k < 300 && !fs::exists(partial); ++k)
+  // Until a partial file with samples exists (the first may come before the first sample on a
+  // slow, sanitized build): at most a minute.
+  auto samples = [&]() -> std::size_t {
+    if (!fs::exists(partial)) return 0;
+    try {
+      return Hdf5File(partial.string(), Hdf5File::Mode::kRead).read_doubles("/series/h").size();
+    } catch (const std::exception&) {
+      return 0;
+    }
+  };
+  for (int k = 0; k < 600 && samples() < 2; ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);

@@ -350,8 +350,8 @@ TEST(Reliability, CtrlCStopsAnIndentationWithItsRecordSoFar) {
     execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  for (int k = 0; k < 200 && !fs::exists(dir / ".aggfit.lock"); ++k) usleep(50000);
-  usleep(1500000);
+  // Once the punch moves (the first partial record is written after 3 s of it).
+  for (int k = 0; k < 1200 && !fs::exists(dir / "run.partial.h5"); ++k) usleep(50000);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
