@@ -34,18 +34,7 @@ std::string write(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-// 60 particles dropped onto a substrate under a strong body force, with a moving lid.
-const char* kTiny = R"(particles: {diameter: 400 nm}
-gravity: [0, 0, -1e9 m/s^2]
-simulate:
-  packing: {count: 60, box_min: [0, 0, 0], box_max: [2 um, 2 um, 2 um], seed: 3, speed: 0.5 m/s}
-  walls:
-    - {name: substrate, normal: [0, 0, 1]}
-    - {name: lid, point: [0, 0, 2 um], normal: [0, 0, -1], material: punch,
-       velocity: [0, 0, -5 m/s], travel: 0.8 um, reverse: true}
-  duration: 0.4 us
-  records: 20
-)";
+const char* kTiny = kTinySimulation;
 
 int count_files(const fs::path& dir) { return output_file_count(dir); }
 

@@ -89,17 +89,7 @@ void expect_output_error(const CliRun& r, const fs::path& dir) {
 }
 
 TEST(Reliability, EveryCommandOnAFullDiskKeepsTheEarlierResultsAndLeavesNothing) {
-  const std::string tiny = write("tiny.yaml", R"(particles: {diameter: 400 nm}
-gravity: [0, 0, -1e9 m/s^2]
-simulate:
-  packing: {count: 60, box_min: [0, 0, 0], box_max: [2 um, 2 um, 2 um], seed: 3, speed: 0.5 m/s}
-  walls:
-    - {name: substrate, normal: [0, 0, 1]}
-    - {name: lid, point: [0, 0, 2 um], normal: [0, 0, -1], material: punch,
-       velocity: [0, 0, -5 m/s], travel: 0.8 um, reverse: true}
-  duration: 0.2 us
-  records: 20
-)");
+  const std::string tiny = write("tiny.yaml", kTinySimulation);
   const std::string model = write("model.yaml", kModel);
   const std::string synth = write("synth.yaml", std::string(kModel) +
                                                     "synthetic: {curves: 2, first_seed: 5, "

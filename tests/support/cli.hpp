@@ -34,6 +34,20 @@ inline std::filesystem::path test_temp(const std::string& prefix, const std::str
   return dir / name;
 }
 
+// `aggfit simulate`'s smallest scene: 60 particles dropped onto a substrate under a strong
+// body force, with a lid that moves down and back (0.2 s of a core).
+inline constexpr const char* kTinySimulation = R"(particles: {diameter: 400 nm}
+gravity: [0, 0, -1e9 m/s^2]
+simulate:
+  packing: {count: 60, box_min: [0, 0, 0], box_max: [2 um, 2 um, 2 um], seed: 3, speed: 0.5 m/s}
+  walls:
+    - {name: substrate, normal: [0, 0, 1]}
+    - {name: lid, point: [0, 0, 2 um], normal: [0, 0, -1], material: punch,
+       velocity: [0, 0, -5 m/s], travel: 0.8 um, reverse: true}
+  duration: 0.4 us
+  records: 20
+)";
+
 // The files a run left in an output directory, without the run lock every run keeps there
 // (engine/io/output_dir.hpp).
 inline int output_file_count(const std::filesystem::path& dir) {
