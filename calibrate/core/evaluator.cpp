@@ -12,7 +12,7 @@ namespace aggfit {
 
 Evaluator::Evaluator(const Objective& objective, Journal& journal, const std::atomic<bool>* stop)
     : objective_(objective), journal_(journal), stop_(stop) {
-  for (const JournalEntry& e : journal_.entries()) opened_with_.insert(e.key);
+  for (const std::uint64_t key : journal_.keys()) opened_with_.insert(key);
 }
 
 std::vector<Evaluation> Evaluator::evaluate(const std::vector<Candidate>& batch,

@@ -161,6 +161,14 @@ std::vector<JournalEntry> Journal::entries() const {
   return v;
 }
 
+std::vector<std::uint64_t> Journal::keys() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::uint64_t> v;
+  v.reserve(by_key_.size());
+  for (const auto& [k, e] : by_key_) v.push_back(k);
+  return v;
+}
+
 std::size_t Journal::size() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return by_key_.size();

@@ -35,6 +35,7 @@ class Journal {
   // Records a finished candidate (not "cancelled") and rewrites the file.
   void add(std::uint64_t key, const Candidate& c, const Evaluation& e);
   std::vector<JournalEntry> entries() const;  // canonical order
+  std::vector<std::uint64_t> keys() const;    // the entries' keys, without copying them
   std::size_t size() const;
   std::size_t loaded() const { return loaded_; }  // entries found at open
 
