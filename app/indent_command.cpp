@@ -119,6 +119,7 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   // From here on Ctrl-C stops the run at its next progress report (see below).
   std::optional<StopSignals> stop_signals(std::in_place);
   Progress progress("indent", 100.0, "%", o.progress);
+  LongRunNotice notice("aggfit indent", o.progress, &progress);
   if (!aggregate_file.empty()) {
     aggregate = load_aggregate(aggregate_file);
   } else {
@@ -151,6 +152,10 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
         write_run_h5(partial.string(), config, aggregate, so_far, false);
         throw Stopped{so_far.steps, so_far.series.empty() ? 0.0 : so_far.series.back().h};
       }
+      if (so_far.planned_steps > 0)
+        notice.observe(static_cast<double>(so_far.steps), static_cast<double>(so_far.planned_steps),
+                       so_far.structure.particle_count,
+                       "at least: holds, slowed legs and the unloading add to it");
       char extra[160] = "";
       if (!so_far.series.empty()) {
         const IndentationSample& x = so_far.series.back();

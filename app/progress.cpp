@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "engine/core/checked.hpp"
+
 namespace aggfit::cli {
 
 Progress::Progress(std::string what, double total, std::string unit, bool enabled)
@@ -37,6 +39,58 @@ void Progress::finish() {
     std::fflush(stderr);
   }
   shown_ = false;
+}
+
+LongRunNotice::LongRunNotice(std::string what, bool enabled, Progress* progress, double threshold)
+    : what_(std::move(what)), enabled_(enabled), progress_(progress), threshold_(threshold) {}
+
+void LongRunNotice::observe(double done, double planned, std::size_t particles,
+                            const std::string& note) {
+  if (!enabled_ || printed_ || !(planned > 0.0)) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (!started_) {
+    started_ = true;
+    start_ = now;
+    done0_ = done;
+    return;
+  }
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (elapsed < 2.0 || !(done > done0_)) return;
+  const double rate = (done - done0_) / elapsed;  // steps per second
+  const double total = planned / rate;
+  printed_ = true;  // judged once, on the first measured rate
+  if (!(total > threshold_)) return;
+  if (progress_) progress_->finish();
+  std::fprintf(stderr,
+               "%s: %zu particles (about %s), %.3g steps: about %s at this "
+               "run's %.3g steps/s (%.3g particle-steps/s)%s%s\n",
+               what_.c_str(), particles,
+               memory_words(static_cast<double>(particles) * kBytesPerParticle).c_str(), planned,
+               duration_words(total).c_str(), rate, rate * static_cast<double>(particles),
+               note.empty() ? "" : "; ", note.c_str());
+  std::fflush(stderr);
+}
+
+std::string memory_words(double bytes) {
+  char b[32];
+  if (bytes < 1e9)
+    std::snprintf(b, sizeof b, "%.2g MB", bytes * 1e-6);
+  else
+    std::snprintf(b, sizeof b, "%.2g GB", bytes * 1e-9);
+  return b;
+}
+
+std::string duration_words(double seconds) {
+  char b[32];
+  if (seconds < 90.0)
+    std::snprintf(b, sizeof b, "%.0f s", seconds);
+  else if (seconds < 5400.0)
+    std::snprintf(b, sizeof b, "%.0f min", seconds / 60.0);
+  else if (seconds < 2.0 * 86400.0)
+    std::snprintf(b, sizeof b, "%.2g h", seconds / 3600.0);
+  else
+    std::snprintf(b, sizeof b, "%.2g days", seconds / 86400.0);
+  return b;
 }
 
 }  // namespace aggfit::cli

@@ -36,10 +36,15 @@ int run_simulate(const CommonOptions& o) {
 
   OutputDir out(o.output, lock_mode(o.wait));  // created only once the inputs are known to be good
   Progress progress("simulate", static_cast<double>(steps), "steps", o.progress);
+  LongRunNotice notice("aggfit simulate", o.progress, &progress);
   const auto t0 = std::chrono::steady_clock::now();
   system->run(steps, [&](const System& s) {
     recorder.maybe_record(s);
-    if ((s.step_count() & 255u) == 0) progress.update(static_cast<double>(s.step_count()));
+    if ((s.step_count() & 255u) == 0) {
+      notice.observe(static_cast<double>(s.step_count()), static_cast<double>(steps),
+                     s.particles().size());
+      progress.update(static_cast<double>(s.step_count()));
+    }
   });
   recorder.record(*system);
   const double wall_seconds =

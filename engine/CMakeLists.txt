@@ -2,6 +2,7 @@
 # config, packings and I/O. One static library; heavy dependencies stay in the .cpp files.
 add_library(aggfit_engine STATIC
   core/units.cpp
+  core/checked.cpp
   config/schema.cpp
   config/engine_schema.cpp
   config/config.cpp

@@ -29,4 +29,18 @@ inline std::uint64_t checked_count(double value, double limit, const std::string
   return static_cast<std::uint64_t>(std::ceil(value));
 }
 
+// The memory a run needs per primary particle, bytes: 12.8 kB measured (maximum resident set
+// of `aggfit indent`, 3,000 against 12,000 particles of 400 nm FCC, 5.6 bonds each, with the
+// run's record and a snapshot), rounded up (docs/decisions.md 63).
+inline constexpr double kBytesPerParticle = 16e3;
+
+// The memory aggfit may plan on: the machine's physical memory, or the cgroup's limit where
+// one is set (a container, a Slurm job), bytes.
+double available_memory();
+
+// ConfigError "WHAT: N particles need about X GB, more than this machine's Y GB" when
+// `particles` x kBytesPerParticle exceeds available_memory(); the run would otherwise
+// swap or be killed hours in. what names the key (or keys) that decide the count.
+void check_memory(double particles, const std::string& what);
+
 }  // namespace aggfit

@@ -34,6 +34,7 @@ Aggregate crystalline(const Config& c, Lattice lattice) {
   const auto sites_needed = checked_count(
       std::round(static_cast<double>(count) / (1.0 - vacancy)), 1e8,
       c.origin() + ": aggregate.particle_count, aggregate.vacancy_fraction", "lattice sites", "");
+  check_memory(static_cast<double>(count), c.origin() + ": aggregate.particle_count");
   LatticeOptions o;
   o.lattice = lattice;
   o.diameter = c.number("aggregate.particle_diameter");
@@ -97,6 +98,7 @@ Aggregate random_aggregate(const Config& c, const BuildProgress& progress) {
   const double x = c.number("aggregate.particle_diameter");
   const double spread = c.number("aggregate.diameter_spread");
   const auto seed = static_cast<std::uint64_t>(c.integer("aggregate.seed"));
+  check_memory(static_cast<double>(count), c.origin() + ": aggregate.particle_count");
   // 1. A random cloud in a cube at the given solid fraction (random sequential addition).
   PackingOptions po;
   po.count = count;
@@ -233,6 +235,7 @@ Aggregate load_aggregate(const std::string& path) {
     }
   }
   if (a.size() == 0) throw DataFormatError(path + ": the aggregate holds no particle");
+  check_memory(static_cast<double>(a.size()), path);
   for (std::size_t k = 0; k < a.size(); ++k)
     if (!(a.radius[k] > 0.0) || !std::isfinite(a.position[k].x + a.position[k].y + a.position[k].z))
       throw DataFormatError(path + ": particle " + std::to_string(k) +

@@ -254,6 +254,7 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
                     po.max_displacement);
   Snapshotter snapshots(std::move(marks), po.max_displacement, r.snapshots);
   protocol.start(s);
+  r.planned_steps = protocol.planned_steps();
   curve.record(s, protocol, false);
   while (!protocol.finished()) {
     s.step();

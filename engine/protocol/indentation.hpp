@@ -65,6 +65,9 @@ struct IndentationResult {
     return structure.diameter > 0 ? max_drift / structure.diameter : 0.0;
   }
   std::uint64_t steps = 0;  // of the test, after the equilibrated start
+  // The least number of steps the test takes (PunchProtocol::planned_steps), known once the
+  // punch starts (0 before: the equilibrated start).
+  std::uint64_t planned_steps = 0;
   // The equilibrated start (MODEL.md §8): its steps and its final kinetic / cohesive energy.
   std::uint64_t equilibration_steps = 0;
   double equilibration_kinetic_ratio = 0;

@@ -95,6 +95,9 @@ class PunchProtocol {
   std::size_t holds() const { return holds_; }
   std::size_t unrelaxed_holds() const { return unrelaxed_; }
   double hold_time() const { return hold_time_; }
+  // The least number of steps the test takes (the loading leg at full speed; holds, the
+  // governor, the recovery's slower legs and the unloading add to it), set by start().
+  std::uint64_t planned_steps() const { return planned_steps_; }
   // The punch speed of the coming step, m/s, and the inertial number of the flow it drives
   // now (the definition above; 0 with no push on the punch or standing still).
   double current_speed() const { return vp_; }
@@ -139,7 +142,7 @@ class PunchProtocol {
   double moving_local_ = 0, moving_global_ = 0;  // the test's damping, restored after a hold
   std::size_t holds_ = 0, unrelaxed_ = 0;
   double hold_time_ = 0;
-  std::uint64_t moving_steps_ = 0, max_steps_ = 0;
+  std::uint64_t moving_steps_ = 0, max_steps_ = 0, planned_steps_ = 0;
 };
 
 }  // namespace aggfit

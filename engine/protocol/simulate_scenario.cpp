@@ -34,8 +34,10 @@ std::unique_ptr<System> build_simulate_scenario(const Config& c) {
     o.gap = c.number("simulate.lattice.gap");
     o.ball_radius = c.number("simulate.lattice.ball_radius");
     o.centre = c.vector3("simulate.lattice.centre");
-    checked_count(0.74 * std::pow(2.0 * o.ball_radius / (o.diameter + o.gap), 3), 1e8,
-                  c.origin() + ": simulate.lattice.ball_radius", "lattice sites", "");
+    const double expected = 0.74 * std::pow(2.0 * o.ball_radius / (o.diameter + o.gap), 3);
+    checked_count(expected, 1e8, c.origin() + ": simulate.lattice.ball_radius", "lattice sites",
+                  "");
+    check_memory(expected, c.origin() + ": simulate.lattice.ball_radius");
     const auto sites = lattice_ball(o);
     if (sites.empty())
       throw ConfigError(c.origin() + ": simulate.lattice.ball_radius: the ball holds no site");

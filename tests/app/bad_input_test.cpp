@@ -296,6 +296,13 @@ TEST(BadInput, EveryBadInputIsRefusedInOneLineAndLeavesTheEarlierResultsAlone) {
            " -o OUT --set simulate.source=lattice --set "
            "'simulate.lattice.ball_radius=1 m'",
        2, "simulate.lattice.ball_radius"},
+      // 9e7 sites of 400 nm spheres: 1.5 TB (decision 63), more than any machine of ours.
+      {"simulate " + one_wall +
+           " -o OUT --set simulate.source=lattice --set "
+           "'simulate.lattice.ball_radius=100 um'",
+       2, "simulate.lattice.ball_radius: 9.18e+07 particles need about"},
+      {"indent" + m + " --set aggregate.particle_count=10000000", 2,
+       "aggregate.particle_count: 1e+07 particles need about 160 GB"},
       {"simulate " + one_wall + " -o OUT --set 'simulate.packing.box_max=[1 m, 1 m, 1 m]'", 2,
        "simulate.packing.box_max"},
       {"indent" + m + " --set aggregate.vacancy_fraction=0.9999999999", 2,

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "calibrate/core/journal.hpp"
+#include "engine/core/checked.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/close.hpp"
@@ -353,6 +354,52 @@ TEST(Reliability, CtrlCStopsAnIndentationWithItsRecordSoFar) {
   Hdf5File partial((dir / "run.partial.h5").string(), Hdf5File::Mode::kRead);
   EXPECT_EQ(partial.read_double_attribute("/", "complete"), 0.0);
   EXPECT_FALSE(fs::exists(dir / "run.h5"));
+}
+
+// Finding 6: a run of hours is announced in its first seconds, in a log as on a terminal
+// (stderr here is a file). At 1e-4 of the speed the 60-particle test needs about 3e7 steps;
+// the notice names them, the time they take at the rate measured, and the memory.
+TEST(Reliability, ALongRunIsAnnouncedInItsFirstSeconds) {
+  const std::string slow = write("long_run.yaml", kModel);
+  const fs::path dir = temp("long_run");
+  fs::remove_all(dir);
+  const fs::path err = temp("long_run.err");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string line = "exec " + std::string(AGGFIT_BINARY) + " indent " + slow + " -o " +
+                             dir.string() + " --set indentation.speed=5e-5 2>" + err.string();
+    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // The notice comes after 2 s of the punch's steps, the first partial record after 3 s.
+  for (int k = 0; k < 1200 && !fs::exists(dir / "run.partial.h5"); ++k) usleep(50000);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string message = read_all(err);
+  EXPECT_EQ(message.rfind("aggfit indent: 60 particles (about ", 0), 0u) << message;
+  EXPECT_NE(message.find("steps: about "), std::string::npos) << message;
+  EXPECT_NE(message.find(" steps/s ("), std::string::npos) << message;
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 2) << message;
+}
+
+// Finding 6: what needs more memory than the machine has is refused before it starts.
+TEST(Reliability, ARunLargerThanTheMachinesMemoryIsRefused) {
+  if (available_memory() > 1e7 * kBytesPerParticle) GTEST_SKIP() << "a machine with > 160 GB";
+  const std::string model = write("huge.yaml", kModel);
+  for (const char* structure : {"fcc", "random"}) {
+    const fs::path dir = temp(std::string("huge_") + structure);
+    const CliRun r = run_aggfit("indent " + model + " -o " + dir.string() +
+                                " --set aggregate.particle_count=10000000 --set "
+                                "aggregate.structure=" +
+                                structure);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("aggregate.particle_count: 1e+07 particles need about 160 GB"),
+              std::string::npos)
+        << r.err;
+  }
 }
 
 }  // namespace
