@@ -33,9 +33,14 @@ add_library(aggfit_calibrate STATIC
   schema.cpp
 )
 add_library(aggfit::calibrate ALIAS aggfit_calibrate)
-target_include_directories(aggfit_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(aggfit_calibrate PUBLIC aggfit::engine OpenMP::OpenMP_CXX
-                                       PRIVATE Ceres::ceres NLopt::nlopt Eigen3::Eigen Boost::headers aggfit_warnings)
+target_include_directories(aggfit_calibrate PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aggfit>)
+target_link_libraries(aggfit_calibrate
+  PUBLIC aggfit::engine OpenMP::OpenMP_CXX
+  PRIVATE Ceres::ceres NLopt::nlopt
+          $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers>
+          $<BUILD_INTERFACE:aggfit_warnings>)
+set_target_properties(aggfit_calibrate PROPERTIES EXPORT_NAME calibrate)
 target_compile_definitions(aggfit_calibrate PRIVATE AGGFIT_VERSION="${PROJECT_VERSION}")
 # The MPI backend (mpi.h only in mpi_cluster.cpp); without MPI the inert no_mpi.cpp.
 if(AGGFIT_WITH_MPI)

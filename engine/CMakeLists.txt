@@ -43,11 +43,14 @@ add_library(aggfit_engine STATIC
   analysis/series_recorder.cpp
 )
 add_library(aggfit::engine ALIAS aggfit_engine)
-target_include_directories(aggfit_engine PUBLIC ${PROJECT_SOURCE_DIR})
+# Headers as #include "engine/...": the source tree, or include/aggfit once installed.
+target_include_directories(aggfit_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aggfit>)
+# A static library's private links are its users' links too; header-only ones are not.
 target_link_libraries(aggfit_engine
   PUBLIC OpenMP::OpenMP_CXX
-  PRIVATE HDF5::HDF5
-  PRIVATE yaml-cpp aggfit_warnings)
+  PRIVATE HDF5::HDF5 yaml-cpp $<BUILD_INTERFACE:aggfit_warnings>)
+set_target_properties(aggfit_engine PROPERTIES EXPORT_NAME engine)
 # The 4-lane kernels (engine/core/lanes.hpp) are inline-only; GCC's ABI note does not apply.
 # sqrt never sets errno there, so the lanes' square roots become one vector instruction.
 set_source_files_properties(

@@ -71,3 +71,9 @@ if(AGGFIT_WITH_MPI)
   target_compile_definitions(mpi_cli_test PRIVATE AGGFIT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(mpi_cli_test aggfit)
 endif()
+
+# cmake --install, then a project outside aggfit built against the installed package with
+# find_package(aggfit) and with pkg-config (tests/install/install_test.sh).
+add_test(NAME Install.AConsumerBuildsAgainstTheInstalledPackage
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR} "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
