@@ -24,10 +24,9 @@ int main(int argc, char** argv) {
     const aggfit::IndentationResult r = aggfit::run_indentation(c, a);
     const aggfit::MeasuredCurve m =
         aggfit::read_measured_curve(argv[1], aggfit::ImportFormat::kAuto);
-    std::printf("simulated: %zu particles, F_max %.4g N at h_max %.3g nm\n", a.size(),
-                r.max_force, r.max_displacement * 1e9);
-    std::printf("measured: %s, %zu points (%s)\n", m.name.c_str(), m.data.size(),
-                m.format.c_str());
+    std::printf("simulated: %zu particles, F_max %.4g N at h_max %.3g nm\n", a.size(), r.max_force,
+                r.max_displacement * 1e9);
+    std::printf("measured: %s, %zu points (%s)\n", m.name.c_str(), m.data.size(), m.format.c_str());
     return r.max_force > 0 && m.data.size() > 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());
