@@ -120,6 +120,10 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   std::optional<StopSignals> stop_signals(std::in_place);
   Progress progress("indent", 100.0, "%", o.progress);
   LongRunNotice notice("aggfit indent", o.progress, &progress);
+  // The progress callback sees the system it runs: under the similarity transform (MODEL.md
+  // §7) lengths are x s and forces x s^2; shown in physical units.
+  const double scale = config.number("similarity.scale");
+  IndentationEta eta(config.number("indentation.max_displacement") * scale);
   if (!aggregate_file.empty()) {
     aggregate = load_aggregate(aggregate_file);
   } else {
@@ -147,7 +151,7 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   };
   IndentationResult r;
   try {
-    r = run_indentation(config, aggregate, [&](double f, const IndentationResult& so_far) {
+    r = run_indentation(config, aggregate, [&](double, const IndentationResult& so_far) {
       if (StopSignals::flag()->load()) {
         write_run_h5(partial.string(), config, aggregate, so_far, false);
         throw Stopped{so_far.steps, so_far.series.empty() ? 0.0 : so_far.series.back().h};
@@ -157,13 +161,21 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
                        so_far.structure.particle_count,
                        "at least: holds, slowed legs and the unloading add to it");
       char extra[160] = "";
-      if (!so_far.series.empty()) {
+      double done = 0.0, left = -1.0;
+      if (so_far.planned_steps == 0) {
+        std::snprintf(extra, sizeof extra, "equilibrating, step %llu",
+                      static_cast<unsigned long long>(so_far.steps));
+      } else if (!so_far.series.empty()) {
         const IndentationSample& x = so_far.series.back();
-        std::snprintf(extra, sizeof extra, "step %llu  h %.1f nm  F %.3g N  bonds %lld",
-                      static_cast<unsigned long long>(so_far.steps), x.h * 1e9, x.punch_force,
+        const double now =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::tie(done, left) = eta.update(so_far.series, now);
+        std::snprintf(extra, sizeof extra, "%s h %.1f nm F %.3g N bonds %lld",
+                      x.unloading ? "unloading" : "loading", x.h / scale * 1e9,
+                      x.punch_force / (scale * scale),
                       static_cast<long long>(x.intact_bonds));
       }
-      progress.update(100.0 * f, extra);
+      progress.update(100.0 * done, extra, left);
       const auto now = std::chrono::steady_clock::now();
       if (now - last_partial > std::chrono::seconds(3)) {
         // Atomic (Hdf5File::close): a reader sees the old or the new file.

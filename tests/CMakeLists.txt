@@ -25,6 +25,7 @@ aggfit_test(system_test engine/system/energy_test.cpp engine/system/determinism_
 aggfit_test(core_test engine/core/units_test.cpp engine/core/random_test.cpp)
 aggfit_test(config_test engine/config/config_test.cpp)
 aggfit_test(io_test engine/io/particle_table_test.cpp engine/io/output_dir_test.cpp engine/io/hdf5_file_test.cpp)
+aggfit_test(progress_test app/progress_test.cpp ${PROJECT_SOURCE_DIR}/app/progress.cpp)
 aggfit_test(cli_test app/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json aggfit::calibrate)
 add_dependencies(cli_test aggfit)
