@@ -172,8 +172,7 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
         std::tie(done, left) = eta.update(so_far.series, now);
         std::snprintf(extra, sizeof extra, "%s h %.1f nm F %.3g N bonds %lld",
                       x.unloading ? "unloading" : "loading", x.h / scale * 1e9,
-                      x.punch_force / (scale * scale),
-                      static_cast<long long>(x.intact_bonds));
+                      x.punch_force / (scale * scale), static_cast<long long>(x.intact_bonds));
       }
       progress.update(100.0 * done, extra, left);
       const auto now = std::chrono::steady_clock::now();

@@ -60,14 +60,13 @@ void Progress::update(double done, const std::string& extra, double seconds_left
         line(what_, done, total_, unit_, seconds_left, extra, width_ > 1 ? width_ - 1 : 1);
     // Spaces over what is left of a longer previous line.
     std::fprintf(stderr, "\r%s%*s", text.c_str(),
-                 static_cast<int>(last_length_ > text.size() ? last_length_ - text.size() : 0),
-                 "");
+                 static_cast<int>(last_length_ > text.size() ? last_length_ - text.size() : 0), "");
     last_length_ = text.size();
     shown_ = true;
   } else {
-    std::fprintf(stderr, "%s\n",
-                 line("aggfit " + what_ + ":", done, total_, unit_, seconds_left, extra, 150)
-                     .c_str());
+    std::fprintf(
+        stderr, "%s\n",
+        line("aggfit " + what_ + ":", done, total_, unit_, seconds_left, extra, 150).c_str());
   }
   std::fflush(stderr);
 }
@@ -154,8 +153,7 @@ std::pair<double, double> IndentationEta::update(const std::vector<IndentationSa
   const double dt = now - samples_[k].first, df = samples_[k].second - last.punch_force;
   // On F ~ u^m (u the travel left) the travel left is m F / |dF/du|: m = 1.25, between a flat
   // punch's 1 and Hertz's 1.5 (Oliver and Pharr's unloading exponents).
-  const double left =
-      dt > 1.0 && df > 0 ? 1.25 * std::max(last.punch_force, 0.0) * dt / df : -1.0;
+  const double left = dt > 1.0 && df > 0 ? 1.25 * std::max(last.punch_force, 0.0) * dt / df : -1.0;
   return {0.5 + 0.5 * f, left};
 }
 

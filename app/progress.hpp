@@ -67,8 +67,9 @@ class LongRunNotice {
 // loading goes to h_max at the rate of punch travel seen so far (holds included); the
 // unloading ends where the punch force does, not at h = 0: while loading it is estimated as
 // h_max F / (S h) at the loading's tangent stiffness S (the share of h an elastic recovery
-// at that stiffness gives back, 2/3 for Hertz, taken to hold at h_max), and once unloading as 1.25 F over the rate the force has fallen at
-// in the last third of the unloading's wall time (a power law F ~ u^1.25 in the travel left).
+// at that stiffness gives back, 2/3 for Hertz, taken to hold at h_max), and once unloading
+// as 1.25 F over the rate the force has fallen at in the last third of the unloading's wall
+// time (a power law F ~ u^1.25 in the travel left).
 class IndentationEta {
  public:
   // `h_max` in the units of the series (the similarity transform's, when on).

@@ -71,8 +71,8 @@ double predicted_end_error(double hp, double at_loading, double at_unloading_for
 }
 
 TEST(IndentationEta, PredictsTheEndOfAnElasticAndOfAPlasticTest) {
-  EXPECT_LE(predicted_end_error(0.0, 0.5, 0.5), 1.0);      // elastic: back to h = 0
-  EXPECT_LE(predicted_end_error(70e-9, 0.5, 0.5), 1.0);    // plastic: the force ends at 70 nm
+  EXPECT_LE(predicted_end_error(0.0, 0.5, 0.5), 1.0);    // elastic: back to h = 0
+  EXPECT_LE(predicted_end_error(70e-9, 0.5, 0.5), 1.0);  // plastic: the force ends at 70 nm
   EXPECT_LE(predicted_end_error(70e-9, 0.9, 0.25), 1.0);
 }
 
