@@ -36,6 +36,25 @@ else()
   message(STATUS "aggfit: MPI backend off")
 endif()
 
+# The Python module (python/, README "Python"): on when pybind11 and Debian's python3 with
+# NumPy are there. Its libraries are linked into a shared object, so everything is compiled
+# position-independent; -fno-semantic-interposition keeps the calls within a library as
+# direct (and inlinable) as without -fPIC.
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)  # not a pyenv or virtualenv interpreter on PATH
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+option(AGGFIT_BUILD_PYTHON "Build the Python module (import aggfit)" ${pybind11_FOUND})
+if(AGGFIT_BUILD_PYTHON)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+  message(STATUS "aggfit: Python module on (${Python_EXECUTABLE})")
+else()
+  message(STATUS "aggfit: Python module off")
+endif()
+
 include(GNUInstallDirs)
 add_library(aggfit_warnings INTERFACE)
 target_compile_options(aggfit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -48,6 +67,9 @@ endif()
 add_subdirectory(engine)
 add_subdirectory(calibrate)
 add_subdirectory(app)
+if(AGGFIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/install.cmake)
 if(AGGFIT_BUILD_TESTS)
   find_package(GTest REQUIRED)  # only for the tests

@@ -12,7 +12,10 @@ namespace aggfit::cli {
 
 // Options every subcommand shares.
 struct CommonOptions {
-  std::string config;             // CONFIG file
+  std::string config;  // CONFIG file
+  // The config as YAML text instead of the file (the Python module); `config` then names its
+  // origin, whose directory relative paths in it are resolved against.
+  std::string config_text;
   std::string output;             // -o DIR
   std::vector<std::string> sets;  // --set dotted.key=value
   bool json = false;              // --json: summary JSON on stdout
@@ -26,6 +29,7 @@ struct CommonOptions {
 struct ImportCommandOptions {
   std::vector<std::string> files;
   std::string config;
+  std::string config_text;  // as CommonOptions::config_text
   std::string output;
   std::vector<std::string> sets;
   std::string format;                // --format (empty: from config)

@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
+#include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "engine/analysis/structure.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -31,8 +32,14 @@ int run_generate(const CommonOptions& o) {
   OutputDir out(o.output, lock_mode(o.wait));
   Progress progress("generate", 1.0, "", o.progress);
   const auto t0 = std::chrono::steady_clock::now();
-  const Aggregate a =
-      build_aggregate(config, [&](const std::string& what, double f) { progress.update(f, what); });
+  StopSignals stop_signals;
+  const Aggregate a = build_aggregate(config, [&](const std::string& what, double f) {
+    if (stop_signalled()) {
+      progress.finish();
+      throw StopRequested("aggfit generate: stopped while " + what + "; nothing written");
+    }
+    progress.update(f, what);
+  });
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const AggregateStructure s =

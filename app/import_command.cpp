@@ -22,8 +22,10 @@ nlohmann::ordered_json number_or_null(double v) {
 }  // namespace
 
 int run_import(const ImportCommandOptions& o) {
-  Config config =
-      o.config.empty() ? Config(aggfit_schema()) : Config::from_file(o.config, aggfit_schema());
+  Config config = !o.config_text.empty()
+                      ? Config::from_yaml(o.config_text, o.config, aggfit_schema())
+                  : o.config.empty() ? Config(aggfit_schema())
+                                     : Config::from_file(o.config, aggfit_schema());
   for (const auto& s : o.sets) config.apply_override(s);
   if (!o.format.empty()) config.apply_override("import.format=" + o.format);
   ImportOptions options = import_options_from_config(config);

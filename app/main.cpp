@@ -7,6 +7,7 @@
 
 #include "app/commands.hpp"
 #include "app/report.hpp"
+#include "app/stop_signals.hpp"
 #include "calibrate/mpi/cluster.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/suggest.hpp"
@@ -208,6 +209,9 @@ int main(int argc, char** argv) {
     if (cal->parsed()) return aggfit::cli::run_calibrate(calibrate);
     if (swp->parsed()) return aggfit::cli::run_sweep(sweep);
     if (rep->parsed()) return aggfit::cli::run_report(report_dir);
+  } catch (const aggfit::cli::StopRequested& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 130;
   } catch (const aggfit::ConfigError& e) {
     std::fprintf(stderr, "aggfit: config error: %s\n", e.what());
     return 2;

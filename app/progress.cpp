@@ -11,6 +11,15 @@
 
 namespace aggfit::cli {
 
+namespace {
+Progress::Sink& sink() {
+  static Progress::Sink s;
+  return s;
+}
+}  // namespace
+
+void Progress::set_sink(Sink s) { sink() = std::move(s); }
+
 Progress::Progress(std::string what, double total, std::string unit, bool enabled)
     : what_(std::move(what)),
       unit_(std::move(unit)),
@@ -31,7 +40,7 @@ std::string Progress::line(const std::string& what, double done, double total,
                            std::size_t width) {
   char b[160];
   const double share = total > 0 ? 100.0 * done / total : 0.0;
-  if (unit == "%")
+  if (unit == "%" || unit.empty())
     std::snprintf(b, sizeof b, "%s %.1f%%", what.c_str(), share);
   else
     std::snprintf(b, sizeof b, "%s %.1f%% (%.0f/%.0f %s)", what.c_str(), share, done, total,
@@ -45,8 +54,14 @@ std::string Progress::line(const std::string& what, double done, double total,
 }
 
 void Progress::update(double done, const std::string& extra, double seconds_left) {
-  if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
+  if (sink()) {
+    if (std::chrono::duration<double>(now - last_).count() < 0.5 && done < total_) return;
+    last_ = now;
+    sink()(what_, done, total_, extra);
+    return;
+  }
+  if (!enabled_) return;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double first = terminal_ ? 2.0 : 10.0, every = terminal_ ? 0.5 : 10.0;
   if (elapsed < first || std::chrono::duration<double>(now - last_).count() < every) return;

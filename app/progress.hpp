@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,6 +25,13 @@ class Progress {
   void update(double done, const std::string& extra = "", double seconds_left = -1.0);
   // Clears the terminal line.
   void finish();
+
+  // Where progress goes instead of stderr when set (the Python module's callbacks):
+  // sink(what, done, total, extra), at most every 0.5 s, from the thread that reports.
+  // Process-wide; an empty function restores stderr.
+  using Sink = std::function<void(const std::string& what, double done, double total,
+                                  const std::string& extra)>;
+  static void set_sink(Sink sink);
 
   // The line update() prints (without "\r" or newline), at most `width` characters.
   static std::string line(const std::string& what, double done, double total,

@@ -10,6 +10,7 @@
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
+#include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "engine/analysis/series_recorder.hpp"
 #include "engine/core/checked.hpp"
@@ -38,9 +39,15 @@ int run_simulate(const CommonOptions& o) {
   Progress progress("simulate", static_cast<double>(steps), "steps", o.progress);
   LongRunNotice notice("aggfit simulate", o.progress, &progress);
   const auto t0 = std::chrono::steady_clock::now();
+  StopSignals stop_signals;
   system->run(steps, [&](const System& s) {
     recorder.maybe_record(s);
     if ((s.step_count() & 255u) == 0) {
+      if (stop_signalled()) {
+        progress.finish();
+        throw StopRequested("aggfit simulate: stopped at step " + std::to_string(s.step_count()) +
+                            " of " + std::to_string(steps) + "; nothing written");
+      }
       notice.observe(static_cast<double>(s.step_count()), static_cast<double>(steps),
                      s.particles().size());
       progress.update(static_cast<double>(s.step_count()));

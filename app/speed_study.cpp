@@ -23,6 +23,7 @@
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
+#include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "engine/analysis/ensemble.hpp"
 #include "engine/analysis/resample.hpp"
@@ -86,6 +87,11 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       o.threads > 0 ? o.threads : static_cast<int>(base.integer("parallel.threads"));
   Progress progress("speed study", static_cast<double>(cases.size()), "runs", o.progress);
   int done = 0;
+  // A stop signal ends the runs at their next progress report (their error, then ours).
+  StopSignals stop_signals;
+  const auto stop_check = [](double, const IndentationResult&) {
+    if (stop_signalled()) throw StopRequested("stopped");
+  };
   // Slowest (longest) runs first so that the batch ends together.
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -103,7 +109,7 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       cfg.set_number("indentation.quasi_static.force_balance", c.force_balance);
       cfg.set_number("bond.stiffness_factor", stiffness * (1.0 + 1e-12 * c.replica));
       cfg.apply_override("parallel.threads=1");
-      c.result = run_indentation(cfg, aggregate);
+      c.result = run_indentation(cfg, aggregate, stop_check);
     } catch (const std::exception& e) {
       c.error = e.what();
     }
@@ -112,6 +118,9 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
     progress.update(++done);
   }
   progress.finish();
+  if (stop_signalled())
+    throw StopRequested("aggfit indent --speed-study: stopped after " + std::to_string(done) +
+                        " of " + std::to_string(cases.size()) + " runs; nothing written");
 
   // Each run's normalized curve, once: the runs' rows and the speeds' ensembles both use it.
   const std::vector<double> grid = unit_grid(200);

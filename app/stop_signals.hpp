@@ -1,9 +1,15 @@
-// The clean stop of long runs (calibrate, sweep, indent): while a StopSignals guard lives, SIGINT,
-// SIGTERM and SIGUSR1 (which mpirun forwards while it ends every rank on the other two;
-// docs/cluster.md) set the process's stop flag, and the study finishes with the best so far.
+// The clean stop of long runs: while a StopSignals guard lives, SIGINT, SIGTERM and SIGUSR1
+// (which mpirun forwards while it ends every rank on the other two; docs/cluster.md) set the
+// process's stop flag. Studies (calibrate, sweep) finish with the best so far and their
+// journal; indent keeps its record so far in run.partial.h5; simulate, generate, synthesize
+// and the speed study stop at their next progress report with StopRequested, which main()
+// prints in one line before exit code 130 (their outputs appear only when a run completes,
+// so nothing is half-written).
 #pragma once
 
 #include <atomic>
+#include <stdexcept>
+#include <string>
 
 namespace aggfit::cli {
 
@@ -20,5 +26,13 @@ class StopSignals {
   using Handler = void (*)(int);
   Handler old_int_, old_term_, old_usr1_;
 };
+
+class StopRequested : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Whether a stop signal has come since the guard was made.
+inline bool stop_signalled() { return StopSignals::flag()->load(); }
 
 }  // namespace aggfit::cli

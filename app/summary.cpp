@@ -6,11 +6,18 @@
 
 namespace aggfit::cli {
 
+namespace {
+bool g_quiet = false;
+}  // namespace
+
+void set_quiet(bool quiet) { g_quiet = quiet; }
+
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json) {
   const std::string text = summary.dump(2) + "\n";
   out.write_text(name, text);
   out.commit();
+  if (g_quiet) return false;
   if (json) std::cout << text;
   return !json;
 }

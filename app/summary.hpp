@@ -7,12 +7,25 @@
 
 #include "engine/io/output_dir.hpp"
 
+namespace aggfit {
+struct IndentationResult;
+class Config;
+}  // namespace aggfit
+
 namespace aggfit::cli {
 
 // Writes `summary` as `name` in `out`, commits `out` and, when `json`, prints it. Returns true
-// when the caller should print its text summary instead (no --json).
+// when the caller should print its text summary instead (no --json, not quiet).
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json);
+
+// Quiet: commands print no summary on stdout, text or JSON (the Python module; its caller
+// gets the summary as a value). Process-wide, off by default.
+void set_quiet(bool quiet);
+
+// summary.json of `aggfit indent`: features, energies, quasi-static checks, the ledger.
+nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Config& c,
+                                           double wall_seconds);
 
 // For a study's one-line summary: "" with the OpenMP backend, " of K MPI worker ranks" with MPI.
 std::string mpi_ranks_text(const std::string& backend);

@@ -14,6 +14,7 @@
 #include "app/commands.hpp"
 #include "app/config_loading.hpp"
 #include "app/progress.hpp"
+#include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "engine/analysis/resample.hpp"
 #include "engine/core/checked.hpp"
@@ -118,6 +119,11 @@ int run_synthesize(const CommonOptions& o) {
       o.threads > 0 ? o.threads : static_cast<int>(base.integer("parallel.threads"));
   Progress progress("synthesize", static_cast<double>(count), "tests", o.progress);
   int done = 0;
+  // A stop signal ends the runs at their next progress report (their error, then ours).
+  StopSignals stop_signals;
+  const auto stop_check = [](double, const IndentationResult&) {
+    if (stop_signalled()) throw StopRequested("stopped");
+  };
   const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (std::size_t k = 0; k < count; ++k) {
@@ -126,7 +132,7 @@ int run_synthesize(const CommonOptions& o) {
       Config cfg = base;
       cfg.apply_override("aggregate.seed=" + std::to_string(t.seed));
       cfg.apply_override("parallel.threads=1");
-      t.result = run_indentation(cfg, build_aggregate(cfg));
+      t.result = run_indentation(cfg, build_aggregate(cfg), stop_check);
     } catch (const std::exception& e) {
       t.error = e.what();
     }
@@ -134,6 +140,9 @@ int run_synthesize(const CommonOptions& o) {
     progress.update(++done);
   }
   progress.finish();
+  if (stop_signalled())
+    throw StopRequested("aggfit synthesize: stopped after " + std::to_string(done) + " of " +
+                        std::to_string(tests.size()) + " runs; nothing written");
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   for (Test& t : tests) {
     if (!t.error.empty())

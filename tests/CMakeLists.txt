@@ -78,3 +78,11 @@ endif()
 add_test(NAME Install.AConsumerBuildsAgainstTheInstalledPackage
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
+
+# The Python module (python/) and examples/calibrate_three_files.py, against the CLI.
+if(AGGFIT_BUILD_PYTHON)
+  add_test(NAME Python.ModuleAndExample
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/test_aggfit.py -v)
+  set_tests_properties(Python.ModuleAndExample PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AGGFIT_BINARY=$<TARGET_FILE:aggfit>;AGGFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -402,5 +402,50 @@ TEST(Reliability, ARunLargerThanTheMachinesMemoryIsRefused) {
   }
 }
 
+// Issue 20: every long command stops on Ctrl-C in one line with exit code 130, and leaves
+// no file (their outputs appear only when they complete; indent and the studies keep a
+// record, tested above and in the kill tests).
+TEST(Reliability, EveryLongCommandStopsOnCtrlCInOneLineAndLeavesNothing) {
+  const std::string model = write("stop_model.yaml", kModel);
+  const std::string tiny = write("stop_tiny.yaml", kTinySimulation);
+  const std::string synth =
+      write("stop_synth.yaml", std::string(kModel) + "synthetic: {curves: 4}\n");
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"simulate " + tiny + " --set 'simulate.duration=1 ms'", "aggfit simulate: stopped at step"},
+      {"generate " + model + " --set aggregate.particle_count=3000",
+       "aggfit generate: stopped while"},
+      {"synthesize " + synth + " --set indentation.speed=0.005 --threads 2",
+       "aggfit synthesize: stopped after"},
+      {"indent " + model + " --speed-study --speed-levels 2 --set indentation.speed=0.005",
+       "aggfit indent --speed-study: stopped after"},
+  };
+  int k = 0;
+  for (const auto& [command, says] : commands) {
+    SCOPED_TRACE(command);
+    const fs::path dir = temp("stop_" + std::to_string(k));
+    const fs::path err = temp("stop_" + std::to_string(k++) + ".err");
+    fs::remove_all(dir);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string line = "exec " + std::string(AGGFIT_BINARY) + " " + command + " -o " +
+                               dir.string() + " --no-progress 2>" + err.string();
+      execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    usleep(3000000);  // well into the run
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const std::string message = read_all(err);
+    EXPECT_EQ(message.rfind(says, 0), 0u) << message;
+    EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+    if (fs::exists(dir)) {
+      EXPECT_TRUE(files_of(dir).empty()) << "left behind: " << files_of(dir).begin()->first;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace aggfit::testing
