@@ -3,6 +3,7 @@
 // config.resolved.yaml at once.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -230,18 +231,24 @@ int run_sweep(const CommonOptions& o) {
     h5.write_attribute("/", "outputs", feats);
     std::vector<double> x, y, curves;
     std::vector<std::int64_t> ok;
+    // A failed run has no curve: its row is NaN, as wide as the others' (none: no /curves).
+    std::size_t width = 0;
+    for (const SweepRun& run : r.runs)
+      if (run.evaluation.ok()) width = std::max(width, run.evaluation.curve.size());
     for (const SweepRun& run : r.runs) {
       x.insert(x.end(), run.candidate.x.begin(), run.candidate.x.end());
       for (std::size_t k = 0; k < kFeatureCount; ++k)
         y.push_back(run.evaluation.ok() ? run.evaluation.features[k] : std::nan(""));
-      curves.insert(curves.end(), run.evaluation.curve.begin(), run.evaluation.curve.end());
+      const std::vector<double>& c = run.evaluation.curve;
+      if (run.evaluation.ok() && c.size() == width)
+        curves.insert(curves.end(), c.begin(), c.end());
+      else
+        curves.insert(curves.end(), width, std::nan(""));
       ok.push_back(run.evaluation.ok());
     }
     h5.write("/x", x, r.parameters.size());
     h5.write("/outputs", y, kFeatureCount);
-    if (!r.runs.empty())
-      h5.write("/curves", curves, r.runs[0].evaluation.curve.size(),
-               "N (loading then unloading on h/h_max)");
+    if (width > 0) h5.write("/curves", curves, width, "N (loading then unloading on h/h_max)");
     h5.write("/ok", ok);
     h5.close();
   }

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The sanitizer job of CI (docs/testing.md "Sanitizers"): an AddressSanitizer + UBSan build
-# (the asan preset: optimized, assertions on, warnings are errors, no MPI, no benchmarks) and
-# every test but the longest studies, which reach no source file the others do not. Any
-# leak, out-of-bounds access, use after free, overflow or float-to-integer conversion out of
-# range fails its test. About 25 minutes on 2 cores.
+# (the asan preset: optimized, assertions on, warnings are errors, with MPI, no Python module
+# (an instrumented extension needs the sanitizer runtime preloaded into python3), no
+# benchmarks) and every test but the longest studies, which reach no source file the others
+# do not. Any leak, out-of-bounds access, use after free, overflow or float-to-integer
+# conversion out of range fails its test. About 35 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -22,4 +23,14 @@ long+='|Calibration.FailingCandidates|CalibrateCli.KilledCalibration|Calibration
 long+='|SimilarityTransformScalesTheSpeedRampToo|SimilarityHoldsWithVdw|SpeedStudyReplicas'
 long+='|CurveRecording.TheForceTrigger|RelaxedStartCache.AnotherBondLaw|Evaluator.SeedsInParallel'
 long+='|EquilibratedStart.PunchFarAway.*1e-19'
-ctest --preset asan -j 2 -E "$long" --timeout 900
+# MPI: the calibration's comparison with OpenMP (7 minutes here) runs the cluster code the
+# sweep's comparison and the killed-worker test run.
+long+='|MpiCli.CalibrationGivesTheOpenMpResult'
+ctest --preset asan -j 2 -E "$long|MpiCli" --timeout 900
+# The MPI tests, one at a time (each runs three ranks). Open MPI loads its components with
+# dlopen and unloads them at MPI_Finalize, before LeakSanitizer looks: their allocations
+# would have no module to be suppressed by. Kept loaded, and with full stacks at malloc (Open
+# MPI has no frame pointers, so the fast unwinder stops at its first frame), its exit-time
+# state is suppressed by library name (sanitizers.supp); aggfit's own leaks still fail.
+OMPI_MCA_mca_base_component_disable_dlclose=1 ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" \
+  ctest --preset asan -j 1 -R MpiCli -E "$long" --timeout 900

@@ -184,8 +184,16 @@ TEST(MpiCli, AKilledWorkerLosesOnlyItsRuns) {
   fs::remove_all(mpi);
   ASSERT_EQ(aggfit("sweep " + cfg + " -o " + omp.string() + " --no-progress").code, 0);
   // --enable-recovery: Open MPI keeps the other ranks running when one dies.
+  // A worker is declared lost when a run of its takes longer than the timeout: 5 s is 50 runs
+  // of this sweep, but under the sanitizers a worker's first run (its equilibrated start)
+  // takes longer, and every worker would be lost.
+#if defined(__SANITIZE_ADDRESS__)
+  const char* timeout = "60";
+#else
+  const char* timeout = "5";
+#endif
   const std::string cmd = mpirun(3, "--enable-recovery") + " sweep " + cfg + " -o " + mpi.string() +
-                          " --threads 1 --no-progress --worker-timeout 5";
+                          " --threads 1 --no-progress --worker-timeout " + timeout;
   const fs::path err = temp("killed.err");
   const pid_t pid = fork();
   if (pid == 0) {

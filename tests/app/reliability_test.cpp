@@ -447,5 +447,32 @@ TEST(Reliability, EveryLongCommandStopsOnCtrlCInOneLineAndLeavesNothing) {
   }
 }
 
+// A sweep whose first run fails (its aggregation cannot settle to 1e-30 of the drift energy in 1e5 steps) still writes its
+// sweep.h5: the failed run's curve row is NaN, as wide as the others (it was "bad shape for
+// /curves", seen when every MPI worker of a sweep was lost).
+TEST(Reliability, ASweepWhoseFirstRunFailsWritesItsFiles) {
+  const std::string cfg = write("failing_sweep.yaml", std::string(kModel) + R"(sweep:
+  design: one-at-a-time
+  parameters:
+    - {path: aggregate.settle_energy, values: "1e-30, 1e-4", reference: 1e-30}
+)");
+  const fs::path dir = temp("failing_sweep");
+  fs::remove_all(dir);
+  const CliRun r = run_aggfit("sweep " + cfg + " -o " + dir.string() +
+                              " --no-progress --set aggregate.max_steps=100000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_all(dir / "summary.json"));
+  EXPECT_EQ(j["failed"], 1);  // the reference run (its row of value 1e-30 repeats it)
+  Hdf5File h5((dir / "sweep.h5").string(), Hdf5File::Mode::kRead);
+  std::size_t width = 0;
+  const std::vector<double> curves = h5.read_doubles("/curves", &width);
+  const std::vector<std::int64_t> ok = h5.read_integers("/ok");
+  ASSERT_EQ(ok.size(), 3u);
+  ASSERT_EQ(curves.size(), ok.size() * width);
+  EXPECT_GT(width, 0u);
+  for (std::size_t k = 0; k < ok.size(); ++k)
+    EXPECT_EQ(std::isnan(curves[k * width]), ok[k] == 0) << "run " << k;
+}
+
 }  // namespace
 }  // namespace aggfit::testing
