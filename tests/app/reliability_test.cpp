@@ -447,9 +447,9 @@ TEST(Reliability, EveryLongCommandStopsOnCtrlCInOneLineAndLeavesNothing) {
   }
 }
 
-// A sweep whose first run fails (its aggregation cannot settle to 1e-30 of the drift energy in 1e5 steps) still writes its
-// sweep.h5: the failed run's curve row is NaN, as wide as the others (it was "bad shape for
-// /curves", seen when every MPI worker of a sweep was lost).
+// A sweep whose first run fails (its aggregation cannot settle to 1e-30 of the drift energy in 1e5
+// steps) still writes its sweep.h5: the failed run's curve row is NaN, as wide as the others (it
+// was "bad shape for /curves", seen when every MPI worker of a sweep was lost).
 TEST(Reliability, ASweepWhoseFirstRunFailsWritesItsFiles) {
   const std::string cfg = write("failing_sweep.yaml", std::string(kModel) + R"(sweep:
   design: one-at-a-time
