@@ -11,6 +11,19 @@ endif()
 # Tests run optimized but with assertions on: RelWithDebInfo without NDEBUG.
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
 
+# The version every output records (engine/core/version.hpp), with the commit of a checkout.
+set(AGGFIT_VERSION_TEXT ${PROJECT_VERSION})
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE aggfit_commit
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE aggfit_git_result)
+  if(aggfit_git_result EQUAL 0 AND aggfit_commit)
+    set(AGGFIT_VERSION_TEXT "${PROJECT_VERSION} (git ${aggfit_commit})")
+  endif()
+endif()
+configure_file(cmake/version.cpp.in ${PROJECT_BINARY_DIR}/generated/version.cpp @ONLY)
+
 option(AGGFIT_WERROR "Treat warnings as errors" OFF)
 option(AGGFIT_BUILD_TESTS "Build the test suite" ON)
 option(AGGFIT_BUILD_BENCH "Build the benchmarks" ON)

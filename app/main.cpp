@@ -181,6 +181,8 @@ int main(int argc, char** argv) {
   CLI::App* rep =
       app.add_subcommand("report", "regenerate DIR/report.html from a calibration's journal");
   rep->add_option("DIR", report_dir, "calibration output directory")->required();
+  bool report_json = false;
+  rep->add_flag("--json", report_json, "print the summary JSON to stdout");
 
   try {
     app.parse(argc, argv);
@@ -208,7 +210,7 @@ int main(int argc, char** argv) {
     if (syn->parsed()) return aggfit::cli::run_synthesize(synthesize);
     if (cal->parsed()) return aggfit::cli::run_calibrate(calibrate);
     if (swp->parsed()) return aggfit::cli::run_sweep(sweep);
-    if (rep->parsed()) return aggfit::cli::run_report(report_dir);
+    if (rep->parsed()) return aggfit::cli::run_report(report_dir, report_json);
   } catch (const aggfit::cli::StopRequested& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 130;

@@ -285,16 +285,42 @@ std::string build_report(const std::string& dir, const json* summary_in) {
       sim_l[i] = best->evaluation.curve[i];
       sim_u[i] = best->evaluation.curve[G + i];
     }
+    // The normalized view the objective compares, and the same in physical units (h_ref in
+    // nm, F_ref in µN: what the instrument measured).
+    char labels[160];
+    std::snprintf(labels, sizeof labels,
+                  "set xlabel 'h / h_ref (h_ref = %.4g nm)'\nset ylabel 'F / F_ref (F_ref = %.4g "
+                  "µN)'\n",
+                  t.h_ref * 1e9, t.f_ref * 1e6);
+    const auto scaled = [](std::vector<double> v, double k) {
+      for (double& x : v) x *= k;
+      return v;
+    };
+    const double hk = t.h_ref * 1e9, fk = t.f_ref * 1e6;
+    const std::string curves_si =
+        block("P", {scaled(t.grid, hk), scaled(t.loading, fk), scaled(lo, fk), scaled(hi, fk),
+                    scaled(t.unloading, fk), scaled(ulo, fk), scaled(uhi, fk), scaled(sim_l, fk),
+                    scaled(sim_u, fk)}) +
+        "set xlabel 'h (nm)'\nset ylabel 'F (µN)'\nset key top left\n"
+        "plot $P u 1:3:4 w filledcurves lc rgb '#c6dbef' t 'measured loading ± SD', "
+        "$P u 1:6:7 w filledcurves lc rgb '#fdd0a2' t 'measured unloading ± SD', "
+        "$P u 1:2 w l lw 2 lc rgb '#08519c' t 'measured mean (loading)', "
+        "$P u 1:5 w l lw 2 lc rgb '#a63603' t 'measured mean (unloading)', "
+        "$P u 1:8 w l lw 2 dt 2 lc rgb 'black' t 'best simulation', "
+        "$P u 1:9 w l lw 2 dt 2 lc rgb 'black' notitle";
     const std::string s =
-        block("M", {t.grid, t.loading, lo, hi, t.unloading, ulo, uhi, sim_l, sim_u}) +
-        "set xlabel 'h / h_ref'\nset ylabel 'F / F_ref'\nset key top left\n"
+        block("M", {t.grid, t.loading, lo, hi, t.unloading, ulo, uhi, sim_l, sim_u}) + labels +
+        "set key top left\n"
         "plot $M u 1:3:4 w filledcurves lc rgb '#c6dbef' t 'measured loading ± SD', "
         "$M u 1:6:7 w filledcurves lc rgb '#fdd0a2' t 'measured unloading ± SD', "
-        "$M u 1:2 w l lw 2 lc rgb '#08519c' t 'measured mean', "
-        "$M u 1:5 w l lw 2 lc rgb '#a63603' notitle, "
+        "$M u 1:2 w l lw 2 lc rgb '#08519c' t 'measured mean (loading)', "
+        "$M u 1:5 w l lw 2 lc rgb '#a63603' t 'measured mean (unloading)', "
         "$M u 1:8 w l lw 2 dt 2 lc rgb 'black' t 'best simulation', "
         "$M u 1:9 w l lw 2 dt 2 lc rgb 'black' notitle";
-    h << "<h2>Measured and simulated curves</h2>" << plot(work, "curves", s);
+    h << "<h2>Measured and simulated curves</h2><p>Normalized as the objective compares them ("
+      << escape(t.normalization) << " normalization): h_ref = " << g(t.h_ref * 1e9)
+      << " nm, F_ref = " << g(t.f_ref * 1e6) << " µN.</p>" << plot(work, "curves", s)
+      << "<h3>In physical units</h3>" << plot(work, "curves_si", curves_si);
   }
   if (gp && !entries.empty()) {
     std::vector<double> idx, obj, running, ks;
@@ -399,12 +425,19 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   return h.str();
 }
 
-int run_report(const std::string& dir) {
+int run_report(const std::string& dir, bool json) {
   const std::string html = build_report(dir);
   OutputDir out(dir, OutputDir::Lock::kNone);  // beside a running calibration
   out.write_text("report.html", html);
   out.commit();
-  std::printf("aggfit report: wrote %s/report.html\n", dir.c_str());
+  if (json)
+    std::printf("%s\n", nlohmann::ordered_json{{"command", "report"},
+                                               {"directory", dir},
+                                               {"outputs", {"report.html"}}}
+                            .dump(2)
+                            .c_str());
+  else
+    std::printf("aggfit report: wrote %s/report.html\n", dir.c_str());
   return 0;
 }
 

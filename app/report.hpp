@@ -12,6 +12,7 @@ namespace aggfit::cli {
 // present). Throws DataFormatError if DIR has no journal.
 std::string build_report(const std::string& dir, const nlohmann::ordered_json* summary = nullptr);
 
-int run_report(const std::string& dir);
+// `json`: the summary ({"command": "report", ...}) on stdout instead of the text line.
+int run_report(const std::string& dir, bool json = false);
 
 }  // namespace aggfit::cli

@@ -1,5 +1,7 @@
 #include "app/summary.hpp"
 
+#include "engine/core/version.hpp"
+
 #include <iostream>
 
 #include "calibrate/mpi/cluster.hpp"
@@ -14,7 +16,9 @@ void set_quiet(bool quiet) { g_quiet = quiet; }
 
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json) {
-  const std::string text = summary.dump(2) + "\n";
+  nlohmann::ordered_json stamped = summary;
+  if (!stamped.contains("aggfit_version")) stamped["aggfit_version"] = version();
+  const std::string text = stamped.dump(2) + "\n";
   out.write_text(name, text);
   out.commit();
   if (g_quiet) return false;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/core/errors.hpp"
+#include "engine/core/version.hpp"
 #include "engine/io/durable_file.hpp"
 
 namespace aggfit {
@@ -119,6 +120,8 @@ Hdf5File::~Hdf5File() {
 
 void Hdf5File::close() {
   if (file_ < 0) return;
+  // Every file aggfit writes says which aggfit wrote it.
+  if (create_ && !has_attribute("/", "aggfit_version")) write_attribute("/", "aggfit_version", version());
   const hid_t f = static_cast<hid_t>(file_);
   file_ = -1;
   if (!create_) {

@@ -66,6 +66,11 @@ TEST(CalibrateCli, OutputsReportAndCalibratedSet) {
   EXPECT_NE(html.find("<h2>Parameters</h2>"), std::string::npos);
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     EXPECT_NE(html.find("<svg"), std::string::npos);
+    // The scales of the normalized curves, and the same curves in physical units.
+    EXPECT_NE(html.find("h_ref = "), std::string::npos);
+    EXPECT_NE(html.find(" nm, F_ref = "), std::string::npos);
+    EXPECT_NE(html.find("<h3>In physical units</h3>"), std::string::npos);
+    EXPECT_NE(html.find("measured mean (unloading)"), std::string::npos);
   }
   // The calibrated set runs as it is.
   const CliRun ind = aggfit("indent " + (out / "calibrated.yaml").string() + " -o " +
@@ -75,6 +80,9 @@ TEST(CalibrateCli, OutputsReportAndCalibratedSet) {
   fs::remove(out / "report.html");
   ASSERT_EQ(aggfit("report " + out.string()).code, 0);
   EXPECT_TRUE(fs::exists(out / "report.html"));
+  const CliRun rep = aggfit("report " + out.string() + " --json");
+  ASSERT_EQ(rep.code, 0) << rep.err;
+  EXPECT_EQ(nlohmann::json::parse(rep.out)["command"], "report");
 }
 
 TEST(CalibrateCli, KilledCalibrationResumesToTheSameResult) {
