@@ -431,11 +431,11 @@ int run_report(const std::string& dir, bool json) {
   out.write_text("report.html", html);
   out.commit();
   if (json)
-    std::printf("%s\n", nlohmann::ordered_json{{"command", "report"},
-                                               {"directory", dir},
-                                               {"outputs", {"report.html"}}}
-                            .dump(2)
-                            .c_str());
+    std::printf("%s\n",
+                nlohmann::ordered_json{
+                    {"command", "report"}, {"directory", dir}, {"outputs", {"report.html"}}}
+                    .dump(2)
+                    .c_str());
   else
     std::printf("aggfit report: wrote %s/report.html\n", dir.c_str());
   return 0;

@@ -1,10 +1,9 @@
 #include "app/summary.hpp"
 
-#include "engine/core/version.hpp"
-
 #include <iostream>
 
 #include "calibrate/mpi/cluster.hpp"
+#include "engine/core/version.hpp"
 
 namespace aggfit::cli {
 

@@ -121,7 +121,8 @@ Hdf5File::~Hdf5File() {
 void Hdf5File::close() {
   if (file_ < 0) return;
   // Every file aggfit writes says which aggfit wrote it.
-  if (create_ && !has_attribute("/", "aggfit_version")) write_attribute("/", "aggfit_version", version());
+  if (create_ && !has_attribute("/", "aggfit_version"))
+    write_attribute("/", "aggfit_version", version());
   const hid_t f = static_cast<hid_t>(file_);
   file_ = -1;
   if (!create_) {
