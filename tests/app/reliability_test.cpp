@@ -12,8 +12,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -328,24 +330,32 @@ TEST(Reliability, KilledRunsLeaveReadableFilesAndTheNextRunCleansUp) {
   }
 }
 
+// Runs `aggfit ARGS` with stderr to `err`, sends SIGINT once `ready()` (polled every 50 ms,
+// at most 60 s) and returns the exit status as waitpid gives it.
+int interrupted(const std::string& args, const fs::path& err, const std::function<bool()>& ready) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string line =
+        "exec " + std::string(AGGFIT_BINARY) + " " + args + " 2>" + err.string();
+    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int k = 0; k < 1200 && !ready(); ++k) usleep(50000);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
 TEST(Reliability, CtrlCStopsAnIndentationWithItsRecordSoFar) {
   const std::string slow = write("ctrl_c.yaml", kModel);
   const fs::path dir = temp("ctrl_c");
   fs::remove_all(dir);
   const fs::path err = temp("ctrl_c.err");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string line = "exec " + std::string(AGGFIT_BINARY) + " indent " + slow + " -o " +
-                             dir.string() + " --no-progress --set indentation.speed=0.01 2>" +
-                             err.string();
-    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // Once the punch moves (the first partial record is written after 3 s of it).
-  for (int k = 0; k < 1200 && !fs::exists(dir / "run.partial.h5"); ++k) usleep(50000);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = interrupted(
+      "indent " + slow + " -o " + dir.string() + " --no-progress --set indentation.speed=0.01", err,
+      [&] { return fs::exists(dir / "run.partial.h5"); });
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string message = read_all(err);
@@ -364,18 +374,10 @@ TEST(Reliability, ALongRunIsAnnouncedInItsFirstSeconds) {
   const fs::path dir = temp("long_run");
   fs::remove_all(dir);
   const fs::path err = temp("long_run.err");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string line = "exec " + std::string(AGGFIT_BINARY) + " indent " + slow + " -o " +
-                             dir.string() + " --set indentation.speed=5e-5 2>" + err.string();
-    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // The notice comes after 2 s of the punch's steps, the first partial record after 3 s.
-  for (int k = 0; k < 1200 && !fs::exists(dir / "run.partial.h5"); ++k) usleep(50000);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status =
+      interrupted("indent " + slow + " -o " + dir.string() + " --set indentation.speed=5e-5", err,
+                  [&] { return fs::exists(dir / "run.partial.h5"); });
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string message = read_all(err);
@@ -425,17 +427,11 @@ TEST(Reliability, EveryLongCommandStopsOnCtrlCInOneLineAndLeavesNothing) {
     const fs::path dir = temp("stop_" + std::to_string(k));
     const fs::path err = temp("stop_" + std::to_string(k++) + ".err");
     fs::remove_all(dir);
-    const pid_t pid = fork();
-    if (pid == 0) {
-      const std::string line = "exec " + std::string(AGGFIT_BINARY) + " " + command + " -o " +
-                               dir.string() + " --no-progress 2>" + err.string();
-      execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    usleep(3000000);  // well into the run
-    kill(pid, SIGINT);
-    int status = 0;
-    waitpid(pid, &status, 0);
+    const auto start = std::chrono::steady_clock::now();
+    const int status =  // 3 s: well into the run
+        interrupted(command + " -o " + dir.string() + " --no-progress", err, [&] {
+          return std::chrono::steady_clock::now() - start > std::chrono::seconds(3);
+        });
     ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
     EXPECT_EQ(WEXITSTATUS(status), 130);
     const std::string message = read_all(err);
