@@ -22,6 +22,9 @@ namespace aggfit::cli {
 
 int run_simulate(const CommonOptions& o) {
   const Config config = load_config(o);
+  // From the start: a signal during the set-up (a packing, an aggregate) stops at the first
+  // progress report instead of killing the process.
+  StopSignals stop_signals;
   auto system = build_simulate_scenario(config);
   system->initialize();
 
@@ -39,7 +42,6 @@ int run_simulate(const CommonOptions& o) {
   Progress progress("simulate", static_cast<double>(steps), "steps", o.progress);
   LongRunNotice notice("aggfit simulate", o.progress, &progress);
   const auto t0 = std::chrono::steady_clock::now();
-  StopSignals stop_signals;
   system->run(steps, [&](const System& s) {
     recorder.maybe_record(s);
     if ((s.step_count() & 255u) == 0) {

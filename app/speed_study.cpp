@@ -40,6 +40,9 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
                     const std::vector<double>& damping_ratios,
                     const std::vector<double>& local_dampings, int replicas) {
   const Config base = load_config(o);
+  // From the start: a signal during the set-up (a packing, an aggregate) stops at the first
+  // progress report instead of killing the process.
+  StopSignals stop_signals;
   if (levels < 2) throw ConfigError("--speed-levels: must be >= 2");
   if (replicas < 1) throw ConfigError("--replicas: must be >= 1");
   const Aggregate aggregate =
@@ -88,7 +91,6 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
   Progress progress("speed study", static_cast<double>(cases.size()), "runs", o.progress);
   int done = 0;
   // A stop signal ends the runs at their next progress report (their error, then ours).
-  StopSignals stop_signals;
   const auto stop_check = [](double, const IndentationResult&) {
     if (stop_signalled()) throw StopRequested("stopped");
   };

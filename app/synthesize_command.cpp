@@ -110,6 +110,9 @@ std::string instrument_file(const Config& c, Test& t) {
 
 int run_synthesize(const CommonOptions& o) {
   const Config base = load_config(o);
+  // From the start: a signal during the set-up (a packing, an aggregate) stops at the first
+  // progress report instead of killing the process.
+  StopSignals stop_signals;
   const auto count = static_cast<std::size_t>(base.integer("synthetic.curves"));
   std::vector<Test> tests(count);
   for (std::size_t k = 0; k < count; ++k)
@@ -120,7 +123,6 @@ int run_synthesize(const CommonOptions& o) {
   Progress progress("synthesize", static_cast<double>(count), "tests", o.progress);
   int done = 0;
   // A stop signal ends the runs at their next progress report (their error, then ours).
-  StopSignals stop_signals;
   const auto stop_check = [](double, const IndentationResult&) {
     if (stop_signalled()) throw StopRequested("stopped");
   };

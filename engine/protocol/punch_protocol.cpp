@@ -93,10 +93,6 @@ void PunchProtocol::start(System& s) {
   const double slowest_back = o_.force_balance > 0.0 ? o_.recovery_min_speed : 1.0;
   const double planned = (leg1_ / slowest + o_.max_displacement / slowest_back + 3.0 * o_.ramp) /
                          (o_.speed * s.time_step());
-  // The least the test takes: the loading leg at full speed, its two ramps (constant
-  // acceleration) at half of it; the unloading ends where the force does, often early.
-  planned_steps_ =
-      static_cast<std::uint64_t>(std::ceil((leg1_ + 2.0 * o_.ramp) / (o_.speed * s.time_step())));
   max_steps_ =
       checked_count(
           4.0 * planned, kMaxSteps,
@@ -104,6 +100,11 @@ void PunchProtocol::start(System& s) {
           "time steps",
           "the punch's travel over its speed, in steps of " + shortest(s.time_step()) + " s") +
       1000;
+  // The least the test takes: the loading leg at full speed, its two ramps (constant
+  // acceleration) at half of it; the unloading ends where the force does, often early. At
+  // most the planned steps just checked, so the conversion is in range.
+  planned_steps_ =
+      static_cast<std::uint64_t>(std::ceil((leg1_ + 2.0 * o_.ramp) / (o_.speed * s.time_step())));
 }
 
 void PunchProtocol::begin_hold(System& s) {
