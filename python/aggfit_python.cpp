@@ -118,6 +118,14 @@ class ProgressBridge {
   std::optional<py::error_already_set> error_;
 };
 
+// While it lives, the commands print no summary on stdout (the caller gets it as a value).
+struct QuietSummaries {
+  QuietSummaries() { cli::set_quiet(true); }
+  ~QuietSummaries() { cli::set_quiet(false); }
+  QuietSummaries(const QuietSummaries&) = delete;
+  QuietSummaries& operator=(const QuietSummaries&) = delete;
+};
+
 // Runs a CLI command on `config` into `output`; returns its summary.json as a dict.
 template <class Run>
 py::object run_command(const Config& config, const std::string& output, int threads,
@@ -129,20 +137,12 @@ py::object run_command(const Config& config, const std::string& output, int thre
   o.progress = false;
   o.config_text = config.to_yaml();
   ProgressBridge bridge(progress);
-  cli::set_quiet(true);
-  int code = 0;
   {
+    const QuietSummaries quiet;
     py::gil_scoped_release released;
-    try {
-      code = run(o);
-    } catch (...) {
-      cli::set_quiet(false);
-      throw;
-    }
+    run(o);  // studies return 0 when stopped, with "stopped" in the summary
   }
-  cli::set_quiet(false);
   bridge.rethrow();
-  (void)code;  // studies return 0 when stopped, with "stopped" in the summary
   return read_summary(output);
 }
 
@@ -347,15 +347,11 @@ PYBIND11_MODULE(aggfit, m) {
           o.config = config->origin();
           o.config_text = config->to_yaml();
         }
-        cli::set_quiet(true);
-        try {
+        {
+          const QuietSummaries quiet;
           py::gil_scoped_release released;
           cli::run_import(o);
-        } catch (...) {
-          cli::set_quiet(false);
-          throw;
         }
-        cli::set_quiet(false);
         return read_summary(output);
       },
       py::arg("files"), py::arg("output"), py::arg("config") = py::none(),
