@@ -18,7 +18,9 @@
 #include "app/stop_signals.hpp"
 #include "app/summary.hpp"
 #include "calibrate/core/calibration.hpp"
+#include "calibrate/experiment/data_file.hpp"
 #include "calibrate/mpi/cluster.hpp"
+#include "engine/core/provenance.hpp"
 #include "engine/io/output_dir.hpp"
 
 namespace aggfit::cli {
@@ -36,6 +38,39 @@ std::string short_params(const ParameterSpace& s, const std::vector<double>& x) 
     o << (k ? " " : "") << name << "=" << x[k];
   }
   return o.str();
+}
+
+// fit.csv: the measured mean and SD and the best candidate's mean and SD over its seeds on the
+// target's grid, normalized as the target is and in physical units through h_ref and F_ref
+// (per-curve normalization: the set's mean h_max and F_max), under a provenance comment.
+std::string fit_csv(const MeasuredTarget& t, const Evaluation& best) {
+  const std::size_t G = t.grid.size();
+  const std::string h = depth_unit(t), f = force_unit(t);
+  auto at = [](const std::vector<double>& v, std::size_t k) {
+    return k < v.size() ? v[k] : std::numeric_limits<double>::quiet_NaN();
+  };
+  std::ostringstream c;
+  c.precision(17);
+  c << "# " << provenance_line() << ": measured and best-fit curves (h_ref " << t.h_ref
+    << " m, F_ref " << t.f_ref << " N)\n";
+  c << "h [" << h << "],h [m]";
+  for (const char* branch : {"loading", "unloading"})
+    for (const char* side : {"measured", "fitted"})
+      c << "," << side << "_" << branch << " [" << f << "]," << side << "_" << branch << "_sd ["
+        << f << "]," << side << "_" << branch << " [N]";
+  c << "\n";
+  for (std::size_t g = 0; g < G; ++g) {
+    c << t.grid[g] << "," << t.grid[g] * t.h_ref;
+    for (std::size_t b = 0; b < 2; ++b) {
+      const double measured = b == 0 ? t.loading[g] : t.unloading[g];
+      const double measured_sd = b == 0 ? t.loading_sd[g] : t.unloading_sd[g];
+      const double fitted = at(best.curve, b * G + g), fitted_sd = at(best.curve_sd, b * G + g);
+      c << "," << measured << "," << measured_sd << "," << measured * t.f_ref << "," << fitted
+        << "," << fitted_sd << "," << fitted * t.f_ref;
+    }
+    c << "\n";
+  }
+  return c.str();
 }
 
 }  // namespace
@@ -66,10 +101,10 @@ int run_calibrate(const CommonOptions& o) {
 
   std::optional<StopSignals> stop_signals(std::in_place);
   const int budget = static_cast<int>(config.integer("calibration.max_evaluations"));
-  const double total = budget +
-                       static_cast<double>(cal.objective().space().size()) *
-                           static_cast<double>(config.integer("calibration.profile_points")) +
-                       static_cast<double>(config.integer("calibration.fresh_seeds"));
+  const double profile_runs = static_cast<double>(cal.objective().space().size()) *
+                              static_cast<double>(config.integer("calibration.profile_points"));
+  const double fresh_runs = static_cast<double>(config.integer("calibration.fresh_seeds"));
+  double total = budget + profile_runs + fresh_runs;
   Progress progress("calibrate", total, "candidates", o.progress);
   const ParameterSpace& space = cal.objective().space();
   const CalibrationResult r = cal.run([&](const CalibrationProgress& p) {
@@ -79,6 +114,15 @@ int run_calibrate(const CommonOptions& o) {
     if (cal.objective().options().adaptive()) extra << " K=" << p.seeds;
     if (std::isfinite(p.best))
       extra << ", best " << p.best << " at " << short_params(space, p.best_x);
+    // The driver may use more candidates than its budget (a Jacobian's stencil is evaluated
+    // whole; adaptive seeds add one-seed runs): then the total grows by what is still to come.
+    const double later = p.phase == "fresh-seed" ? 0.0
+                         : p.phase == "profile"  ? fresh_runs
+                                                 : profile_runs + fresh_runs;
+    if (static_cast<double>(p.done) + later > total) {
+      total = static_cast<double>(p.done) + later;
+      progress.set_total(total);
+    }
     progress.update(static_cast<double>(p.done), extra.str());
   });
   progress.finish();
@@ -164,11 +208,12 @@ int run_calibrate(const CommonOptions& o) {
     profiles[space[k].path] = {{"x", r.profile_x[k]}, {"objective", obj}};
   }
   j["profiles"] = profiles;
-  j["outputs"] = {"summary.json",         "calibrated.yaml", "report.html",
+  j["outputs"] = {"summary.json",         "calibrated.yaml", "fit.csv",  "report.html",
                   "config.resolved.yaml", "journal.h5",      "target.h5"};
 
   Config calibrated = config;
   std::ostringstream head;
+  head << "# " << provenance_line() << "\n";
   head << "# Calibrated by aggfit calibrate (" << r.driver << ", objective " << r.objective
        << "):\n";
   for (const ParameterEstimate& e : r.parameters) {
@@ -179,7 +224,8 @@ int run_calibrate(const CommonOptions& o) {
   head << "# Every key below is the calibration's config with these values; aggfit indent takes it "
           "as it is.\n";
   out.write_text("calibrated.yaml", head.str() + calibrated.to_yaml());
-  out.write_text("config.resolved.yaml", config.to_yaml());
+  write_resolved_config(out, config);
+  out.write_text("fit.csv", fit_csv(cal.objective().target(), r.best));
   out.write_text("report.html", build_report(o.output, &j));
   if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf(

@@ -47,13 +47,13 @@ int run_generate(const CommonOptions& o) {
   {
     Hdf5File h5(out.stage("aggregate.h5"), Hdf5File::Mode::kCreate);
     write_aggregate(h5, "/aggregate", a);
-    h5.write_attribute("/aggregate", "porosity", s.porosity);
-    h5.write_attribute("/aggregate", "coordination_number", s.coordination_number);
+    h5.write_attribute("/aggregate", "porosity", s.porosity, "1");
+    h5.write_attribute("/aggregate", "coordination_number", s.coordination_number, "1");
     h5.write_attribute("/", "aggfit_command", "generate");
     h5.write_attribute("/", "config", config.to_yaml());
     h5.close();
   }
-  out.write_text("config.resolved.yaml", config.to_yaml());
+  write_resolved_config(out, config);
   nlohmann::ordered_json j;
   j["command"] = "generate";
   add_structure(j, s, a);

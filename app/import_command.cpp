@@ -10,6 +10,7 @@
 #include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/provenance.hpp"
 #include "engine/io/output_dir.hpp"
 
 namespace aggfit::cli {
@@ -28,6 +29,7 @@ int run_import(const ImportCommandOptions& o) {
                                      : Config::from_file(o.config, aggfit_schema());
   for (const auto& s : o.sets) config.apply_override(s);
   if (!o.format.empty()) config.apply_override("import.format=" + o.format);
+  set_config_hash(config.hash());
   ImportOptions options = import_options_from_config(config);
   options.exclude = o.exclude;
 
@@ -36,7 +38,7 @@ int run_import(const ImportCommandOptions& o) {
 
   OutputDir out(o.output, lock_mode(o.wait));
   write_data_file(out.stage("data.h5"), r);
-  out.write_text("config.resolved.yaml", config.to_yaml());
+  write_resolved_config(out, config);
 
   nlohmann::ordered_json j;
   j["command"] = "import";
@@ -65,7 +67,11 @@ int run_import(const ImportCommandOptions& o) {
                           {"baseline_force", cp.baseline_force},
                           {"baseline_sigma", cp.baseline_sigma},
                           {"threshold", cp.threshold},
-                          {"threshold_depth", cp.threshold_depth}};
+                          {"threshold_depth", cp.threshold_depth},
+                          {"onset", cp.onset},
+                          {"onset_exponent", std::isfinite(cp.onset_exponent)
+                                                 ? nlohmann::ordered_json(cp.onset_exponent)
+                                                 : nlohmann::ordered_json(nullptr)}};
     f["drift_rate"] = c.drift_corrected ? nlohmann::ordered_json(c.drift_rate) : nullptr;
     f["h_max"] = c.h_max;
     f["F_max"] = c.f_max;

@@ -195,10 +195,13 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_run_h5(out.stage("run.h5"), config, aggregate, r, true);
-  out.write_text("run.xdmf", run_xdmf("run.h5", r));
-  out.write_text("config.resolved.yaml", config.to_yaml());
+  for (const XdmfFile& x : run_xdmf("run.h5", r)) out.write_text(x.name, x.text);
+  out.write_text("run.csv", run_csv(r));
+  write_resolved_config(out, config);
   nlohmann::ordered_json j = indentation_summary(r, config, wall);
-  j["outputs"] = {"run.h5", "run.xdmf", "config.resolved.yaml", "summary.json"};
+  j["outputs"] = {"run.h5",         "run.csv",        "run.xdmf",
+                  "run-bonds.xdmf", "run-walls.xdmf", "config.resolved.yaml",
+                  "summary.json"};
   const bool text = commit_with_summary(out, j, "summary.json", o.json);
   if (text) {
     std::printf("aggfit indent: %zu particles, %zu bonds, %llu steps of %.3g s (%s), %.3g s\n",
@@ -230,7 +233,7 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
                    "aggfit indent: warning: %zu holds did not relax within "
                    "indentation.quasi_static.max_hold: the curve is not quasi-static there\n",
                    r.unrelaxed_holds);
-    std::printf("  wrote %s/{run.h5, run.xdmf, config.resolved.yaml, summary.json}\n",
+    std::printf("  wrote %s/{run.h5, run.csv, run*.xdmf, config.resolved.yaml, summary.json}\n",
                 out.path().c_str());
   }
   return 0;

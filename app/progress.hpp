@@ -25,6 +25,9 @@ class Progress {
   void update(double done, const std::string& extra = "", double seconds_left = -1.0);
   // Clears the terminal line.
   void finish();
+  // A new total, when the work turns out larger than planned (a driver's Jacobian stencils,
+  // one-seed runs of adaptive seeds): the line never shows more done than its total.
+  void set_total(double total) { total_ = total; }
 
   // Where progress goes instead of stderr when set (the Python module's callbacks):
   // sink(what, done, total, extra), at most every 0.5 s, from the thread that reports.

@@ -18,6 +18,8 @@
 #include "app/html.hpp"
 #include "calibrate/core/journal.hpp"
 #include "calibrate/core/target.hpp"
+#include "calibrate/schema.hpp"
+#include "engine/config/schema.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/output_dir.hpp"
 
@@ -146,6 +148,10 @@ double number_at(const json& v, std::size_t i) {
   return v.is_array() && i < v.size() ? number(v[i]) : std::numeric_limits<double>::quiet_NaN();
 }
 std::string text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+// An axis label for a config key: "bond.strength_factor [1]", "vdw.hamaker [J]".
+std::string labelled(const std::string& path) {
+  return path + " [" + si_unit_of(aggfit_schema(), path) + "]";
+}
 
 // Keeps of summary.json what has the layout the report reads (app/calibrate_command.cpp) and
 // drops the rest, so that an edited, truncated or older summary still gives a report.
@@ -356,8 +362,8 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     }
     for (std::size_t k = 0; k < paths.size(); ++k) {
       const std::string ps = block("P", {idx, xs[k]}) +
-                             "set logscale y\nset xlabel 'evaluation'\nset ylabel '" + paths[k] +
-                             "'\nplot $P u 1:2 w lp pt 7 ps 0.5 notitle";
+                             "set logscale y\nset xlabel 'evaluation'\nset ylabel '" +
+                             labelled(paths[k]) + "'\nplot $P u 1:2 w lp pt 7 ps 0.5 notitle";
       h << "<h3>" << escape(paths[k]) << " over evaluations</h3>"
         << plot(work, "param" + std::to_string(k), ps);
     }
@@ -379,14 +385,14 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     };
     for (std::size_t a = 0; a < n; ++a) {
       const std::string la = positive(cols[a]) ? "set logscale x\n" : "";
-      const std::string m = block("S", {cols[a]}) + la + "set xlabel '" + paths[a] +
+      const std::string m = block("S", {cols[a]}) + la + "set xlabel '" + labelled(paths[a]) +
                             "'\nset ylabel 'density'\nplot $S u 1:(1.0) smooth "
                             "kdensity w l lw 2 notitle";
       h << "<h3>" << escape(paths[a]) << "</h3>" << plot(work, "marginal" + std::to_string(a), m);
       for (std::size_t b = a + 1; b < n; ++b) {
         const std::string lb = positive(cols[b]) ? "set logscale y\n" : "";
-        const std::string c = block("S", {cols[a], cols[b]}) + la + lb + "set xlabel '" + paths[a] +
-                              "'\nset ylabel '" + paths[b] +
+        const std::string c = block("S", {cols[a], cols[b]}) + la + lb + "set xlabel '" +
+                              labelled(paths[a]) + "'\nset ylabel '" + labelled(paths[b]) +
                               "'\nplot $S u 1:2 w p pt 7 ps 0.3 notitle";
         h << "<h3>" << escape(paths[a]) << " against " << escape(paths[b]) << "</h3>"
           << plot(work, "corner" + std::to_string(a) + "_" + std::to_string(b), c);
@@ -404,8 +410,27 @@ std::string build_report(const std::string& dir, const json* summary_in) {
                                             : std::numeric_limits<double>::quiet_NaN());
       }
       if (x.empty()) continue;
-      const std::string s = block("F", {x, f}) + "set logscale xy\nset xlabel '" + name +
-                            "'\nset ylabel 'objective'\nplot $F u 1:2 w lp pt 7 notitle";
+      // The optimum on its profile, and its 95 % interval as dashed lines.
+      std::string marks, optimum;
+      if (summary.contains("parameters") && summary["parameters"].contains(name)) {
+        const json& e = summary["parameters"][name];
+        const double v = e.contains("value") ? number(e["value"]) : std::nan("");
+        const double fo =
+            summary.contains("objective") ? number(summary["objective"]) : std::nan("");
+        if (std::isfinite(v) && std::isfinite(fo) && fo > 0) optimum = block("O", {{v}, {fo}});
+        if (e.contains("ci95") && e["ci95"].is_array())
+          for (std::size_t i = 0; i < e["ci95"].size(); ++i) {
+            const double c = number_at(e["ci95"], i);
+            if (std::isfinite(c) && c > 0)
+              marks += "set arrow from " + g(c) + ", graph 0 to " + g(c) +
+                       ", graph 1 nohead dt 2 lc rgb '#888888'\n";
+          }
+      }
+      const std::string s =
+          block("F", {x, f}) + optimum + marks + "set logscale xy\nset xlabel '" + labelled(name) +
+          "'\nset ylabel 'objective'\nplot $F u 1:2 w lp pt 7 t 'profile'" +
+          (optimum.empty() ? "" : ", $O u 1:2 w p pt 3 ps 2.5 lw 2 lc rgb '#d62728' t 'optimum'") +
+          (marks.empty() ? "" : ", NaN dt 2 lc rgb '#888888' t '95 % interval'");
       h << "<h3>Profile through the optimum: " << escape(name) << "</h3>"
         << plot(work, "profile" + std::to_string(k++), s);
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/core/provenance.hpp"
 #include "engine/io/hdf5_file.hpp"
 
 namespace aggfit::cli {
@@ -12,7 +13,7 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
                   const IndentationResult& r, bool complete) {
   Hdf5File f(path, Hdf5File::Mode::kCreate);
   f.write_attribute("/", "aggfit_command", "indent");
-  f.write_attribute("/", "complete", complete ? 1.0 : 0.0);
+  f.write_attribute("/", "complete", complete ? 1.0 : 0.0, "1");
   f.write_attribute("/", "config", config.to_yaml());
   write_aggregate(f, "/aggregate", aggregate);
 
@@ -43,9 +44,12 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
     const std::string g = "/snapshots/" + std::to_string(k);
     f.create_group(g);
     f.write_attribute(g, "label", sn.label);
-    f.write_attribute(g, "h", sn.h);
-    f.write_attribute(g, "time", sn.time);
+    f.write_attribute(g, "h", sn.h, "m");
+    f.write_attribute(g, "time", sn.time, "s");
     f.write(g + "/id", sn.id);
+    std::vector<std::int64_t> vertices(sn.id.size());
+    for (std::size_t v = 0; v < vertices.size(); ++v) vertices[v] = static_cast<std::int64_t>(v);
+    f.write_matrix(g + "/vertices", vertices, 1);  // the XDMF's vertex cells
     f.write(g + "/position", sn.position, "m");
     f.write(g + "/velocity", sn.velocity, "m/s");
     f.write(g + "/radius", sn.radius, 1, "m");
@@ -75,14 +79,14 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   f.write("/analysis/loading_force", r.loading.f, 1, "N");
   f.write("/analysis/unloading_h", r.unloading.h, 1, "m");
   f.write("/analysis/unloading_force", r.unloading.f, 1, "N");
-  f.write_attribute("/analysis", "E_tot", r.energies.total);
-  f.write_attribute("/analysis", "E_el", r.energies.elastic);
-  f.write_attribute("/analysis", "E_pl", r.energies.plastic);
-  f.write_attribute("/analysis", "F_max", r.max_force);
+  f.write_attribute("/analysis", "E_tot", r.energies.total, "J");
+  f.write_attribute("/analysis", "E_el", r.energies.elastic, "J");
+  f.write_attribute("/analysis", "E_pl", r.energies.plastic, "J");
+  f.write_attribute("/analysis", "F_max", r.max_force, "N");
   // No breakage: NaN, the one sentinel of every file (docs/file-formats.md; JSON writes null).
   f.write_attribute("/analysis", "breakage_force",
-                    r.breakage.found ? r.breakage.force : std::nan(""));
-  f.write_attribute("/analysis", "energy_balance_error", r.energy_balance_error);
+                    r.breakage.found ? r.breakage.force : std::nan(""), "N");
+  f.write_attribute("/analysis", "energy_balance_error", r.energy_balance_error, "1");
   const BondTable& bt = r.bonds;
   f.create_group("/bonds");
   f.write("/bonds/id_i", std::vector<std::int64_t>(bt.id_i.begin(), bt.id_i.end()));
@@ -109,7 +113,7 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
       section.push_back(static_cast<std::int64_t>(std::floor(bt.broken_at[b].z / diameter)));
     }
     f.create_group("/analysis/broken_bond_map");
-    f.write_attribute("/analysis/broken_bond_map", "section_height", diameter);
+    f.write_attribute("/analysis/broken_bond_map", "section_height", diameter, "m");
     if (!where.empty()) {
       f.write("/analysis/broken_bond_map/position", where, "m");
       f.write("/analysis/broken_bond_map/mode", how);
@@ -126,7 +130,7 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
     for (std::size_t k = 0; k < profiles.size(); ++k) {
       const std::string g = "/analysis/layers/" + std::to_string(k);
       f.create_group(g);
-      f.write_attribute(g, "depth", profiles[k].depth);
+      f.write_attribute(g, "depth", profiles[k].depth, "m");
       f.write(g + "/radius", profiles[k].radius, 1, "m");
       f.write(g + "/force", profiles[k].force, 1, "F / F_max");
     }
@@ -139,53 +143,130 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
   f.close();
 }
 
-std::string run_xdmf(const std::string& h5, const IndentationResult& r) {
-  std::ostringstream x;
-  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+namespace {
+
+// An XDMF 3 DataItem: a dataset of the HDF5 file `h5`, or numbers inline (format "XML").
+std::string hdf_item(const std::string& h5, const std::string& path, std::size_t rows, int cols,
+                     const char* type) {
+  std::ostringstream d;
+  d << "<DataItem Dimensions=\"" << rows;
+  if (cols > 1) d << " " << cols;
+  d << "\" NumberType=\"" << type << "\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << path
+    << "</DataItem>";
+  return d.str();
+}
+
+std::string xml_item(const std::vector<double>& values, std::size_t rows, int cols,
+                     const char* type) {
+  std::ostringstream d;
+  d.precision(17);
+  d << "<DataItem Dimensions=\"" << rows << " " << cols << "\" NumberType=\"" << type
+    << "\" Precision=\"8\" Format=\"XML\">";
+  for (std::size_t k = 0; k < values.size(); ++k) d << (k ? " " : "") << values[k];
+  d << "</DataItem>";
+  return d.str();
+}
+
+std::string header(const char* what) {
+  return std::string("<?xml version=\"1.0\" ?>\n<!-- ") + provenance_line() + ": " + what +
+         " (docs/file-formats.md) -->\n<Xdmf Version=\"3.0\">\n<Domain>\n";
+}
+
+const char* const kFooter = "</Grid>\n</Domain>\n</Xdmf>\n";
+
+}  // namespace
+
+std::vector<XdmfFile> run_xdmf(const std::string& h5, const IndentationResult& r) {
+  // Particles: vertex cells (connectivity /snapshots/K/vertices), so that glyph and threshold
+  // filters see cells; the stress as a tensor; the position again as a vector field, which
+  // meshio's time-series reader (a fixed mesh, fields per step) needs to see particles move.
+  std::ostringstream p;
+  p << header("particles at the snapshots")
     << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  auto data = [&](const std::string& path, std::size_t rows, int cols, const char* type) {
-    std::ostringstream d;
-    d << "<DataItem Dimensions=\"" << rows;
-    if (cols > 1) d << " " << cols;
-    d << "\" NumberType=\"" << type << "\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << path
-      << "</DataItem>";
-    return d.str();
-  };
   for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
     const Snapshot& sn = r.snapshots[k];
     const std::string g = "/snapshots/" + std::to_string(k);
     const std::size_t n = sn.id.size();
-    x << "<Grid Name=\"" << sn.label << "\" GridType=\"Uniform\">\n"
+    p << "<Grid Name=\"" << sn.label << "\" GridType=\"Uniform\">\n"
       << "<Time Value=\"" << sn.time << "\"/>\n"
-      << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-      << "<Geometry GeometryType=\"XYZ\">" << data(g + "/position", n, 3, "Float")
+      << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+      << "\" NodesPerElement=\"1\">" << hdf_item(h5, g + "/vertices", n, 1, "Int")
+      << "</Topology>\n"
+      << "<Geometry GeometryType=\"XYZ\">" << hdf_item(h5, g + "/position", n, 3, "Float")
       << "</Geometry>\n";
+    p << "<Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">"
+      << hdf_item(h5, g + "/id", n, 1, "Int") << "</Attribute>\n";
     for (const char* a : {"radius", "force_sum", "stress_radial", "stress_hoop", "stress_axial"})
-      x << "<Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Node\">"
-        << data(g + "/" + a, n, 1, "Float") << "</Attribute>\n";
-    x << "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
-      << data(g + "/velocity", n, 3, "Float") << "</Attribute>\n</Grid>\n";
+      p << "<Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Node\">"
+        << hdf_item(h5, g + "/" + a, n, 1, "Float") << "</Attribute>\n";
+    for (const char* a : {"position", "velocity"})
+      p << "<Attribute Name=\"" << a << "\" AttributeType=\"Vector\" Center=\"Node\">"
+        << hdf_item(h5, g + "/" + a, n, 3, "Float") << "</Attribute>\n";
+    p << "<Attribute Name=\"stress\" AttributeType=\"Tensor\" Center=\"Node\">"
+      << hdf_item(h5, g + "/stress", n, 9, "Float") << "</Attribute>\n</Grid>\n";
   }
-  x << "</Grid>\n";
-  x << "<Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  p << kFooter;
+
+  // Bonds: every bond of the start (intact or broken) in every snapshot, so the cells are the
+  // same at every time; `intact` and `normal_force` per cell.
+  std::ostringstream b;
+  b << header("bonds at the snapshots")
+    << "<Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
     const Snapshot& sn = r.snapshots[k];
-    if (sn.bond_a.empty()) continue;
     const std::string g = "/snapshots/" + std::to_string(k);
     const std::size_t m = sn.bond_a.size();
-    x << "<Grid Name=\"" << sn.label << " bonds\" GridType=\"Uniform\">\n"
+    if (m == 0) continue;
+    b << "<Grid Name=\"" << sn.label << " bonds\" GridType=\"Uniform\">\n"
       << "<Time Value=\"" << sn.time << "\"/>\n"
       << "<Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" << m
-      << "\">" << data(g + "/bonds", m, 2, "Int") << "</Topology>\n"
-      << "<Geometry GeometryType=\"XYZ\">" << data(g + "/position", sn.id.size(), 3, "Float")
-      << "</Geometry>\n"
+      << "\">" << hdf_item(h5, g + "/bonds", m, 2, "Int") << "</Topology>\n"
+      << "<Geometry GeometryType=\"XYZ\">"
+      << hdf_item(h5, g + "/position", sn.id.size(), 3, "Float") << "</Geometry>\n"
       << "<Attribute Name=\"intact\" AttributeType=\"Scalar\" Center=\"Cell\">"
-      << data(g + "/bond_intact", m, 1, "Int") << "</Attribute>\n"
+      << hdf_item(h5, g + "/bond_intact", m, 1, "Int") << "</Attribute>\n"
       << "<Attribute Name=\"normal_force\" AttributeType=\"Scalar\" Center=\"Cell\">"
-      << data(g + "/bond_normal_force", m, 1, "Float") << "</Attribute>\n</Grid>\n";
+      << hdf_item(h5, g + "/bond_normal_force", m, 1, "Float") << "</Attribute>\n</Grid>\n";
   }
-  x << "</Grid>\n</Domain>\n</Xdmf>\n";
-  return x.str();
+  b << kFooter;
+
+  // The substrate (z = 0) and the punch face (z = top - h) as squares three aggregate radii
+  // wide about the load axis; the planes are unbounded in the model, the squares only show
+  // where they are. Small, so inline. Cell field `wall`: 0 substrate, 1 punch.
+  std::ostringstream w;
+  w << header("the substrate and the punch at the snapshots")
+    << "<Grid Name=\"walls\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const Snapshot& sn : r.snapshots) {
+    const double half = 1.5 * r.aggregate_radius, x = sn.axis.x, y = sn.axis.y;
+    std::vector<double> corners;
+    for (const double z : {0.0, r.top_z - sn.h})
+      for (const auto& [dx, dy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+        corners.insert(corners.end(), {x + dx * half, y + dy * half, z});
+    w << "<Grid Name=\"" << sn.label << " walls\" GridType=\"Uniform\">\n"
+      << "<Time Value=\"" << sn.time << "\"/>\n"
+      << "<Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"2\">"
+      << xml_item({0, 1, 2, 3, 4, 5, 6, 7}, 2, 4, "Int") << "</Topology>\n"
+      << "<Geometry GeometryType=\"XYZ\">" << xml_item(corners, 8, 3, "Float") << "</Geometry>\n"
+      << "<Attribute Name=\"wall\" AttributeType=\"Scalar\" Center=\"Cell\">"
+      << xml_item({0, 1}, 2, 1, "Int") << "</Attribute>\n</Grid>\n";
+  }
+  w << kFooter;
+  return {{"run.xdmf", p.str()}, {"run-bonds.xdmf", b.str()}, {"run-walls.xdmf", w.str()}};
+}
+
+std::string run_csv(const IndentationResult& r) {
+  std::ostringstream c;
+  c.precision(17);
+  c << "# " << provenance_line() << ": the indentation record (run.h5 /series)\n"
+    << "time [s],h [m],punch_force [N],substrate_force [N],intact_bonds [1],broken_bonds [1],"
+       "kinetic_energy [J],work [J],drift [m],punch_speed [m/s],inertial_number [1],"
+       "unloading [1],hold [1]\n";
+  for (const IndentationSample& x : r.series)
+    c << x.time << ',' << x.h << ',' << x.punch_force << ',' << x.substrate_force << ','
+      << x.intact_bonds << ',' << x.broken_bonds << ',' << x.kinetic_energy << ',' << x.work << ','
+      << x.drift << ',' << x.punch_speed << ',' << x.inertial_number << ',' << (x.unloading ? 1 : 0)
+      << ',' << static_cast<int>(x.hold) << '\n';
+  return c.str();
 }
 
 }  // namespace aggfit::cli

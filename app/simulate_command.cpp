@@ -104,12 +104,12 @@ int run_simulate(const CommonOptions& o) {
     h5.write("/bonds/broken_at", bt.broken_at, "m");
     h5.write("/bonds/length0", length0, 1, "m");
     h5.write("/bonds/normal_force", normal_force, 1, "N");
-    h5.write_attribute("/", "time_step", system->time_step());
+    h5.write_attribute("/", "time_step", system->time_step(), "s");
     h5.write_attribute("/", "time_step_source", system->time_step_source());
     h5.write_attribute("/", "aggfit_command", "simulate");
     h5.close();
   }
-  out.write_text("config.resolved.yaml", config.to_yaml());
+  write_resolved_config(out, config);
 
   nlohmann::ordered_json j;
   j["command"] = "simulate";

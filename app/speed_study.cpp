@@ -163,13 +163,13 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       const std::vector<double>& mine = curves[k];
       const std::string g = "/runs/" + std::to_string(k);
       h5.create_group(g);
-      h5.write_attribute(g, "speed", c.speed);
-      h5.write_attribute(g, "damping_ratio", c.zeta);
-      h5.write_attribute(g, "local_damping", c.alpha);
-      h5.write_attribute(g, "kinetic_limit", c.kinetic_limit);
-      h5.write_attribute(g, "inertial_limit", c.inertial_limit);
-      h5.write_attribute(g, "force_balance", c.force_balance);
-      h5.write_attribute(g, "replica", static_cast<double>(c.replica));
+      h5.write_attribute(g, "speed", c.speed, "m/s");
+      h5.write_attribute(g, "damping_ratio", c.zeta, "1");
+      h5.write_attribute(g, "local_damping", c.alpha, "1");
+      h5.write_attribute(g, "kinetic_limit", c.kinetic_limit, "1");
+      h5.write_attribute(g, "inertial_limit", c.inertial_limit, "1");
+      h5.write_attribute(g, "force_balance", c.force_balance, "1");
+      h5.write_attribute(g, "replica", static_cast<double>(c.replica), "1");
       h5.write(g + "/normalized_force", mine, 1, "F / F_max (loading, then unloading)");
       // The same replica at the next slower speed.
       const std::size_t slower_k = k + static_cast<std::size_t>(replicas);
@@ -301,10 +301,10 @@ int run_speed_study(const CommonOptions& o, const std::string& aggregate_file, i
       ensembles.push_back(j);
       const std::string g = "/speeds/" + std::to_string(gi);
       h5.create_group(g);
-      h5.write_attribute(g, "speed", c.speed);
-      h5.write_attribute(g, "local_damping", c.alpha);
-      h5.write_attribute(g, "damping_ratio", c.zeta);
-      h5.write_attribute(g, "replicas", static_cast<double>(e.ok));
+      h5.write_attribute(g, "speed", c.speed, "m/s");
+      h5.write_attribute(g, "local_damping", c.alpha, "1");
+      h5.write_attribute(g, "damping_ratio", c.zeta, "1");
+      h5.write_attribute(g, "replicas", static_cast<double>(e.ok), "1");
       std::vector<double> mean, sd;
       for (const Spread& x : e.curve) {
         mean.push_back(x.mean);

@@ -19,6 +19,10 @@ namespace aggfit::cli {
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json);
 
+// config.resolved.yaml: `config` as YAML under a comment line with the aggfit version and the
+// config hash (engine/core/provenance.hpp); the file loads as a config again.
+void write_resolved_config(OutputDir& out, const Config& config);
+
 // Quiet: commands print no summary on stdout, text or JSON (the Python module; its caller
 // gets the summary as a value). Process-wide, off by default.
 void set_quiet(bool quiet);

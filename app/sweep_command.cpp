@@ -19,6 +19,8 @@
 #include "app/summary.hpp"
 #include "calibrate/mpi/cluster.hpp"
 #include "calibrate/sweep/sweep.hpp"
+#include "engine/config/schema.hpp"
+#include "engine/core/provenance.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
 
@@ -55,11 +57,45 @@ std::string table_md(const SweepResult& r) {
   return o.str();
 }
 
+// The Table 2 layout as HTML tables, one per swept parameter (table.md's rows).
+std::string table_html(const SweepResult& r) {
+  using html::escape;
+  std::ostringstream o;
+  std::string current;
+  for (const Table2Row& row : r.table) {
+    if (row.path != current) {
+      if (!current.empty()) o << "</table>";
+      current = row.path;
+      o << "<h3>" << escape(row.path) << "</h3><table><tr><th>" << escape(row.path)
+        << "</th><th>E<sub>p</sub>/E<sub>p,ref</sub></th><th>E<sub>el</sub>/E<sub>el,ref</sub>"
+           "</th><th>E<sub>p</sub>/E<sub>el</sub></th><th>F<sub>breakage</sub>/F<sub>max,ref</sub>"
+           "</th><th>n/n<sub>0</sub></th></tr>";
+    }
+    o << "<tr><td>" << f3(row.value) << (row.reference ? " (ref)" : "") << "</td><td>"
+      << f3(row.ep_ratio) << "</td><td>" << f3(row.eel_ratio) << "</td><td>" << f3(row.ep_over_eel)
+      << "</td><td>" << (row.breakage ? f3(row.breakage_over_fmax_ref) : std::string("no breakage"))
+      << "</td><td>" << f3(row.intact) << "</td></tr>";
+  }
+  if (!current.empty()) o << "</table>";
+  return o.str();
+}
+
+// An output's unit for axis labels ("N", "J", "1").
+std::string feature_unit(const std::string& name) {
+  for (std::size_t k = 0; k < kFeatureCount; ++k)
+    if (name == kFeatureNames[k]) return kFeatureUnits[k];
+  return "1";
+}
+
 std::string table_csv(const SweepResult& r) {
   std::ostringstream o;
   o.precision(10);
-  for (const auto& p : r.parameters) o << p.path << ",";
-  for (std::size_t k = 0; k < kFeatureCount; ++k) o << kFeatureNames[k] << ",";
+  // A provenance comment, then every column with its unit (pandas: read_csv(f, comment="#")).
+  o << "# " << provenance_line() << ": one row per run (sweep.h5 /x, /outputs)\n";
+  for (const auto& p : r.parameters)
+    o << p.path << " [" << si_unit_of(engine_schema(), p.path) << "],";
+  for (std::size_t k = 0; k < kFeatureCount; ++k)
+    o << kFeatureNames[k] << " [" << kFeatureUnits[k] << "],";
   o << "status\n";
   for (const SweepRun& run : r.runs) {
     for (double x : run.candidate.x) o << x << ",";
@@ -87,7 +123,9 @@ std::string report(const SweepResult& r, const std::string& md) {
     << escape(r.design) << "</h1><p>" << r.runs.size() << " runs (" << r.simulated << " simulated, "
     << r.cache_hits - r.resumed << " repeated, " << r.resumed << " from an earlier run's journal), "
     << g(r.wall_seconds) << " s on " << r.threads << " threads.</p>";
-  if (!md.empty()) h << "<h2>Table 2 layout</h2><pre>" << escape(md) << "</pre>";
+  if (!md.empty())
+    h << "<h2>Table 2 layout</h2><p>Ratios to the reference row; the same rows as table.md.</p>"
+      << table_html(r);
   const bool gp = have_gnuplot();
   if (!gp) h << "<p>Plots need gnuplot (apt install gnuplot-nox); the tables are complete.</p>";
   const ScratchDir scratch;
@@ -98,10 +136,23 @@ std::string report(const SweepResult& r, const std::string& md) {
       const SweepParameter& p = r.parameters[k];
       for (const std::string& o : r.outputs) {
         std::vector<double> x, y;
+        std::size_t no_breakage = 0, failed = 0;
         for (const SweepRun& run : r.runs) {
           if (r.design == "one-at-a-time" && run.parameter != static_cast<int>(k)) continue;
+          const double v = output_value(run.evaluation, o);
+          // Not a point at 0: a run without breakage has no breakage force, a failed run no
+          // value; the heading counts them.
+          if (!std::isfinite(v)) {
+            ++(run.evaluation.ok() ? no_breakage : failed);
+            continue;
+          }
           x.push_back(run.candidate.x[k]);
-          y.push_back(output_value(run.evaluation, o));
+          y.push_back(v);
+        }
+        if (x.empty()) {
+          h << "<h3>" << escape(o) << " against " << escape(p.path) << "</h3><p>No run has a "
+            << escape(o) << (no_breakage > 0 ? " (no breakage in any run)" : "") << ".</p>";
+          continue;
         }
         double lo = 1e300, hi = 0;
         for (double v : x) lo = std::min(lo, v), hi = std::max(hi, v);
@@ -111,9 +162,16 @@ std::string report(const SweepResult& r, const std::string& md) {
           if (std::isfinite(v)) ylo = std::min(ylo, v), yhi = std::max(yhi, v);
         const bool logy = ylo > 0 && yhi / ylo > 100;
         const std::string s = block("D", {x, y}) + (logx ? "set logscale x\n" : "") +
-                              (logy ? "set logscale y\n" : "") + "set xlabel '" + p.path +
-                              "'\nset ylabel '" + o + "'\nplot $D u 1:2 w p pt 7 notitle";
+                              (logy ? "set logscale y\n" : "") + "set xlabel '" + p.path + " [" +
+                              si_unit_of(engine_schema(), p.path) + "]'\nset ylabel '" + o + " [" +
+                              feature_unit(o) + "]'\nplot $D u 1:2 w p pt 7 notitle";
+        std::string note;
+        if (no_breakage > 0)
+          note += std::to_string(no_breakage) + (no_breakage == 1 ? " run" : " runs") +
+                  " without breakage";
+        if (failed > 0) note += (note.empty() ? "" : ", ") + std::to_string(failed) + " failed";
         h << "<h3>" << escape(o) << " against " << escape(p.path) << "</h3>"
+          << (note.empty() ? "" : "<p>Not shown: " + note + ".</p>")
           << plot(work, "p" + std::to_string(plot_id++), s);
       }
     }
@@ -124,21 +182,26 @@ std::string report(const SweepResult& r, const std::string& md) {
         std::string cmd = "plot ";
         int c = 0;
         double fmax = 0;
+        for (const SweepRun& run : r.runs)
+          if (run.parameter == static_cast<int>(k) && run.evaluation.ok())
+            for (double v : run.evaluation.curve)
+              if (v > 0) fmax = std::max(fmax, v * 1e6);
+        // On the log axis a force at or below its floor (0 where a broken aggregate lost
+        // contact) is drawn on the floor, so that a curve does not break off there.
+        const double floor = fmax * 1e-4;
         for (const SweepRun& run : r.runs) {
           if (run.parameter != static_cast<int>(k) || !run.evaluation.ok()) continue;
           std::vector<double> hh, ff;
           for (std::size_t i = 0; i < G; ++i)
             hh.push_back(static_cast<double>(i) / static_cast<double>(G - 1)),
-                ff.push_back(run.evaluation.curve[i] * 1e6);
+                ff.push_back(std::max(run.evaluation.curve[i] * 1e6, floor));
           for (std::size_t i = G; i-- > 0;)
             hh.push_back(static_cast<double>(i) / static_cast<double>(G - 1)),
-                ff.push_back(run.evaluation.curve[G + i] * 1e6);
+                ff.push_back(std::max(run.evaluation.curve[G + i] * 1e6, floor));
           s << block("C" + std::to_string(c), {hh, ff});
           cmd += std::string(c ? ", " : "") + "$C" + std::to_string(c) +
                  " u 1:2 w l lw 2 lc palette frac " + std::to_string(c) + "/NCURVES t '" +
                  f3(run.candidate.x[k]) + "'";
-          for (double v : ff)
-            if (v > 0) fmax = std::max(fmax, v);
           ++c;
         }
         if (c == 0) continue;
@@ -149,7 +212,7 @@ std::string report(const SweepResult& r, const std::string& md) {
           text.replace(at, den.size(), "/" + std::to_string(std::max(1, c - 1)) + ".0");
         s << "set xlabel 'h / h_max'\nset ylabel 'F / uN'\nset key outside right\nunset colorbox\n"
           << "set palette defined (0 '#08306b', 0.5 '#41ab5d', 1 '#e6550d')\n"
-          << "set logscale y\nset yrange [" << fmax * 1e-4 << ":" << fmax * 2 << "]\n"
+          << "set logscale y\nset yrange [" << floor << ":" << fmax * 2 << "]\n"
           << text;
         h << "<h3>Force–displacement curves, " << escape(r.parameters[k].path) << " swept</h3>"
           << plot(work, "c" + std::to_string(k), s.str());
@@ -246,8 +309,10 @@ int run_sweep(const CommonOptions& o) {
         curves.insert(curves.end(), width, std::nan(""));
       ok.push_back(run.evaluation.ok());
     }
-    h5.write("/x", x, r.parameters.size());
-    h5.write("/outputs", y, kFeatureCount);
+    std::vector<std::string> parameter_paths;
+    for (const SweepParameter& p : r.parameters) parameter_paths.push_back(p.path);
+    h5.write("/x", x, r.parameters.size(), si_units_of(engine_schema(), parameter_paths));
+    h5.write("/outputs", y, kFeatureCount, feature_units());
     if (width > 0) h5.write("/curves", curves, width, "N (loading then unloading on h/h_max)");
     h5.write("/ok", ok);
     h5.close();
@@ -255,7 +320,7 @@ int run_sweep(const CommonOptions& o) {
   out.write_text("table.csv", table_csv(r));
   out.write_text("table.md",
                  md.empty() ? "(no one-at-a-time table for design " + r.design + ")\n" : md);
-  out.write_text("config.resolved.yaml", config.to_yaml());
+  write_resolved_config(out, config);
   out.write_text("report.html", report(r, md));
 
   nlohmann::ordered_json j;

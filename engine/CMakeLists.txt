@@ -3,6 +3,7 @@
 add_library(aggfit_engine STATIC
   core/units.cpp
   core/checked.cpp
+  core/provenance.cpp
   ${PROJECT_BINARY_DIR}/generated/version.cpp
   config/schema.cpp
   config/engine_schema.cpp

@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libceres-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev
-  pybind11-dev python3-dev python3-numpy python3-h5py
+  pybind11-dev python3-dev python3-numpy python3-h5py python3-meshio
   libopenmpi-dev openmpi-bin
   gnuplot-nox
 )

@@ -42,7 +42,7 @@ aggfit_test(protocol_test engine/protocol/indentation_test.cpp
   engine/protocol/indentation_summary_test.cpp engine/protocol/equilibrated_start_test.cpp
   engine/protocol/quasi_static_test.cpp engine/protocol/relaxed_start_test.cpp)
 aggfit_test(indent_cli_test app/indent_cli_test.cpp)
-target_link_libraries(indent_cli_test PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(indent_cli_test PRIVATE nlohmann_json::nlohmann_json aggfit::calibrate)
 add_dependencies(indent_cli_test aggfit)
 aggfit_test(experiment_test calibrate/experiment/readers_test.cpp calibrate/experiment/clean_test.cpp
                             calibrate/experiment/fuzz_test.cpp calibrate/experiment/data_file_test.cpp)

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "calibrate/core/objective.hpp"
+#include "engine/config/schema.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/hdf5_file.hpp"
 
@@ -212,14 +214,15 @@ void Journal::write_locked() const {
       phase.push_back(e.candidate.phase);
     }
     f.write("/key", keys);
-    f.write("/x", x, paths_.size());
+    f.write("/x", x, paths_.size(), si_units_of(engine_schema(), paths_));
     f.write("/seeds", seeds);
     f.write("/seed_offsets", offsets);
     f.write("/order", order, std::max<std::size_t>(oc, 1));
-    f.write("/curve", curve, std::max<std::size_t>(cc, 1));
-    f.write("/curve_sd", curve_sd, std::max<std::size_t>(cc, 1));
-    f.write("/features", features, kFeatureCount);
-    f.write("/objective", objective);
+    // The target's normalization (data.h5 /grid and /mean say which).
+    f.write("/curve", curve, std::max<std::size_t>(cc, 1), "normalized force, as the target");
+    f.write("/curve_sd", curve_sd, std::max<std::size_t>(cc, 1), "normalized force, as the target");
+    f.write("/features", features, kFeatureCount, feature_units());
+    f.write("/objective", objective, 1, "1");
     f.write("/wall_seconds", wall, 1, "s");
     f.write_attribute("/", "status", join(status));
     f.write_attribute("/", "phase", join(phase));

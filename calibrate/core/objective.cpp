@@ -6,9 +6,9 @@
 #include <limits>
 #include <sstream>
 
-#include "calibrate/core/hash.hpp"
 #include "engine/analysis/resample.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/hash.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation_summary.hpp"
 
@@ -56,6 +56,14 @@ std::uint64_t model_hash(const Config& c) {
 }
 
 }  // namespace
+
+std::string feature_units() {
+  static_assert(std::size(kFeatureUnits) == kFeatureCount &&
+                std::size(kFeatureNames) == kFeatureCount);
+  std::string units;
+  for (const char* u : kFeatureUnits) units += (units.empty() ? "" : ", ") + std::string(u);
+  return units;
+}
 
 MeasuredTarget simulated_target(const Config& c, const std::vector<std::int64_t>& seeds,
                                 int grid_intervals, const std::string& normalization) {

@@ -69,6 +69,11 @@ inline constexpr const char* kFeatureNames[] = {"F_max",
                                                 "log_Ep_over_Eel_sd",
                                                 "breakage_ratio_sd"};
 inline constexpr std::size_t kFeatureCount = 14;
+// Their SI units, as the journal's and sweep.h5's `features` / `outputs` record them.
+inline constexpr const char* kFeatureUnits[] = {"N", "J", "J", "1", "1", "1", "N",
+                                                "1", "1", "1", "1", "N", "1", "1"};
+// kFeatureUnits joined by ", ": the `unit` of a dataset with one column per feature.
+std::string feature_units();
 // Slots the population objective reads (kFeatureNames).
 inline constexpr std::size_t kBrokenShare = 10, kFmaxSd = 11, kLogEpOverEelSd = 12,
                              kBreakageRatioSd = 13;

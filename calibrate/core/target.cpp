@@ -4,10 +4,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "calibrate/core/hash.hpp"
 #include "calibrate/experiment/import.hpp"
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/hash.hpp"
 #include "engine/io/hdf5_file.hpp"
 
 namespace aggfit {

@@ -42,6 +42,67 @@ Line fit_line(const std::vector<double>& x, const std::vector<double>& y, std::s
   return l;
 }
 
+// The onset F - baseline = a (h - h0)^m for h > h0 and 0 before, fitted by least squares over
+// [begin, end): for each (h0, m) the amplitude a is linear (closed form), so the search is over
+// h0 in [h_lo, h_hi] and m in [m_lo, m_hi]: a grid, then golden-section refinement of each in
+// turn. Deterministic, no tolerances to tune beyond the grid.
+struct PowerLaw {
+  double h0 = 0, m = 1, a = 0, sse = std::numeric_limits<double>::infinity();
+  bool ok = false;
+};
+
+PowerLaw fit_power_law(const std::vector<double>& h, const std::vector<double>& f,
+                       std::size_t begin, std::size_t end, double baseline, double h_lo,
+                       double h_hi, double m_lo, double m_hi) {
+  auto sse_at = [&](double h0, double m, double* amplitude) {
+    double sxy = 0, sxx = 0, syy = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const double y = f[k] - baseline;
+      const double x = h[k] > h0 ? std::pow(h[k] - h0, m) : 0.0;
+      sxy += x * y;
+      sxx += x * x;
+      syy += y * y;
+    }
+    const double a = sxx > 0 ? std::max(sxy / sxx, 0.0) : 0.0;
+    if (amplitude) *amplitude = a;
+    return syy - 2 * a * sxy + a * a * sxx;
+  };
+  PowerLaw best;
+  if (end < begin + 5 || !(h_hi > h_lo) || !(m_hi >= m_lo)) return best;
+  const int nh = 64, nm = m_hi > m_lo ? 21 : 1;
+  for (int i = 0; i <= nh; ++i)
+    for (int j = 0; j < nm; ++j) {
+      const double h0 = h_lo + (h_hi - h_lo) * i / nh;
+      const double m = nm > 1 ? m_lo + (m_hi - m_lo) * j / (nm - 1) : m_lo;
+      const double e = sse_at(h0, m, nullptr);
+      if (e < best.sse) best.sse = e, best.h0 = h0, best.m = m;
+    }
+  // Golden section on one coordinate within [lo, hi], the other held.
+  auto golden = [&](double lo, double hi, auto&& at) {
+    const double r = 0.6180339887498949;
+    double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo), f1 = at(x1), f2 = at(x2);
+    for (int it = 0; it < 60; ++it) {
+      if (f1 < f2) {
+        hi = x2, x2 = x1, f2 = f1, x1 = hi - r * (hi - lo), f1 = at(x1);
+      } else {
+        lo = x1, x1 = x2, f1 = f2, x2 = lo + r * (hi - lo), f2 = at(x2);
+      }
+    }
+    return 0.5 * (lo + hi);
+  };
+  const double dh = (h_hi - h_lo) / nh, dm = nm > 1 ? (m_hi - m_lo) / (nm - 1) : 0.0;
+  for (int round = 0; round < 4; ++round) {
+    best.h0 = golden(std::max(h_lo, best.h0 - dh), std::min(h_hi, best.h0 + dh),
+                     [&](double h0) { return sse_at(h0, best.m, nullptr); });
+    if (nm > 1)
+      best.m = golden(std::max(m_lo, best.m - dm), std::min(m_hi, best.m + dm),
+                      [&](double m) { return sse_at(best.h0, m, nullptr); });
+  }
+  best.sse = sse_at(best.h0, best.m, &best.a);
+  best.ok = best.a > 0 && std::isfinite(best.sse);
+  return best;
+}
+
 std::string si(double v, const char* unit) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.4g %s", v, unit);
@@ -339,28 +400,75 @@ CleanedCurve clean_curve(const MeasuredCurve& m, const CleanOptions& o,
       const double f_fit = mean + o.contact.fit_fraction * (f_top - mean);
       while (i_f < i_hmax && d.f[i_f] < f_fit) ++i_f;
       i_f = std::min(std::max(i_f + 1, i_c + 4), i_hmax + 1);
-      const Line l = fit_line(d.h, d.f, i_c, i_f);
-      if (l.ok && l.slope > 0) {
-        double h0 = (mean - l.intercept) / l.slope;
-        // Bounded by the threshold crossing and the last baseline-level point before it.
-        double h_lo = d.h[s];
-        for (std::size_t k = i_c; k-- > s;)
-          if (d.f[k] <= mean) {
-            h_lo = d.h[k];
-            break;
-          }
-        if (h0 > cp.threshold_depth || h0 < h_lo) {
-          c.notes.push_back(h0 > cp.threshold_depth
-                                ? "back-extrapolation lands past the threshold crossing (curved "
-                                  "initial loading): the crossing is used"
-                                : "back-extrapolation lands before the last baseline-level "
-                                  "point: that point is used");
-          h0 = std::clamp(h0, std::min(h_lo, cp.threshold_depth), cp.threshold_depth);
+      // Bounded by the threshold crossing and the last baseline-level point before it.
+      double h_lo = d.h[s];
+      std::size_t i_lo = s;
+      for (std::size_t k = i_c; k-- > s;)
+        if (d.f[k] <= mean) {
+          h_lo = d.h[k];
+          i_lo = k;
+          break;
         }
-        cp.depth = h0;
+      const Line l = fit_line(d.h, d.f, i_c, i_f);
+      const bool rising = l.ok && l.slope > 0;
+      const double h_line = rising ? (mean - l.intercept) / l.slope : cp.threshold_depth;
+      // (Within round-off of the depth range: a noiseless straight record's line lands on its
+      // last baseline point to the last digit.)
+      const double slack = 1e-9 * std::fabs(d.h[i_hmax] - d.h[s]);
+      const bool line_holds =
+          rising && h_line <= cp.threshold_depth + slack && h_line >= h_lo - slack;
+      // The power law (decision 65) over the rise and as many approach points before the last
+      // baseline-level one, its h0 anywhere in that stretch up to the crossing.
+      const std::size_t back = (i_c - i_lo) + P;
+      const std::size_t i_b = i_lo > s + back ? i_lo - back : s;
+      const double fixed_m = o.contact.power_law_exponent;
+      const double m_lo = fixed_m > 0 ? fixed_m : 1.0, m_hi = fixed_m > 0 ? fixed_m : 3.0;
+      // Three parameters need the rise well above the noise: up to fit_fraction of F_max or
+      // ten thresholds (50 sigma by default), whichever is higher.
+      std::size_t i_p = i_f;
+      const double f_power = std::max(f_fit, mean + 10.0 * (cp.threshold - mean));
+      while (i_p < i_hmax && d.f[i_p] < f_power) ++i_p;
+      i_p = std::min(std::max(i_p + 1, i_f), i_hmax + 1);
+      const PowerLaw curved = fit_power_law(d.h, d.f, i_b, i_p, mean, std::min(d.h[i_b], h_lo),
+                                            cp.threshold_depth, m_lo, m_hi);
+      // Significant curvature: the free exponent lowers the residual sum against m = 1 (h0 free
+      // in both) by more than F(1, n - 3) = 10.8 residual variances allow at p = 0.001.
+      bool significant = fixed_m > 0;
+      if (!significant && curved.ok) {
+        const PowerLaw straight = fit_power_law(d.h, d.f, i_b, i_p, mean, std::min(d.h[i_b], h_lo),
+                                                cp.threshold_depth, 1.0, 1.0);
+        // The residual variance is never taken below the baseline's own (a noiseless record's
+        // round-off would make any difference significant) nor below the threshold's floor.
+        const double dof = static_cast<double>(i_p - i_b) - 3.0;
+        const double floor = std::max(sigma, 1e-6 * (f_top - mean));
+        const double variance = dof > 0 ? std::max(curved.sse / dof, floor * floor) : 0.0;
+        significant = dof > 0 && (straight.sse - curved.sse) / variance > 10.8;
+      }
+      char m_text[32];
+      std::snprintf(m_text, sizeof m_text, "%.2f", curved.m);
+      if (curved.ok && (significant || !line_holds)) {
+        cp.depth = curved.h0;
+        cp.onset = "power-law";
+        cp.onset_exponent = curved.m;
+        c.notes.push_back(std::string(line_holds ? "curved initial loading"
+                                                 : "back-extrapolation failed (curved initial "
+                                                   "loading)") +
+                          ": power-law onset fit, m = " + m_text);
+      } else if (line_holds) {
+        cp.depth = h_line;
+        cp.onset = "line";
+      } else if (rising) {
+        c.notes.push_back(h_line > cp.threshold_depth
+                              ? "back-extrapolation lands past the threshold crossing and the "
+                                "power-law fit failed: the crossing is used"
+                              : "back-extrapolation lands before the last baseline-level "
+                                "point: that point is used");
+        cp.depth = std::clamp(h_line, std::min(h_lo, cp.threshold_depth), cp.threshold_depth);
+        cp.onset = "crossing";
       } else {
         c.notes.push_back(
             "back-extrapolation failed (no rising initial loading): threshold crossing used");
+        cp.onset = "crossing";
       }
     }
   } else if (method == "fixed" || method == "override") {

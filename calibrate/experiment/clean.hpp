@@ -4,6 +4,7 @@
 // (energies, breakage) on the result.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +23,11 @@ struct ContactOptions {
   double sigma_factor = 5.0;   // k in threshold = mean + k sigma, > 0
   int persist_points = 3;      // the force must stay above the threshold this many points
   double fit_fraction = 0.05;  // back-extrapolation fits F up to this fraction of F_max
-  double depth = 0.0;          // m, for "fixed"
+  // A curved (Hertz-like) onset: F - baseline = a (h - h0)^m is fitted over the same window
+  // and replaces the straight line where the line fails or the curvature is significant
+  // (docs/decisions.md 65). 0: m free in [1, 3]; otherwise m fixed (1.5: Hertz).
+  double power_law_exponent = 0.0;
+  double depth = 0.0;  // m, for "fixed"
 };
 
 struct DriftOptions {
@@ -50,6 +55,10 @@ struct ContactPoint {
   double baseline_sigma = 0;   // its standard deviation, N
   double threshold = 0;        // force threshold, N
   double threshold_depth = 0;  // h where the force first stays above it, m
+  // "line" (back-extrapolated), "power-law" (the curved onset's fit), "crossing" (neither
+  // held) for method "auto"; "" for the others. The power law's exponent, NaN when not used.
+  std::string onset = "";
+  double onset_exponent = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CleanedCurve {

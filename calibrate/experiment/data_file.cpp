@@ -9,19 +9,31 @@
 
 namespace aggfit {
 
+std::string depth_unit(const MeanCurve& m) {
+  return m.normalization == "fixed-reference" ? "h / h_ref" : "h / h_max";
+}
+
+std::string force_unit(const MeanCurve& m) {
+  return m.normalization == "fixed-reference" ? "F / F_ref" : "F / F_max";
+}
+
+std::string energy_unit(const MeanCurve& m) {
+  return m.normalization == "fixed-reference" ? "h_ref F_ref" : "h_max F_max";
+}
+
 void write_mean_curve(Hdf5File& f, const std::string& content, const MeanCurve& m) {
   f.write_attribute("/", "content", content);
-  f.write_attribute("/", "layout_version", 1.0);
+  f.write_attribute("/", "layout_version", 1.0, "1");
   f.write_attribute("/", "normalization", m.normalization);
-  f.write_attribute("/", "h_ref", m.h_ref);
-  f.write_attribute("/", "F_ref", m.f_ref);
-  f.write("/grid", m.grid, 1, "h/h_ref");
+  f.write_attribute("/", "h_ref", m.h_ref, "m");
+  f.write_attribute("/", "F_ref", m.f_ref, "N");
+  f.write("/grid", m.grid, 1, depth_unit(m));
   f.create_group("/mean");
-  f.write("/mean/loading", m.loading);
-  f.write("/mean/loading_sd", m.loading_sd);
+  f.write("/mean/loading", m.loading, 1, force_unit(m));
+  f.write("/mean/loading_sd", m.loading_sd, 1, force_unit(m));
   f.write("/mean/loading_count", m.loading_count);
-  f.write("/mean/unloading", m.unloading);
-  f.write("/mean/unloading_sd", m.unloading_sd);
+  f.write("/mean/unloading", m.unloading, 1, force_unit(m));
+  f.write("/mean/unloading_sd", m.unloading_sd, 1, force_unit(m));
   f.write("/mean/unloading_count", m.unloading_count);
 }
 
@@ -32,10 +44,10 @@ void write_averaged_names(Hdf5File& f, const std::vector<CurveFeatures>& average
 }
 
 void write_curve_features(Hdf5File& f, const std::string& group, const CurveFeatures& c) {
-  f.write_attribute(group, "F_max", c.f_max);
-  f.write_attribute(group, "E_el", c.e_el);
-  f.write_attribute(group, "E_pl", c.e_pl);
-  f.write_attribute(group, "breakage_force", c.breakage_force);
+  f.write_attribute(group, "F_max", c.f_max, "N");
+  f.write_attribute(group, "E_el", c.e_el, "J");
+  f.write_attribute(group, "E_pl", c.e_pl, "J");
+  f.write_attribute(group, "breakage_force", c.breakage_force, "N");
 }
 
 namespace {

@@ -33,6 +33,11 @@ struct CurveFeatures {
 
 // Root attributes content, layout_version, normalization, h_ref, F_ref; /grid and /mean/*.
 void write_mean_curve(Hdf5File& f, const std::string& content, const MeanCurve& m);
+// The units of a mean curve's grid, forces and energies as its files record them: "h / h_max",
+// "F / F_max", "h_max F_max" per curve; "h / h_ref", "F / F_ref", "h_ref F_ref" fixed-reference.
+std::string depth_unit(const MeanCurve& m);
+std::string force_unit(const MeanCurve& m);
+std::string energy_unit(const MeanCurve& m);
 // /mean's `curves` attribute: the names averaged, in order.
 void write_averaged_names(Hdf5File& f, const std::vector<CurveFeatures>& averaged);
 // The feature attributes on `group` (an existing /curves/NAME/clean).

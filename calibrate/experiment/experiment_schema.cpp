@@ -41,6 +41,9 @@ SchemaNode import_schema_section() {
                           "points the force must stay above the threshold"),
                   number("fit_fraction", dim::kNone, 0.05, Rule::open_closed(0.0, 1.0),
                          "back-extrapolation fits the loading up to this fraction of F_max"),
+                  number("power_law_exponent", dim::kNone, 0.0, Rule::closed(0.0, 3.0),
+                         "curved onsets: F - baseline = a (h - h0)^m fitted when the line fails "
+                         "or the curvature is significant; 0: m free in [1, 3], else m fixed"),
                   number("depth", dim::kLength, 0.0, Rule::any(),
                          "contact depth in the file's frame, for method fixed"),
               }),

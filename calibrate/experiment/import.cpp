@@ -28,6 +28,10 @@ ImportOptions import_options_from_config(const Config& c) {
   k.sigma_factor = c.number("import.contact.sigma_factor");
   k.persist_points = static_cast<int>(c.integer("import.contact.persist_points"));
   k.fit_fraction = c.number("import.contact.fit_fraction");
+  k.power_law_exponent = c.number("import.contact.power_law_exponent");
+  if (k.power_law_exponent > 0 && k.power_law_exponent < 1)
+    throw ConfigError("import.contact.power_law_exponent: " + std::to_string(k.power_law_exponent) +
+                      " is not 0 (free) or in [1, 3] (fixed)");
   k.depth = c.number("import.contact.depth");
   for (std::size_t i = 0; i < c.list_size("import.contact_overrides"); ++i) {
     const std::string p = "import.contact_overrides." + std::to_string(i) + ".";
@@ -117,10 +121,9 @@ void write_data_file(const std::string& path, const ImportResult& r) {
   Hdf5File f(path, Hdf5File::Mode::kCreate);
   const Dataset& ds = r.dataset;
   write_mean_curve(f, "aggfit measured dataset (aggfit import)", ds);
-  f.write_attribute("/mean", "E_el", ds.mean_energies.elastic);
-  f.write_attribute("/mean", "E_pl", ds.mean_energies.plastic);
-  f.write_attribute("/mean", "E_tot", ds.mean_energies.total);
-  f.write_attribute("/mean", "energy_unit", "h_ref F_ref");
+  f.write_attribute("/mean", "E_el", ds.mean_energies.elastic, energy_unit(ds));
+  f.write_attribute("/mean", "E_pl", ds.mean_energies.plastic, energy_unit(ds));
+  f.write_attribute("/mean", "E_tot", ds.mean_energies.total, energy_unit(ds));
   std::vector<CurveFeatures> averaged;
   for (std::size_t k : ds.included) averaged.push_back(features_of(r.cleaned[k]));
   write_averaged_names(f, averaged);
@@ -132,7 +135,7 @@ void write_data_file(const std::string& path, const ImportResult& r) {
     f.create_group(g);
     f.write_attribute(g, "path", m.path);
     f.write_attribute(g, "format", m.format);
-    f.write_attribute(g, "excluded", r.excluded[k] ? 1.0 : 0.0);
+    f.write_attribute(g, "excluded", r.excluded[k] ? 1.0 : 0.0, "1");
     f.write_attribute(g, "flags", joined(ds.outliers[k]));
     f.write_attribute(g, "notes", joined(c.notes));
     write_curve(f, g + "/raw", m.data, m.has_time);
@@ -161,23 +164,25 @@ void write_data_file(const std::string& path, const ImportResult& r) {
     write_curve(f, g + "/clean", c.curve, m.has_time);
     const ContactPoint& cp = c.contact;
     f.write_attribute(g + "/clean", "contact_method", cp.method);
-    f.write_attribute(g + "/clean", "contact_depth", cp.depth);
-    f.write_attribute(g + "/clean", "contact_time", cp.time);
-    f.write_attribute(g + "/clean", "baseline_force", cp.baseline_force);
-    f.write_attribute(g + "/clean", "baseline_sigma", cp.baseline_sigma);
-    f.write_attribute(g + "/clean", "threshold", cp.threshold);
-    f.write_attribute(g + "/clean", "drift_rate", c.drift_rate);
-    f.write_attribute(g + "/clean", "h_max", c.h_max);
+    f.write_attribute(g + "/clean", "contact_depth", cp.depth, "m");
+    f.write_attribute(g + "/clean", "contact_onset", cp.onset);
+    f.write_attribute(g + "/clean", "onset_exponent", cp.onset_exponent, "1");
+    f.write_attribute(g + "/clean", "contact_time", cp.time, "s");
+    f.write_attribute(g + "/clean", "baseline_force", cp.baseline_force, "N");
+    f.write_attribute(g + "/clean", "baseline_sigma", cp.baseline_sigma, "N");
+    f.write_attribute(g + "/clean", "threshold", cp.threshold, "N");
+    f.write_attribute(g + "/clean", "drift_rate", c.drift_rate, "m/s");
+    f.write_attribute(g + "/clean", "h_max", c.h_max, "m");
     write_curve_features(f, g + "/clean", features_of(c));
-    f.write_attribute(g + "/clean", "E_tot", c.energies.total);
+    f.write_attribute(g + "/clean", "E_tot", c.energies.total, "J");
     f.create_group(g + "/branches");
     f.write(g + "/branches/loading", pairs(c.loading), 2, "m, N");
     if (c.hold.size() > 0) f.write(g + "/branches/hold", pairs(c.hold), 2, "m, N");
     f.write(g + "/branches/unloading", pairs(c.unloading), 2, "m, N");
     if (!r.excluded[k]) {
       f.create_group(g + "/grid");
-      f.write(g + "/grid/loading", ds.curves[k].loading);
-      f.write(g + "/grid/unloading", ds.curves[k].unloading);
+      f.write(g + "/grid/loading", ds.curves[k].loading, 1, force_unit(ds));
+      f.write(g + "/grid/unloading", ds.curves[k].unloading, 1, force_unit(ds));
     }
   }
   f.close();

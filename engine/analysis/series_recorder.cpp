@@ -43,8 +43,8 @@ void SeriesRecorder::write(Hdf5File& f, const std::string& group) const {
   f.write(group + "/step", step_);
   f.write(group + "/kinetic_energy", kinetic_, 1, "J");
   f.write(group + "/contact_count", contacts_);
-  f.write(group + "/coordination_number", coordination_);
-  f.write(group + "/max_overlap_ratio", overlap_);
+  f.write(group + "/coordination_number", coordination_, 1, "1");
+  f.write(group + "/max_overlap_ratio", overlap_, 1, "1");
   if (walls_ > 0) {
     f.write(group + "/wall_force", wall_force_, 3 * walls_, "N");
     f.write(group + "/wall_position", wall_position_, 3 * walls_, "m");

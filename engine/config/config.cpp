@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -13,6 +14,7 @@
 
 #include "engine/core/errors.hpp"
 #include "engine/core/format.hpp"
+#include "engine/core/hash.hpp"
 #include "engine/core/suggest.hpp"
 
 namespace aggfit {
@@ -452,6 +454,20 @@ std::string Config::to_yaml() const {
   out << YAML::Comment("aggfit resolved config: every key, SI values with their unit");
   emit_section_body(out, *root_, "", values_, list_sizes_);
   return std::string(out.c_str()) + "\n";
+}
+
+std::string Config::hash() const {
+  std::istringstream in(to_yaml());
+  std::string line;
+  bool skip = false;
+  Fnv1a h;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') skip = line.rfind("parallel:", 0) == 0;
+    if (!skip) h.add(line);
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h.value()));
+  return text;
 }
 
 }  // namespace aggfit

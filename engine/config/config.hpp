@@ -41,6 +41,10 @@ class Config {
 
   // The resolved config as YAML, SI values with their unit, keys in schema order.
   std::string to_yaml() const;
+  // What every output file records as `config_hash`: FNV-1a (64 bit, 16 hex digits) over
+  // to_yaml() without its `parallel` section (how a run is spread over threads and ranks does
+  // not change its numbers). The same config and overrides give the same hash on any machine.
+  std::string hash() const;
   const std::string& origin() const { return origin_; }
   // The schema the config was loaded against (its keys, their dimensions, which sections are
   // study sections).

@@ -151,4 +151,31 @@ SchemaNode vector3(std::string name, Dimension d, Vec3 def, std::string doc) {
 }
 
 }  // namespace schema
+std::string si_unit_of(const SchemaNode& root, const std::string& dotted_path) {
+  const SchemaNode* node = &root;
+  std::size_t begin = 0;
+  while (node != nullptr && begin <= dotted_path.size()) {
+    const std::size_t dot = dotted_path.find('.', begin);
+    const std::string key = dotted_path.substr(begin, dot - begin);
+    // A list item's index ("walls.1.velocity") steps into the list's item keys.
+    const bool index = node->type == SchemaNode::Type::kList && !key.empty() &&
+                       key.find_first_not_of("0123456789") == std::string::npos;
+    if (!index) node = node->child(key);
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  if (node == nullptr || node->type != SchemaNode::Type::kLeaf) return "?";
+  if (node->kind == ValueKind::kInteger) return "1";
+  if (node->kind != ValueKind::kNumber) return "?";
+  const std::string symbol = si_symbol(node->dimension);
+  return symbol.empty() ? "1" : symbol;
+}
+
+std::string si_units_of(const SchemaNode& root, const std::vector<std::string>& dotted_paths) {
+  std::string units;
+  for (const std::string& p : dotted_paths)
+    units += (units.empty() ? "" : ", ") + si_unit_of(root, p);
+  return units;
+}
+
 }  // namespace aggfit

@@ -85,6 +85,13 @@ SchemaNode extended(const SchemaNode& base, std::vector<SchemaNode> sections);
 // dotted path and node, in schema order.
 std::vector<std::pair<std::string, const SchemaNode*>> model_numbers(const SchemaNode& root);
 
+// The SI unit of the number leaf at `dotted_path` ("m", "Pa", "1" for a dimensionless key), as
+// output files record it; "?" where the path names no number leaf of `root`.
+std::string si_unit_of(const SchemaNode& root, const std::string& dotted_path);
+// The units of a study's parameters, joined by ", ": the `unit` of a dataset with one column
+// per parameter.
+std::string si_units_of(const SchemaNode& root, const std::vector<std::string>& dotted_paths);
+
 // The engine's schema (root section): every model key and `parallel`. The full schema of an
 // aggfit config, with the study sections of the layers above, is calibrate/schema.hpp's
 // aggfit_schema().

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/core/errors.hpp"
+#include "engine/core/provenance.hpp"
 #include "engine/core/version.hpp"
 #include "engine/io/durable_file.hpp"
 
@@ -120,9 +121,11 @@ Hdf5File::~Hdf5File() {
 
 void Hdf5File::close() {
   if (file_ < 0) return;
-  // Every file aggfit writes says which aggfit wrote it.
+  // Every file aggfit writes says which aggfit wrote it, and from which config.
   if (create_ && !has_attribute("/", "aggfit_version"))
     write_attribute("/", "aggfit_version", version());
+  if (create_ && !config_hash().empty() && !has_attribute("/", "config_hash"))
+    write_attribute("/", "config_hash", config_hash());
   const hid_t f = static_cast<hid_t>(file_);
   file_ = -1;
   if (!create_) {
@@ -152,9 +155,10 @@ void Hdf5File::create_group(const std::string& path) {
 }
 
 static void write_raw(const std::string& file, hid_t loc, const std::string& path, hid_t type,
-                      const void* data, std::size_t rows, std::size_t cols) {
+                      const void* data, std::size_t rows, std::size_t cols, bool matrix = false) {
   hsize_t dims[2] = {rows, cols};
-  Handle space{H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose};
+  const int rank = cols == 1 && !matrix ? 1 : 2;
+  Handle space{H5Screate_simple(rank, dims, nullptr), H5Sclose};
   Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
   H5Pset_create_intermediate_group(lcpl.id, 1);
   // Fletcher32 needs chunks: whole rows, at most 16 MiB a chunk (the limit is 4 GiB).
@@ -163,7 +167,7 @@ static void write_raw(const std::string& file, hid_t loc, const std::string& pat
     const std::size_t row_bytes = 8 * cols;
     hsize_t chunk[2] = {
         std::max<std::size_t>(1, std::min(rows, (std::size_t{16} << 20) / row_bytes)), cols};
-    if (H5Pset_chunk(dcpl.id, cols == 1 ? 1 : 2, chunk) < 0 || H5Pset_fletcher32(dcpl.id) < 0)
+    if (H5Pset_chunk(dcpl.id, rank, chunk) < 0 || H5Pset_fletcher32(dcpl.id) < 0)
       fail_write(file, "cannot set up dataset " + path);
   }
   Handle ds{H5Dcreate2(loc, path.c_str(), type, space.id, lcpl.id, dcpl.id, H5P_DEFAULT), H5Dclose};
@@ -177,13 +181,23 @@ void Hdf5File::write(const std::string& path, const std::vector<double>& data, s
   if (cols == 0 || data.size() % cols != 0) fail_write(path_, "bad shape for " + path);
   write_raw(path_, static_cast<hid_t>(file_), path, H5T_NATIVE_DOUBLE, data.data(),
             data.size() / cols, cols);
-  if (!unit.empty()) write_attribute(path, "unit", unit);
+  write_attribute(path, "unit", unit);
 }
 
 void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& data,
-                     std::size_t cols) {
+                     std::size_t cols, const std::string& unit) {
+  if (cols == 0 || data.size() % cols != 0) fail_write(path_, "bad shape for " + path);
   write_raw(path_, static_cast<hid_t>(file_), path, H5T_NATIVE_INT64, data.data(),
             data.size() / cols, cols);
+  write_attribute(path, "unit", unit);
+}
+
+void Hdf5File::write_matrix(const std::string& path, const std::vector<std::int64_t>& data,
+                            std::size_t cols, const std::string& unit) {
+  if (cols == 0 || data.size() % cols != 0) fail_write(path_, "bad shape for " + path);
+  write_raw(path_, static_cast<hid_t>(file_), path, H5T_NATIVE_INT64, data.data(),
+            data.size() / cols, cols, true);
+  write_attribute(path, "unit", unit);
 }
 
 void Hdf5File::write(const std::string& path, const std::vector<Vec3>& data,
@@ -196,16 +210,18 @@ void Hdf5File::write(const std::string& path, const std::vector<Vec3>& data,
     flat.push_back(v.z);
   }
   write_raw(path_, static_cast<hid_t>(file_), path, H5T_NATIVE_DOUBLE, flat.data(), data.size(), 3);
-  if (!unit.empty()) write_attribute(path, "unit", unit);
+  write_attribute(path, "unit", unit);
 }
 
-void Hdf5File::write_attribute(const std::string& object, const std::string& name, double value) {
+void Hdf5File::write_attribute(const std::string& object, const std::string& name, double value,
+                               const std::string& unit) {
   Handle space{H5Screate(H5S_SCALAR), H5Sclose};
   Handle a{H5Acreate_by_name(static_cast<hid_t>(file_), object.c_str(), name.c_str(),
                              H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
            H5Aclose};
   if (a.id < 0 || H5Awrite(a.id, H5T_NATIVE_DOUBLE, &value) < 0)
     fail_write(path_, "cannot write attribute " + object + "@" + name);
+  write_attribute(object, name + "_unit", unit);
 }
 
 void Hdf5File::write_attribute(const std::string& object, const std::string& name,

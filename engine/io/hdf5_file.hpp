@@ -33,12 +33,22 @@ class Hdf5File {
 
   // Creates a group (and its parents), e.g. "/series".
   void create_group(const std::string& path);
+  // Every dataset and every numeric attribute carries its unit (docs/file-formats.md): a
+  // dataset as its attribute `unit`, a numeric attribute `name` as the string attribute
+  // `name_unit` beside it. "1" is dimensionless (counts, indices, flags, ratios); a normalized
+  // quantity names its scale ("F / F_max", "h_ref F_ref").
+  //
   // rows x cols, row-major. cols == 1 writes a 1-D dataset.
-  void write(const std::string& path, const std::vector<double>& data, std::size_t cols = 1,
-             const std::string& unit = "");
-  void write(const std::string& path, const std::vector<std::int64_t>& data, std::size_t cols = 1);
-  void write(const std::string& path, const std::vector<Vec3>& data, const std::string& unit = "");
-  void write_attribute(const std::string& object, const std::string& name, double value);
+  void write(const std::string& path, const std::vector<double>& data, std::size_t cols,
+             const std::string& unit);
+  void write(const std::string& path, const std::vector<std::int64_t>& data, std::size_t cols = 1,
+             const std::string& unit = "1");
+  // Always rows x cols, also for one column (XDMF connectivity, which readers want 2-D).
+  void write_matrix(const std::string& path, const std::vector<std::int64_t>& data,
+                    std::size_t cols, const std::string& unit = "1");
+  void write(const std::string& path, const std::vector<Vec3>& data, const std::string& unit);
+  void write_attribute(const std::string& object, const std::string& name, double value,
+                       const std::string& unit);
   void write_attribute(const std::string& object, const std::string& name,
                        const std::string& value);
 

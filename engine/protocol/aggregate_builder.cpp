@@ -194,7 +194,7 @@ void write_aggregate(Hdf5File& f, const std::string& group, const Aggregate& a) 
   f.write(group + "/position", a.position, "m");
   f.write(group + "/radius", a.radius, 1, "m");
   f.write_attribute(group, "structure", a.structure);
-  f.write_attribute(group, "seed", static_cast<double>(a.seed));
+  f.write_attribute(group, "seed", static_cast<double>(a.seed), "1");
   f.write_attribute(group, "source", a.source);
 }
 

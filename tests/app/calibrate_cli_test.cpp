@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
 #include <thread>
 
 #include "tests/support/cli.hpp"
@@ -71,7 +73,20 @@ TEST(CalibrateCli, OutputsReportAndCalibratedSet) {
     EXPECT_NE(html.find(" nm, F_ref = "), std::string::npos);
     EXPECT_NE(html.find("<h3>In physical units</h3>"), std::string::npos);
     EXPECT_NE(html.find("measured mean (unloading)"), std::string::npos);
+    // The optimum on its profiles (3 profile points each), with its interval.
+    EXPECT_NE(html.find("Profile through the optimum"), std::string::npos);
+    EXPECT_NE(html.find(">optimum<"), std::string::npos);
   }
+  // fit.csv: a provenance line, a header with units, one row per grid point.
+  std::istringstream fit(read_all(out / "fit.csv"));
+  std::string line;
+  std::size_t rows = 0;
+  ASSERT_TRUE(std::getline(fit, line));
+  EXPECT_EQ(line.rfind("# aggfit ", 0), 0u) << line;
+  ASSERT_TRUE(std::getline(fit, line));
+  EXPECT_NE(line.find("measured_loading [N]"), std::string::npos) << line;
+  while (std::getline(fit, line)) ++rows;
+  EXPECT_GT(rows, 10u);
   // The calibrated set runs as it is.
   const CliRun ind = aggfit("indent " + (out / "calibrated.yaml").string() + " -o " +
                             temp("indent").string() + " --no-progress --json");

@@ -3,6 +3,7 @@
 // outputs untouched.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -44,7 +45,11 @@ TEST(ImportCli, RealExportsGiveDataFileAndSummary) {
       EXPECT_TRUE(f.contains(key)) << key;
   EXPECT_EQ(j["files"][0]["points"], 5304);
   EXPECT_EQ(j["files"][1]["segments"].size(), 4u);
-  EXPECT_TRUE(IsClose(j["files"][1]["contact_point"]["depth"], -7.292e-9, 0, 0.001e-9));
+  // The .hld's threshold crossing (by hand, tests/data/indentation/README.md) and its power-law
+  // contact (decision 65, tests/calibrate/experiment/readers_test.cpp).
+  EXPECT_TRUE(IsClose(j["files"][1]["contact_point"]["threshold_depth"], -7.292e-9, 0, 0.001e-9));
+  EXPECT_TRUE(IsClose(j["files"][1]["contact_point"]["depth"], -11.366e-9, 0, 0.001e-9));
+  EXPECT_EQ(j["files"][1]["contact_point"]["onset"], "power-law");
   EXPECT_TRUE(IsClose(j["files"][2]["E_el"], 1e-12, 1e-6));
   EXPECT_EQ(j, nlohmann::json::parse(read_all(out / "summary.json")));
 
@@ -55,7 +60,9 @@ TEST(ImportCli, RealExportsGiveDataFileAndSummary) {
   EXPECT_EQ(h5.read_doubles("/curves/hysitron_RobinSteel0000LC/raw/h").size(), 5304u);
   EXPECT_TRUE(
       IsClose(h5.read_double_attribute("/curves/hysitron_Exp-50mN_0000/clean", "contact_depth"),
-              -7.292e-9, 0, 0.001e-9));
+              -11.366e-9, 0, 0.001e-9));
+  EXPECT_EQ(h5.read_string_attribute("/curves/hysitron_Exp-50mN_0000/clean", "contact_onset"),
+            "power-law");
   EXPECT_NE(h5.read_string_attribute("/curves/hysitron_Exp-50mN_0000/raw", "metadata")
                 .find("Drift Rate: 0.03648 nm/s"),
             std::string::npos);
@@ -75,13 +82,14 @@ TEST(ImportCli, ShippedSyntheticSetAgainstItsTruth) {
     const auto& t = truth["tests"][k];
     SCOPED_TRACE(f["name"].get<std::string>());
     EXPECT_EQ(f["points"], t["points"]);
-    // The first nanometres of a contact carry less force than the noise (0.1 µN): the
-    // contact point found lies up to 3.5 nm (2.3 % of h_max; measured 3.3 nm on the
-    // fragmenting 105, whose first touch is one particle's Hertz onset) past the true one, never
-    // before it by more than the depth noise.
+    // The first nanometres of a contact carry less force than the noise (0.1 µN). The
+    // aggregates' onsets are curved (m 1.2-1.3 fitted; 1.8 on the fragmenting 105, whose first
+    // touch is one particle's Hertz onset and the next particles' after it): the power law
+    // (decision 65) finds 101-104 within 0.5 nm of the truth (the straight line: 1.5-2.1 nm
+    // late) and 105 2.3 nm early (the line: 2.8 nm late).
     const double dc = f["contact_point"]["depth"].get<double>() - t["contact_offset"].get<double>();
-    EXPECT_GT(dc, -0.5e-9);
-    EXPECT_LT(dc, 3.5e-9);
+    EXPECT_EQ(f["contact_point"]["onset"], "power-law");
+    EXPECT_LT(std::fabs(dc), k == 4 ? 2.5e-9 : 0.5e-9);
     EXPECT_TRUE(IsClose(f["F_max"], t["F_max"], 0, 1.0e-6));  // noise 0.1 µN, offset removed
     EXPECT_TRUE(IsClose(f["E_el"].get<double>() + f["E_pl"].get<double>(),
                         t["E_el"].get<double>() + t["E_pl"].get<double>(), 0.05));

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "calibrate/schema.hpp"
+#include "engine/config/config.hpp"
 #include "engine/io/hdf5_file.hpp"
 
 namespace aggfit::testing {
@@ -28,6 +30,96 @@ fs::path temp(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("aggfit_indent_" + std::string(info->name()));
   fs::create_directories(dir);
   return dir / name;
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The value of XML attribute `name` in `tag` ("" when absent).
+std::string xml_attribute(const std::string& tag, const std::string& name) {
+  const std::string key = " " + name + "=\"";
+  const std::size_t at = tag.find(key);
+  if (at == std::string::npos) return "";
+  const std::size_t begin = at + key.size();
+  return tag.substr(begin, tag.find('"', begin) - begin);
+}
+
+// What ParaView and meshio do with run*.xdmf: every DataItem is read, an HDF one from run.h5 by
+// its path, an XML one from its text, and must hold exactly Dimensions numbers; every topology
+// has its connectivity (a Polyvertex without one has no cells: issue 20).
+void expect_readable_xdmf(const fs::path& run, const Hdf5File& h5) {
+  std::size_t hdf = 0, inline_items = 0, topologies = 0;
+  for (const char* name : {"run.xdmf", "run-bonds.xdmf", "run-walls.xdmf"}) {
+    const std::string x = file_text(run / name);
+    ASSERT_NE(x.find("<Xdmf Version=\"3.0\">"), std::string::npos) << name;
+    EXPECT_NE(x.find("CollectionType=\"Temporal\""), std::string::npos) << name;
+    for (std::size_t at = x.find("<DataItem"); at != std::string::npos;
+         at = x.find("<DataItem", at + 1)) {
+      const std::size_t open_end = x.find('>', at), close = x.find("</DataItem>", at);
+      const std::string tag = x.substr(at, open_end - at),
+                        body = x.substr(open_end + 1, close - open_end - 1);
+      std::istringstream dims(xml_attribute(tag, "Dimensions"));
+      std::size_t expected = 1, d = 0;
+      while (dims >> d) expected *= d;
+      if (xml_attribute(tag, "Format") == "HDF") {
+        ASSERT_EQ(body.rfind("run.h5:", 0), 0u) << body;
+        const std::string path = body.substr(7);
+        ASSERT_TRUE(h5.exists(path)) << name << ": " << path;
+        const std::size_t got = xml_attribute(tag, "NumberType") == "Int"
+                                    ? h5.read_integers(path).size()
+                                    : h5.read_doubles(path).size();
+        EXPECT_EQ(got, expected) << name << ": " << path;
+        ++hdf;
+      } else {
+        ASSERT_EQ(xml_attribute(tag, "Format"), "XML") << tag;
+        std::istringstream numbers(body);
+        std::size_t count = 0;
+        for (double v = 0; numbers >> v;) ++count;
+        EXPECT_EQ(count, expected) << name << ": " << body;
+        ++inline_items;
+      }
+    }
+    for (std::size_t at = x.find("<Topology"); at != std::string::npos;
+         at = x.find("<Topology", at + 1)) {
+      EXPECT_EQ(x.find("<DataItem", at), x.find('>', at) + 1) << name << ": no connectivity";
+      ++topologies;
+    }
+  }
+  EXPECT_GT(hdf, 40u);
+  EXPECT_EQ(inline_items, 9u) << "three snapshots of two squares: cells, corners, wall index";
+  EXPECT_EQ(topologies, 9u) << "particles, bonds and walls at three snapshots";
+  const std::string particles = file_text(run / "run.xdmf");
+  EXPECT_NE(particles.find("Name=\"stress\" AttributeType=\"Tensor\""), std::string::npos);
+  EXPECT_NE(file_text(run / "run-bonds.xdmf").find("Polyline"), std::string::npos);
+  EXPECT_NE(file_text(run / "run-walls.xdmf").find("Quadrilateral"), std::string::npos);
+}
+
+// run.csv: a provenance comment, a header with every column's unit, then /series row by row.
+void expect_run_csv(const fs::path& run, const Hdf5File& h5) {
+  std::istringstream csv(file_text(run / "run.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line.rfind("# aggfit ", 0), 0u) << line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line.rfind("time [s],h [m],punch_force [N],", 0), 0u) << line;
+  const std::vector<double> h = h5.read_doubles("/series/h"),
+                            f = h5.read_doubles("/series/punch_force");
+  std::size_t rows = 0;
+  for (; std::getline(csv, line); ++rows) {
+    if (rows >= h.size()) break;
+    std::istringstream fields(line);
+    std::string time, depth, force;
+    std::getline(fields, time, ',');
+    std::getline(fields, depth, ',');
+    std::getline(fields, force, ',');
+    EXPECT_EQ(std::stod(depth), h[rows]) << "17 digits: the same double";
+    EXPECT_EQ(std::stod(force), f[rows]);
+  }
+  EXPECT_EQ(rows, h.size());
 }
 
 int aggfit(const std::string& args, std::string* err = nullptr) {
@@ -161,21 +253,15 @@ TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {
   EXPECT_TRUE(j["equilibration"]["converged"].get<bool>());
   EXPECT_TRUE(h5.exists("/snapshots/2/position")) << "h=0.5, max and end";
   EXPECT_TRUE(h5.exists("/analysis/layers/0/force"));
-  std::ifstream x(run / "run.xdmf");
-  std::stringstream xs;
-  xs << x.rdbuf();
-  EXPECT_NE(xs.str().find("run.h5:/snapshots/1/position"), std::string::npos);
-  EXPECT_NE(xs.str().find("Polyline"), std::string::npos) << "bonds as lines";
-  // Every dataset the XDMF names exists in run.h5 (ParaView reads them by these paths).
-  std::size_t refs = 0;
-  for (std::size_t at = xs.str().find("run.h5:"); at != std::string::npos;
-       at = xs.str().find("run.h5:", at + 1)) {
-    const std::size_t begin = at + 7, end = xs.str().find('<', begin);
-    EXPECT_TRUE(h5.exists(xs.str().substr(begin, end - begin)))
-        << xs.str().substr(begin, end - begin);
-    ++refs;
-  }
-  EXPECT_GT(refs, 20u);
+  expect_readable_xdmf(run, h5);
+  expect_run_csv(run, h5);
+  // Provenance: the hash of config.resolved.yaml, loaded again, is the one every file records.
+  const std::string hash =
+      Config::from_file((run / "config.resolved.yaml").string(), aggfit_schema()).hash();
+  EXPECT_EQ(hash.size(), 16u);
+  EXPECT_EQ(j["config_hash"], hash);
+  EXPECT_EQ(h5.read_string_attribute("/", "config_hash"), hash);
+  EXPECT_EQ(summary(gen)["config_hash"], hash) << "generate ran the same config";
   EXPECT_FALSE(fs::exists(run / "run.partial.h5")) << "removed once complete";
 }
 

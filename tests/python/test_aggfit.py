@@ -3,6 +3,7 @@
 Run by ctest (tests/CMakeLists.txt) with PYTHONPATH at the built module and AGGFIT_BINARY,
 AGGFIT_SOURCE_DIR in the environment; standard library, NumPy and h5py only.
 """
+import csv
 import json
 import os
 import pathlib
@@ -28,6 +29,37 @@ SMALL = {
 
 def cli(*args):
     return subprocess.run([BINARY, *args], capture_output=True, text=True, check=False)
+
+
+def text(value):
+    """An attribute aggfit wrote as a string (fixed-length UTF-8: h5py gives bytes)."""
+    return value.decode() if isinstance(value, bytes) else value
+
+
+def assert_units_everywhere(test, path):
+    """Every numeric dataset of `path` has a `unit` attribute, every numeric attribute `a` a
+    string attribute `a_unit` beside it, and the file records its version and config hash
+    (docs/file-formats.md, "Units and provenance")."""
+    missing = []
+
+    def numeric_attributes(name, obj):
+        for key, value in obj.attrs.items():
+            if key.endswith("_unit") or isinstance(value, (str, bytes)):
+                continue
+            if f"{key}_unit" not in obj.attrs:
+                missing.append(f"{name or '/'}@{key}")
+
+    def visit(name, obj):
+        numeric_attributes(name, obj)
+        if isinstance(obj, h5py.Dataset) and obj.dtype.kind in "fiu" and "unit" not in obj.attrs:
+            missing.append(name)
+
+    with h5py.File(path, "r") as f:
+        numeric_attributes("", f)
+        f.visititems(visit)
+        test.assertIn("aggfit_version", f.attrs)
+        test.assertRegex(text(f.attrs["config_hash"]), "^[0-9a-f]{16}$")
+    test.assertEqual(missing, [], f"{path}: no unit")
 
 
 class ConfigTest(unittest.TestCase):
@@ -86,6 +118,39 @@ class IndentTest(unittest.TestCase):
                 self.assertEqual(r.features[key], summary[key], key)
             with h5py.File(pathlib.Path(d) / "out/run.h5", "r") as run_h5:
                 self.assertIn("aggregate", run_h5)
+                self.assertEqual(text(run_h5.attrs["config_hash"]), summary["config_hash"])
+            assert_units_everywhere(self, pathlib.Path(d) / "out/run.h5")
+            self.assertEqual(cli("generate", str(cfg), "-o", d + "/gen").returncode, 0)
+            assert_units_everywhere(self, pathlib.Path(d) / "gen/aggregate.h5")
+            self.read_the_xdmf_with_meshio(pathlib.Path(d) / "out", len(a))
+
+    def read_the_xdmf_with_meshio(self, out, particles):
+        """meshio's time-series reader on the three XDMF files, where meshio is installed
+        (python3-meshio); a snapshot written again as VTU, as a researcher would."""
+        try:
+            import meshio
+        except ImportError:
+            print("meshio not installed: the XDMF files are checked by indent_cli_test only")
+            return
+        expected = {"run.xdmf": "vertex", "run-bonds.xdmf": "line", "run-walls.xdmf": "quad"}
+        for name, cell_type in expected.items():
+            with meshio.xdmf.TimeSeriesReader(str(out / name)) as reader:
+                points, cells = reader.read_points_cells()
+                self.assertGreaterEqual(reader.num_steps, 2, name)  # snapshots of SMALL
+                self.assertEqual(cells[0].type, cell_type, name)
+                steps = [reader.read_data(k) for k in range(reader.num_steps)]
+            if name == "run.xdmf":
+                self.assertEqual(points.shape, (particles, 3))
+                self.assertEqual(cells[0].data.shape, (particles, 1))
+                t, point_data, _ = steps[-1]
+                self.assertEqual(point_data["stress"].shape, (particles, 9))
+                self.assertFalse(np.array_equal(point_data["position"], points), "they moved")
+                mesh = meshio.Mesh(point_data["position"], cells, point_data=point_data)
+                mesh.write(str(out / "end.vtu"))
+                self.assertEqual(len(meshio.read(str(out / "end.vtu")).points), particles)
+            if name == "run-walls.xdmf":
+                self.assertEqual(points.shape, (8, 3))
+                self.assertEqual(points[:4, 2].tolist(), [0.0] * 4, "the substrate at z = 0")
 
     def test_a_callback_that_raises_stops_the_run_with_its_exception(self):
         class Enough(Exception):
@@ -106,6 +171,7 @@ class StudiesTest(unittest.TestCase):
             self.assertEqual(len(s["files"]), 3)
             run = cli("import", *MEASURED[:3], "-o", d + "/cli")
             self.assertEqual(run.returncode, 0, run.stderr)
+            assert_units_everywhere(self, d + "/cli/data.h5")
             with h5py.File(d + "/py/data.h5", "r") as a, h5py.File(d + "/cli/data.h5", "r") as b:
                 np.testing.assert_array_equal(a["mean/loading"][:], b["mean/loading"][:])
                 np.testing.assert_array_equal(a["grid"][:], b["grid"][:])
@@ -125,6 +191,22 @@ class StudiesTest(unittest.TestCase):
             self.assertTrue(pathlib.Path(d, "sweep.h5").exists())
             with h5py.File(pathlib.Path(d, "sweep.h5"), "r") as f:
                 self.assertGreater(len(f.keys()), 0)
+                self.assertEqual(text(f["x"].attrs["unit"]), "1")
+                self.assertEqual(text(f["outputs"].attrs["unit"]).split(", ")[:3], ["N", "J", "J"])
+            for name in ("sweep.h5", "journal.h5"):
+                assert_units_everywhere(self, pathlib.Path(d, name))
+            table = pathlib.Path(d, "table.csv").read_text().splitlines()
+            self.assertTrue(table[0].startswith("# aggfit "), table[0])
+            self.assertTrue(table[1].startswith("bond.strength_factor [1],F_max [N],E_el [J],"),
+                            table[1])
+            report = pathlib.Path(d, "report.html").read_text()
+            self.assertIn("<h2>Table 2 layout</h2>", report)
+            self.assertIn("<th>n/n<sub>0</sub></th>", report)
+            self.assertNotIn("<pre>", report)
+            if "<svg" in report:  # gnuplot installed: axes with units
+                self.assertIn("F_max [N]", report)
+            if "breakage_force against" in report:  # neither run breaks: said, not plotted at 0
+                self.assertIn("no breakage in any run", report)
         self.assertTrue(calls and calls[-1][0] == "sweep" and calls[-1][1] == calls[-1][2])
 
     def test_the_example_runs(self):
@@ -143,6 +225,21 @@ class StudiesTest(unittest.TestCase):
             self.assertIn("fitted F_max", run.stdout)
             summary = json.loads(pathlib.Path(d, "calibration/summary.json").read_text())
             self.assertEqual(summary["evaluations"], 4)
+            for name in ("journal.h5", "target.h5"):
+                assert_units_everywhere(self, pathlib.Path(d, "calibration", name))
+            # fit.csv: the measured mean of target.h5 and the best fit, with units, by column.
+            lines = pathlib.Path(d, "calibration/fit.csv").read_text().splitlines()
+            rows = list(csv.DictReader(lines[1:]))
+            fit = {key: np.array([float(r[key]) for r in rows]) for key in rows[0]}
+            header = pathlib.Path(d, "calibration/fit.csv").read_text().splitlines()[1]
+            self.assertTrue(header.startswith("h [h / h_ref],h [m],measured_loading [F / F_ref],"),
+                            header)
+            with h5py.File(pathlib.Path(d, "calibration/target.h5"), "r") as t:
+                np.testing.assert_array_equal(fit["h [h / h_ref]"], t["grid"][:])
+                np.testing.assert_array_equal(fit["measured_loading [F / F_ref]"],
+                                              t["mean/loading"][:])
+                self.assertEqual(text(t["mean/loading"].attrs["unit"]), "F / F_ref")
+            self.assertTrue(np.isfinite(fit["fitted_unloading [F / F_ref]"]).all())
 
 
 if __name__ == "__main__":

@@ -299,13 +299,13 @@ TEST(Calibration, AJournalWithFewerFeaturesLoadsTheMissingOnesAsUnknown) {
     f.write_attribute("/", "parameters", "bond.strength_factor");
     f.write("/config_hash", std::vector<std::int64_t>{42});
     f.write("/key", std::vector<std::int64_t>{7});
-    f.write("/x", std::vector<double>{25.0}, 1);
+    f.write("/x", std::vector<double>{25.0}, 1, "1");
     f.write("/seeds", std::vector<std::int64_t>{1});
     f.write("/seed_offsets", std::vector<std::int64_t>{0, 1});
     f.write("/order", std::vector<std::int64_t>{0}, 1);
-    f.write("/curve", std::vector<double>{0.5}, 1);
-    f.write("/features", std::vector<double>{1, 2, 3, 4, 5, 6, 7}, 7);
-    f.write("/objective", std::vector<double>{3.0});
+    f.write("/curve", std::vector<double>{0.5}, 1, "1");
+    f.write("/features", std::vector<double>{1, 2, 3, 4, 5, 6, 7}, 7, "1");
+    f.write("/objective", std::vector<double>{3.0}, 1, "1");
     f.write("/wall_seconds", std::vector<double>{1.0}, 1, "s");
     f.write_attribute("/", "status", "ok");
     f.write_attribute("/", "phase", "design");

@@ -24,6 +24,7 @@ struct Analytic {
   double noise_h = 0, noise_f = 0;
   std::uint64_t seed = 1;
   bool segmented = true;
+  double exponent = 1;  // loading F = 50 µN (h / 100 nm)^exponent: 1.5 is a Hertz-like onset
 };
 
 double gauss(Random& r) {
@@ -46,7 +47,7 @@ MeasuredCurve analytic(const Analytic& a) {
   for (std::size_t i = 0; i < h.size(); ++i) {
     const double t = 0.1 * static_cast<double>(i);
     double f = 0;
-    if (phase[i] == 1) f = 0.5e-6 / 1e-9 * h[i];
+    if (phase[i] == 1) f = 50e-6 * std::pow(h[i] / 100e-9, a.exponent);
     if (phase[i] == 2) f = 50e-6;
     if (phase[i] == 3) f = h[i] > 60e-9 ? 1.25e-6 / 1e-9 * (h[i] - 60e-9) : 0.0;
     m.data.t.push_back(t);
@@ -99,6 +100,49 @@ TEST(Clean, ContactPointUnderNoiseWithinItsResolution) {
     EXPECT_GT(c.contact.threshold_depth, c.contact.depth);
     EXPECT_TRUE(IsClose(c.energies.elastic, 1.0e-12, 0.02)) << seed;
   }
+}
+
+TEST(Clean, ACurvedOnsetIsFoundByItsPowerLawWithinANanometre) {
+  // F = 50 µN (h / 100 nm)^1.5 from the contact at 5 nm, 0.5 nm a point, depth noise 0.1 nm;
+  // force noise 0.02, 0.05, 0.2 µN (F_max / sigma_F = 2500, 1000, 250: instrument noise on
+  // aggregates of tens of µN). The threshold (5 sigma) is crossed 1.0, 1.8 and 4.5 nm after
+  // contact, and a straight line through the first 5 % of F_max lands about 2 nm late: the
+  // power law's h0 is within 1 nm on average over 8 seeds (and within 2 nm on each).
+  for (const double noise : {0.02e-6, 0.05e-6, 0.2e-6}) {
+    double bias = 0, worst = 0, exponent = 0;
+    const int seeds = 8;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      Analytic a;
+      a.exponent = 1.5;
+      a.offset = 5e-9;
+      a.noise_h = 0.1e-9;
+      a.noise_f = noise;
+      a.seed = static_cast<std::uint64_t>(seed);
+      const CleanedCurve c = clean_curve(analytic(a), CleanOptions{});
+      EXPECT_EQ(c.contact.onset, "power-law") << noise << " " << seed;
+      bias += (c.contact.depth - 5e-9) / seeds;
+      worst = std::max(worst, std::fabs(c.contact.depth - 5e-9));
+      exponent += c.contact.onset_exponent / seeds;
+    }
+    EXPECT_LT(std::fabs(bias), 1e-9) << "noise " << noise;
+    EXPECT_LT(worst, 2e-9) << "noise " << noise;
+    EXPECT_NEAR(exponent, 1.5, 0.15) << "noise " << noise;
+  }
+  // The exponent fixed at Hertz's 1.5 (import.contact.power_law_exponent): the same onset.
+  Analytic a;
+  a.exponent = 1.5;
+  a.offset = 5e-9;
+  a.noise_f = 0.05e-6;
+  CleanOptions hertz;
+  hertz.contact.power_law_exponent = 1.5;
+  const CleanedCurve c = clean_curve(analytic(a), hertz);
+  EXPECT_EQ(c.contact.onset_exponent, 1.5);
+  EXPECT_TRUE(IsClose(c.contact.depth, 5e-9, 0, 0.5e-9)) << c.contact.depth;
+  // A straight onset keeps the straight line (no significant curvature), as before.
+  Analytic straight;
+  straight.offset = 5e-9;
+  straight.noise_f = 0.05e-6;
+  EXPECT_EQ(clean_curve(analytic(straight), CleanOptions{}).contact.onset, "line");
 }
 
 TEST(Clean, DriftFromTheHoldIsRemoved) {

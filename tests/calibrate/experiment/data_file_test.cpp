@@ -108,7 +108,7 @@ TEST(DataFile, AnotherHdf5FileIsRefusedByName) {
   const std::string path = test_temp("aggfit_data_file_", "other.h5").string();
   {
     Hdf5File f(path, Hdf5File::Mode::kCreate);
-    f.write("/x", std::vector<double>{1.0});
+    f.write("/x", std::vector<double>{1.0}, 1, "m");
     f.close();
   }
   try {

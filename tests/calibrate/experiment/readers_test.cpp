@@ -64,8 +64,16 @@ TEST(HysitronTxt, RealFiveColumnExport) {
                                                 SegmentKind::kUnload}));
   // By hand (README): baseline 0.26276145 µN, threshold crossing at -1.2947 nm.
   EXPECT_TRUE(IsClose(c.contact.baseline_force, 0.26276145e-6, 1e-9));
-  EXPECT_TRUE(IsClose(c.contact.depth, -1.2947e-9, 0, 0.0005e-9));
-  EXPECT_TRUE(IsClose(c.h_max, 161.040e-9, 0, 0.001e-9));
+  EXPECT_TRUE(IsClose(c.contact.threshold_depth, -1.2947e-9, 0, 0.0005e-9));
+  // The curved onset (the line lands past the crossing) is fitted by its power law (decision
+  // 65): contact 0.07 nm before the crossing, less than the 0.38 nm between records there, at
+  // m = 1.52; h_max = 159.745188 nm (in the hold) - h0.
+  EXPECT_EQ(c.contact.onset, "power-law");
+  EXPECT_NEAR(c.contact.onset_exponent, 1.52, 0.01);
+  EXPECT_LT(c.contact.depth, c.contact.threshold_depth);
+  EXPECT_GT(c.contact.depth, c.contact.threshold_depth - 0.38e-9);
+  EXPECT_TRUE(IsClose(c.contact.depth, -1.364e-9, 0, 0.001e-9));
+  EXPECT_TRUE(IsClose(c.h_max, 159.745188e-9 - c.contact.depth, 0, 1e-15));
   EXPECT_TRUE(IsClose(c.f_max, 2999.764e-6, 0, 0.001e-6));
   EXPECT_EQ(c.hold.size(), 1000u);  // the hold segment's records
 }
@@ -95,8 +103,9 @@ TEST(HysitronTxt, ThreeColumnLayoutsAgreeWithTheFiveColumnExport) {
   EXPECT_EQ(c.segments[0].size(), 200u);
   EXPECT_EQ(c.segments[2].kind, SegmentKind::kHold);
   EXPECT_GT(c.segments[2].size(), 900u);  // of the 1000 records held at 3000 µN
-  EXPECT_TRUE(IsClose(c.contact.depth, -1.2947e-9, 0, 0.01e-9));
-  EXPECT_TRUE(IsClose(c.h_max, 161.04e-9, 0, 0.01e-9));
+  EXPECT_TRUE(IsClose(c.contact.threshold_depth, -1.2947e-9, 0, 0.01e-9));
+  EXPECT_TRUE(IsClose(c.contact.depth, -1.364e-9, 0, 0.01e-9));
+  EXPECT_TRUE(IsClose(c.h_max, 161.11e-9, 0, 0.01e-9));
 }
 
 TEST(HysitronHld, RealRawFile) {
@@ -116,8 +125,14 @@ TEST(HysitronHld, RealRawFile) {
   EXPECT_EQ(kinds(c), (std::vector<SegmentKind>{SegmentKind::kLiftOff, SegmentKind::kApproach,
                                                 SegmentKind::kLoad, SegmentKind::kUnload}));
   EXPECT_TRUE(IsClose(c.contact.baseline_force, -50.815330e-6, 1e-8));
-  EXPECT_TRUE(IsClose(c.contact.depth, -7.292e-9, 0, 0.001e-9));
-  EXPECT_TRUE(IsClose(c.h_max, 575.625e-9, 0, 0.001e-9));
+  EXPECT_TRUE(IsClose(c.contact.threshold_depth, -7.292e-9, 0, 0.001e-9));
+  // The line lands past the crossing here too; the power law (m = 1.59, between a sphere's
+  // 1.5 and a Berkovich's 2) puts the contact 4.1 nm, six records, before the crossing, where
+  // the force is still within 5 sigma (14 µN) of the baseline: 0.7 % of h_max.
+  EXPECT_EQ(c.contact.onset, "power-law");
+  EXPECT_NEAR(c.contact.onset_exponent, 1.59, 0.01);
+  EXPECT_TRUE(IsClose(c.contact.depth, -11.366e-9, 0, 0.001e-9));
+  EXPECT_TRUE(IsClose(c.h_max, 568.333078e-9 - c.contact.depth, 0, 1e-15));
   EXPECT_TRUE(IsClose(c.f_max, 50264.53e-6, 0, 0.01e-6));
 
   // Drift from the drift section's last 20 s; the header's own estimate has the same size.

@@ -14,10 +14,10 @@ TEST(Hdf5File, WritesAndReadsBackDatasetsExactly) {
     Hdf5File f(path, Hdf5File::Mode::kCreate);
     f.create_group("/series");
     f.write("/series/time", std::vector<double>{0.0, 1e-9, 2e-9}, 1, "s");
-    f.write("/series/table", std::vector<double>{1, 2, 3, 4, 5, 6}, 3);
+    f.write("/series/table", std::vector<double>{1, 2, 3, 4, 5, 6}, 3, "N, m, 1");
     f.write("/particles/id", std::vector<std::int64_t>{5, 3, 9});
     f.write("/particles/position", std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}}, "m");
-    f.write_attribute("/", "time_step", 3.7e-11);
+    f.write_attribute("/", "time_step", 3.7e-11, "s");
     f.write_attribute("/", "source", std::string("rayleigh"));
     f.close();
   }
