@@ -450,8 +450,17 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   return h.str();
 }
 
+// A sweep's directory: a summary.json whose command is "sweep".
+bool is_sweep_directory(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "summary.json");
+  if (!in) return false;
+  const json j = json::parse(in, nullptr, false);
+  return !j.is_discarded() && j.is_object() && j.contains("command") && j["command"].is_string() &&
+         j["command"].get<std::string>() == "sweep";
+}
+
 int run_report(const std::string& dir, bool json) {
-  const std::string html = build_report(dir);
+  const std::string html = is_sweep_directory(dir) ? build_sweep_report(dir) : build_report(dir);
   OutputDir out(dir, OutputDir::Lock::kNone);  // beside a running calibration
   out.write_text("report.html", html);
   out.commit();

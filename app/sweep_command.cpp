@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -15,11 +17,15 @@
 #include "app/config_loading.hpp"
 #include "app/html.hpp"
 #include "app/progress.hpp"
+#include "app/report.hpp"
 #include "app/stop_signals.hpp"
 #include "app/summary.hpp"
+#include "calibrate/experiment/text_file.hpp"
 #include "calibrate/mpi/cluster.hpp"
+#include "calibrate/schema.hpp"
 #include "calibrate/sweep/sweep.hpp"
 #include "engine/config/schema.hpp"
+#include "engine/core/errors.hpp"
 #include "engine/core/provenance.hpp"
 #include "engine/io/hdf5_file.hpp"
 #include "engine/io/output_dir.hpp"
@@ -343,7 +349,10 @@ int run_sweep(const CommonOptions& o) {
       x[r.parameters[k].path] = run.candidate.x[k];
     for (std::size_t k = 0; k < kFeatureCount; ++k)
       f[kFeatureNames[k]] = num(run.evaluation.ok() ? run.evaluation.features[k] : std::nan(""));
-    runs.push_back({{"parameters", x}, {"outputs", f}, {"status", run.evaluation.status_text()}});
+    runs.push_back({{"parameters", x},
+                    {"parameter", run.parameter},
+                    {"outputs", f},
+                    {"status", run.evaluation.status_text()}});
   }
   j["results"] = runs;
   if (!r.table.empty()) {
@@ -388,5 +397,125 @@ int run_sweep(const CommonOptions& o) {
   }
   return r.stopped ? 130 : 0;
 }
+
+namespace {
+
+SweepResult sweep_result_from_files(const std::filesystem::path& d);
+
+}  // namespace
+
+std::string build_sweep_report(const std::string& dir) {
+  const std::filesystem::path d(dir);
+  try {
+    const SweepResult r = sweep_result_from_files(d);
+    return report(r, r.table.empty() ? "" : table_md(r));
+  } catch (const nlohmann::json::exception& e) {  // a value of another type than written
+    throw DataFormatError((d / "summary.json").string() + ": not a sweep's summary (" + e.what() +
+                          ")");
+  }
+}
+
+namespace {
+
+SweepResult sweep_result_from_files(const std::filesystem::path& d) {
+  using json = nlohmann::ordered_json;
+  std::ifstream in(d / "summary.json");
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("command", "") != "sweep" ||
+      !j.contains("results") || !j["results"].is_array())
+    throw DataFormatError((d / "summary.json").string() + ": not a finished sweep's summary");
+  auto number = [](const json& v) {
+    return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+  };
+  SweepResult r;
+  r.design = j.value("design", "");
+  r.simulated = j.value("simulated", 0L);
+  r.cache_hits = j.value("cache_hits", 0L);
+  r.resumed = j.value("resumed", 0L);
+  r.failed = j.value("failed", 0L);
+  r.wall_seconds = number(j.value("wall_seconds", json()));
+  r.threads = j.value("threads", 1);
+  // The outputs plotted are the sweep's config's (config.resolved.yaml beside the summary).
+  const Config c = Config::from_file((d / "config.resolved.yaml").string(), aggfit_schema());
+  for (std::string_view field : split_fields(c.text("sweep.outputs"), ','))
+    if (!field.empty()) r.outputs.emplace_back(field);
+  std::vector<double> curves;
+  std::size_t width = 0;
+  {
+    Hdf5File h5((d / "sweep.h5").string(), Hdf5File::Mode::kRead);
+    if (h5.exists("/curves")) curves = h5.read_doubles("/curves", &width);
+  }
+  const json& results = j["results"];
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const json& row = results[i];
+    SweepRun run;
+    if (row.contains("parameters") && row["parameters"].is_object())
+      for (const auto& [path, value] : row["parameters"].items()) {
+        if (i == 0) r.parameters.push_back(SweepParameter{path, {}, 0, 0, true, 0});
+        run.candidate.x.push_back(number(value));
+      }
+    if (run.candidate.x.size() != r.parameters.size())
+      throw DataFormatError((d / "summary.json").string() + ": results[" + std::to_string(i) +
+                            "] has other parameters than results[0]");
+    run.parameter = row.value("parameter", -1);
+    const std::string status = row.value("status", "");
+    if (status == "ok") {
+      run.evaluation.set_status(RunStatus::kOk);
+      run.evaluation.features.clear();
+      for (const char* name : kFeatureNames)
+        run.evaluation.features.push_back(
+            row.contains("outputs") ? number(row["outputs"].value(name, json())) : std::nan(""));
+      if (width > 0 && (i + 1) * width <= curves.size())
+        run.evaluation.curve.assign(curves.begin() + static_cast<long>(i * width),
+                                    curves.begin() + static_cast<long>((i + 1) * width));
+    } else {
+      run.evaluation.set_status(RunStatus::kFailed, status);
+    }
+    r.runs.push_back(std::move(run));
+  }
+  if (j.contains("table2") && j["table2"].is_array())
+    for (const json& t : j["table2"]) {
+      Table2Row row;
+      row.path = t.value("parameter", "");
+      row.value = number(t.value("value", json()));
+      row.reference = t.value("reference", false);
+      row.ep_ratio = number(t.value("Ep_over_Ep_ref", json()));
+      row.eel_ratio = number(t.value("Eel_over_Eel_ref", json()));
+      row.ep_over_eel = number(t.value("Ep_over_Eel", json()));
+      row.intact = number(t.value("n_over_n0", json()));
+      const json& b = t.value("Fbreakage_over_Fmax_ref", json());
+      row.breakage = b.is_number();
+      row.breakage_over_fmax_ref = row.breakage ? b.get<double>() : 0.0;
+      r.table.push_back(row);
+    }
+  auto indices = [&](const json& v) {
+    std::vector<double> x;
+    if (v.is_array())
+      for (const json& e : v) x.push_back(number(e));
+    return x;
+  };
+  for (const std::string& o : r.outputs) {
+    if (j.contains("morris") && j["morris"].contains(o)) {
+      MorrisIndices m;
+      m.mu_star = indices(j["morris"][o].value("mu_star", json()));
+      m.sigma = indices(j["morris"][o].value("sigma", json()));
+      r.morris.push_back(m);
+    }
+    if (j.contains("sobol") && j["sobol"].contains(o)) {
+      const json& q = j["sobol"][o];
+      SobolIndices si;
+      si.first = indices(q.value("first", json()));
+      si.first_low = indices(q.value("first_low", json()));
+      si.first_high = indices(q.value("first_high", json()));
+      si.total = indices(q.value("total", json()));
+      si.total_low = indices(q.value("total_low", json()));
+      si.total_high = indices(q.value("total_high", json()));
+      r.sobol.push_back(si);
+    }
+  }
+  return r;
+}
+
+}  // namespace
 
 }  // namespace aggfit::cli

@@ -207,6 +207,11 @@ class StudiesTest(unittest.TestCase):
                 self.assertIn("F_max [N]", report)
             if "breakage_force against" in report:  # neither run breaks: said, not plotted at 0
                 self.assertIn("no breakage in any run", report)
+            # aggfit report on the sweep's directory rebuilds the same report from its files.
+            pathlib.Path(d, "report.html").unlink()
+            rebuilt = cli("report", d)
+            self.assertEqual(rebuilt.returncode, 0, rebuilt.stderr)
+            self.assertEqual(pathlib.Path(d, "report.html").read_text(), report)
         self.assertTrue(calls and calls[-1][0] == "sweep" and calls[-1][1] == calls[-1][2])
 
     def test_the_example_runs(self):
