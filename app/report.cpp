@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "app/html.hpp"
@@ -330,14 +331,17 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   }
   if (gp && !entries.empty()) {
     std::vector<double> idx, obj, running, ks;
+    std::map<std::string, std::size_t> left_out;  // journal entries not plotted, by phase
     std::vector<std::vector<double>> xs(paths.size());
     double r = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const auto& e = entries[i];
       // One-seed runs of adaptive seeds are parts of candidates, which are plotted whole.
       if (e.candidate.phase == "profile" || e.candidate.phase == "fresh-seed" ||
-          e.candidate.phase == "seed")
+          e.candidate.phase == "seed") {
+        ++left_out[e.candidate.phase];
         continue;
+      }
       idx.push_back(static_cast<double>(idx.size() + 1));
       const double f =
           e.evaluation.ok() ? e.evaluation.objective : std::numeric_limits<double>::quiet_NaN();
@@ -351,7 +355,21 @@ std::string build_report(const std::string& dir, const json* summary_in) {
         block("H", {idx, obj, running}) +
         "set logscale y\nset xlabel 'evaluation (canonical order)'\nset ylabel 'objective'\n"
         "plot $H u 1:2 w p pt 7 ps 0.6 t 'candidate', $H u 1:3 w l lw 2 t 'best so far'";
-    h << "<h2>Objective over evaluations</h2>" << plot(work, "history", s);
+    // The counts, so that they add up: the journal's entries = the points plotted + the rest.
+    std::ostringstream counts;
+    std::size_t jacobian = 0;
+    for (const auto& e : entries) jacobian += e.candidate.phase == "jacobian" ? 1 : 0;
+    counts << idx.size() - jacobian << " candidates of the driver";
+    if (jacobian > 0) counts << " and " << jacobian << " Jacobian steps at the optimum";
+    counts << " plotted, of " << entries.size() << " journal entries";
+    const std::pair<const char*, const char*> kinds[] = {
+        {"profile", "profile points"},
+        {"fresh-seed", "fresh-seed runs"},
+        {"seed", "one-seed runs of adaptive seeds (in their candidates)"}};
+    for (const auto& [phase, label] : kinds)
+      if (left_out.count(phase)) counts << "; " << left_out[phase] << " " << label;
+    h << "<h2>Objective over evaluations</h2><p class='note'>" << escape(counts.str()) << ".</p>"
+      << plot(work, "history", s);
     // Adaptive seeds (MODEL.md §12a): how many aggregates each candidate got.
     if (!ks.empty() &&
         *std::min_element(ks.begin(), ks.end()) != *std::max_element(ks.begin(), ks.end())) {

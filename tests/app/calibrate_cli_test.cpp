@@ -47,6 +47,54 @@ std::string config(const std::string& extra = "") {
   return p.string();
 }
 
+// The report is one file: nothing a browser would fetch from elsewhere (src or href with a
+// scheme; the SVGs' xmlns are names, not loads), and its tables and plots are closed.
+void expect_self_contained(const std::string& html) {
+  for (const std::string attr : {"src=", "href="})
+    for (std::size_t at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
+      const std::string value = html.substr(at + attr.size() + 1, 8);
+      EXPECT_EQ(value.find("http"), std::string::npos) << html.substr(at, 80);
+      EXPECT_EQ(value.find("//"), std::string::npos) << html.substr(at, 80);
+    }
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<table"), count("</table>"));
+  EXPECT_EQ(count("<svg"), count("</svg>"));
+  EXPECT_EQ(count("<html"), 1u);
+  EXPECT_EQ(count("</html>"), 1u);
+}
+
+// Where Chromium is installed (Debian's chromium): the report renders headless to a PNG with no
+// console message (it has no script: any would be an error) and no attempt at the network
+// (every host name resolves to nothing, and a failed load would be logged).
+void expect_renders_in_chromium(const fs::path& html) {
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0) {
+    std::printf("chromium not installed: the report's browser check is skipped\n");
+    return;
+  }
+  const fs::path png = temp("report.png"), log = temp("chromium.log");
+  fs::remove(png);
+  const std::string cmd =
+      "chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars "
+      "--no-first-run --user-data-dir=" +
+      temp("chromium-profile").string() +
+      " --host-resolver-rules='MAP * ~NOTFOUND' --enable-logging=stderr "
+      "--v=0 --window-size=1000,3000 --screenshot=" +
+      png.string() + " file://" + fs::absolute(html).string() + " 2>" + log.string() +
+      " >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_all(log);
+  const std::string image = read_all(png);
+  ASSERT_GT(image.size(), 10000u) << "a blank page is a few hundred bytes";
+  EXPECT_EQ(image.substr(1, 3), "PNG");
+  const std::string messages = read_all(log);
+  EXPECT_EQ(messages.find("CONSOLE"), std::string::npos) << messages;
+  EXPECT_EQ(messages.find("ERR_NAME_NOT_RESOLVED"), std::string::npos) << messages;
+}
+
 TEST(CalibrateCli, OutputsReportAndCalibratedSet) {
   const fs::path out = temp("out");
   const CliRun r = aggfit("calibrate " + config("  max_evaluations: 8\n") + " -o " + out.string() +
@@ -66,6 +114,8 @@ TEST(CalibrateCli, OutputsReportAndCalibratedSet) {
   EXPECT_EQ(j["evaluations"], 8);
   const std::string html = read_all(out / "report.html");
   EXPECT_NE(html.find("<h2>Parameters</h2>"), std::string::npos);
+  expect_self_contained(html);
+  expect_renders_in_chromium(out / "report.html");
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     EXPECT_NE(html.find("<svg"), std::string::npos);
     // The scales of the normalized curves, and the same curves in physical units.
@@ -76,6 +126,11 @@ TEST(CalibrateCli, OutputsReportAndCalibratedSet) {
     // The optimum on its profiles (3 profile points each), with its interval.
     EXPECT_NE(html.find("Profile through the optimum"), std::string::npos);
     EXPECT_NE(html.find(">optimum<"), std::string::npos);
+    // Counts that add up to the journal's 17: the driver's 8 evaluations and the intervals' 2
+    // Jacobian steps plotted, 6 profile points (3 per parameter), 1 fresh seed.
+    EXPECT_NE(html.find("8 candidates of the driver and 2 Jacobian steps at the optimum plotted, "
+                        "of 17 journal entries; 6 profile points; 1 fresh-seed runs"),
+              std::string::npos);
   }
   // fit.csv: a provenance line, a header with units, one row per grid point.
   std::istringstream fit(read_all(out / "fit.csv"));
