@@ -226,6 +226,7 @@ int run_calibrate(const CommonOptions& o) {
   out.write_text("calibrated.yaml", head.str() + calibrated.to_yaml());
   write_resolved_config(out, config);
   out.write_text("fit.csv", fit_csv(cal.objective().target(), r.best));
+  stamp_provenance(j);  // the report shows it; the summary written below is the same
   out.write_text("report.html", build_report(o.output, &j));
   if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf(

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "app/html.hpp"
+#include "app/summary.hpp"
 #include "calibrate/core/journal.hpp"
 #include "calibrate/core/target.hpp"
 #include "calibrate/schema.hpp"
@@ -167,6 +168,8 @@ json sanitized(json s) {
       if (!e.is_object()) return false;
     return true;
   };
+  for (const char* key : {"aggfit_version", "config_hash", "date"})
+    keep_if(key, [](const json& v) { return v.is_string(); });
   keep_if("parameters", objects_of);
   keep_if("profiles", objects_of);
   keep_if("flags", [](const json& v) { return v.is_array(); });
@@ -218,9 +221,9 @@ std::string build_report(const std::string& dir, const json* summary_in) {
        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px "
        "8px;text-align:right}"
        "th{background:#f3f3f3}.flag{color:#a40}.note{color:#666}</style></head><body>";
-  h << "<h1>aggfit calibration</h1><p class='note'>" << escape(dir)
-    << " — data: " << escape(t.source) << " (" << t.curves() << " curves, "
-    << escape(t.normalization) << " normalization)</p>";
+  h << "<h1>aggfit calibration</h1><p class='note'>" << escape(provenance_text(summary))
+    << "</p><p class='note'>" << escape(dir) << " — data: " << escape(t.source) << " ("
+    << t.curves() << " curves, " << escape(t.normalization) << " normalization)</p>";
 
   h << "<h2>Parameters</h2><table><tr><th>parameter</th><th>value</th><th>std. error</th><th>95 % "
        "interval</th><th>posterior median</th><th>linearized 95 %</th></tr>";

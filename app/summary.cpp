@@ -1,5 +1,6 @@
 #include "app/summary.hpp"
 
+#include <ctime>
 #include <iostream>
 
 #include "calibrate/mpi/cluster.hpp"
@@ -15,12 +16,35 @@ bool g_quiet = false;
 
 void set_quiet(bool quiet) { g_quiet = quiet; }
 
+void stamp_provenance(nlohmann::ordered_json& j) {
+  if (!j.contains("aggfit_version")) j["aggfit_version"] = version();
+  if (!j.contains("config_hash") && !config_hash().empty()) j["config_hash"] = config_hash();
+  if (!j.contains("date")) {
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    char text[32];
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+    j["date"] = text;
+  }
+}
+
+std::string provenance_text(const nlohmann::ordered_json& j) {
+  std::string out;
+  auto add = [&](const char* key, const char* prefix) {
+    if (j.is_object() && j.contains(key) && j[key].is_string())
+      out += (out.empty() ? "" : " · ") + std::string(prefix) + j[key].get<std::string>();
+  };
+  add("aggfit_version", "aggfit ");
+  add("config_hash", "config ");
+  add("date", "");
+  return out;
+}
+
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json) {
   nlohmann::ordered_json stamped = summary;
-  if (!stamped.contains("aggfit_version")) stamped["aggfit_version"] = version();
-  if (!stamped.contains("config_hash") && !config_hash().empty())
-    stamped["config_hash"] = config_hash();
+  stamp_provenance(stamped);
   const std::string text = stamped.dump(2) + "\n";
   out.write_text(name, text);
   out.commit();

@@ -19,6 +19,13 @@ namespace aggfit::cli {
 bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
                          const std::string& name, bool json);
 
+// What made a summary: `aggfit_version`, `config_hash` and `date` (UTC, ISO 8601, when the
+// command finished), each added where missing. commit_with_summary stamps every summary; a
+// command that shows the summary's provenance before committing (a report) stamps it first.
+void stamp_provenance(nlohmann::ordered_json& summary);
+// "aggfit 0.1.0 (git …) · config 0123… · 2026-12-22T05:40:00Z" from a stamped summary's fields.
+std::string provenance_text(const nlohmann::ordered_json& summary);
+
 // config.resolved.yaml: `config` as YAML under a comment line with the aggfit version and the
 // config hash (engine/core/provenance.hpp); the file loads as a config again.
 void write_resolved_config(OutputDir& out, const Config& config);

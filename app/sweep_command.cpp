@@ -118,7 +118,7 @@ std::string table_csv(const SweepResult& r) {
   return o.str();
 }
 
-std::string report(const SweepResult& r, const std::string& md) {
+std::string report(const SweepResult& r, const std::string& md, const std::string& provenance) {
   using namespace html;
   std::ostringstream h;
   h << "<!doctype html><html><head><meta charset='utf-8'><title>aggfit sweep</title><style>"
@@ -126,9 +126,10 @@ std::string report(const SweepResult& r, const std::string& md) {
        "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px "
        "7px;text-align:right}"
        "pre{background:#f6f6f6;padding:1em}</style></head><body><h1>aggfit sweep: "
-    << escape(r.design) << "</h1><p>" << r.runs.size() << " runs (" << r.simulated << " simulated, "
-    << r.cache_hits - r.resumed << " repeated, " << r.resumed << " from an earlier run's journal), "
-    << g(r.wall_seconds) << " s on " << r.threads << " threads.</p>";
+    << escape(r.design) << "</h1><p>" << escape(provenance) << "</p><p>" << r.runs.size()
+    << " runs (" << r.simulated << " simulated, " << r.cache_hits - r.resumed << " repeated, "
+    << r.resumed << " from an earlier run's journal), " << g(r.wall_seconds) << " s on "
+    << r.threads << " threads.</p>";
   if (!md.empty())
     h << "<h2>Table 2 layout</h2><p>Ratios to the reference row; the same rows as table.md.</p>"
       << table_html(r);
@@ -327,8 +328,6 @@ int run_sweep(const CommonOptions& o) {
   out.write_text("table.md",
                  md.empty() ? "(no one-at-a-time table for design " + r.design + ")\n" : md);
   write_resolved_config(out, config);
-  out.write_text("report.html", report(r, md));
-
   nlohmann::ordered_json j;
   j["command"] = "sweep";
   j["design"] = r.design;
@@ -385,6 +384,8 @@ int run_sweep(const CommonOptions& o) {
                                 {"total_low", indices(r.sobol[q].total_low)},
                                 {"total_high", indices(r.sobol[q].total_high)}};
   j["outputs"] = {"summary.json", "sweep.h5", "table.csv", "table.md", "report.html", "journal.h5"};
+  stamp_provenance(j);  // the report shows it; the summary written below is the same
+  out.write_text("report.html", report(r, md, provenance_text(j)));
   if (commit_with_summary(out, j, "summary.json", o.json)) {
     std::printf(
         "aggfit sweep: %s, %zu runs (%ld simulated, %ld repeated, %ld from an earlier run's "
@@ -408,7 +409,10 @@ std::string build_sweep_report(const std::string& dir) {
   const std::filesystem::path d(dir);
   try {
     const SweepResult r = sweep_result_from_files(d);
-    return report(r, r.table.empty() ? "" : table_md(r));
+    std::ifstream in(d / "summary.json");
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in, nullptr, false);
+    return report(r, r.table.empty() ? "" : table_md(r),
+                  j.is_discarded() ? "" : provenance_text(j));
   } catch (const nlohmann::json::exception& e) {  // a value of another type than written
     throw DataFormatError((d / "summary.json").string() + ": not a sweep's summary (" + e.what() +
                           ")");

@@ -165,7 +165,7 @@ TEST(MpiCli, CalibrationGivesTheOpenMpResult) {
     ASSERT_EQ(b.code, 0) << b.err;
     auto ja = summary(omp), jb = summary(mpi);
     EXPECT_EQ(jb["backend"], "mpi");
-    for (const char* k : {"wall_seconds", "backend", "mpi"}) ja.erase(k), jb.erase(k);
+    for (const char* k : {"wall_seconds", "date", "backend", "mpi"}) ja.erase(k), jb.erase(k);
     EXPECT_EQ(ja, jb) << driver;  // parameters, intervals, profiles, fresh seeds, counts
     expect_same_journal(omp, mpi);
     // The same but for the thread count each process was given (--threads 2 against 1).
