@@ -233,7 +233,11 @@ std::string report(const SweepResult& r, const std::string& md, const std::strin
         cmd += std::string(k ? ", " : "") + "$M" + std::to_string(k) +
                " u 1:2 w p pt 7 ps 1.5 t '" + r.parameters[k].path + "'";
       }
-      s << "set xlabel 'mu*'\nset ylabel 'sigma'\nset key outside right\n" << cmd;
+      // Elementary effects are the output's change over a unit-box step of an input.
+      const std::string unit = feature_unit(r.outputs[o]);
+      s << "set xlabel 'mu* [" << unit << " per unit-box step]'\nset ylabel 'sigma [" << unit
+        << " per unit-box step]'\nset key outside right\n"
+        << cmd;
       h << "<h3>Morris: " << escape(r.outputs[o]) << "</h3>"
         << plot(work, "m" + std::to_string(o), s.str());
     }
