@@ -329,8 +329,10 @@ int run_sweep(const CommonOptions& o) {
     h5.close();
   }
   out.write_text("table.csv", table_csv(r));
+  // Markdown with the provenance as an HTML comment (invisible where it is rendered).
   out.write_text("table.md",
-                 md.empty() ? "(no one-at-a-time table for design " + r.design + ")\n" : md);
+                 "<!-- " + provenance_line() + " -->\n" +
+                     (md.empty() ? "(no one-at-a-time table for design " + r.design + ")\n" : md));
   write_resolved_config(out, config);
   nlohmann::ordered_json j;
   j["command"] = "sweep";
