@@ -127,6 +127,7 @@ int run_calibrate(const CommonOptions& o) {
   });
   progress.finish();
   stop_signals.reset();
+  refuse_if_every_worker_lost(r.backend, r.lost_workers, journal);
 
   nlohmann::ordered_json j;
   j["command"] = "calibrate";

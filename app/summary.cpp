@@ -5,6 +5,7 @@
 
 #include "calibrate/mpi/cluster.hpp"
 #include "engine/config/config.hpp"
+#include "engine/core/errors.hpp"
 #include "engine/core/provenance.hpp"
 #include "engine/core/version.hpp"
 
@@ -55,6 +56,16 @@ bool commit_with_summary(OutputDir& out, const nlohmann::ordered_json& summary,
 
 void write_resolved_config(OutputDir& out, const Config& config) {
   out.write_text("config.resolved.yaml", "# " + provenance_line() + "\n" + config.to_yaml());
+}
+
+void refuse_if_every_worker_lost(const std::string& backend, long lost_workers,
+                                 const std::string& journal) {
+  const long workers = mpi::size() - 1;
+  if (backend != "mpi" || workers < 1 || lost_workers < workers) return;
+  throw SimulationDiverged("every MPI worker rank was lost (" + std::to_string(lost_workers) +
+                           " of " + std::to_string(workers) +
+                           "): the runs they had were not done; " + journal +
+                           " keeps the runs that finished, and the same command resumes from it");
 }
 
 void write_backend(nlohmann::ordered_json& summary, const std::string& backend, long lost_workers,

@@ -38,6 +38,12 @@ void set_quiet(bool quiet);
 nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Config& c,
                                            double wall_seconds);
 
+// A study under MPI that lost every worker rank has not run what it was asked: it ends with
+// SimulationDiverged (exit code 4) instead of writing a summary of failed runs; `journal`
+// keeps what finished, and running the command again resumes from it.
+void refuse_if_every_worker_lost(const std::string& backend, long lost_workers,
+                                 const std::string& journal);
+
 // For a study's one-line summary: "" with the OpenMP backend, " of K MPI worker ranks" with MPI.
 std::string mpi_ranks_text(const std::string& backend);
 // A study's backend in its summary: "backend", and with MPI an "mpi" block (ranks, lost

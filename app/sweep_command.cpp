@@ -293,6 +293,7 @@ int run_sweep(const CommonOptions& o) {
       sweep.run([&](long done, std::size_t) { progress.update(static_cast<double>(done)); });
   progress.finish();
   stop_signals.reset();
+  refuse_if_every_worker_lost(r.backend, r.lost_workers, journal);
 
   const std::string md = table_md(r);
   {

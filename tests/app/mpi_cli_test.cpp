@@ -217,6 +217,49 @@ TEST(MpiCli, AKilledWorkerLosesOnlyItsRuns) {
   EXPECT_EQ(read_all(omp / "table.csv"), read_all(mpi / "table.csv"));
 }
 
+TEST(MpiCli, ASweepThatLosesEveryWorkerFailsAndKeepsItsJournal) {
+  // Both worker ranks killed: the sweep has not run what it was asked, so rank 0 ends with
+  // exit code 4 and no summary (before: a summary of every remaining run "failed"), and its
+  // journal resumes under OpenMP to the uninterrupted table. (Open MPI's mpirun returns 0
+  // under --enable-recovery whatever its ranks return, so the code itself is not seen here.)
+  const std::string cfg = sweep_config("sweep.yaml", 40);
+  const fs::path omp = temp("omp-all"), mpi = temp("mpi-all");
+  fs::remove_all(omp);
+  fs::remove_all(mpi);
+  ASSERT_EQ(aggfit("sweep " + cfg + " -o " + omp.string() + " --no-progress").code, 0);
+#if defined(__SANITIZE_ADDRESS__)
+  const char* timeout = "60";
+#else
+  const char* timeout = "5";
+#endif
+  const std::string cmd = mpirun(3, "--enable-recovery") + " sweep " + cfg + " -o " + mpi.string() +
+                          " --threads 1 --no-progress --worker-timeout " + timeout;
+  const fs::path err = temp("all-killed.err");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", (cmd + " >/dev/null 2>" + err.string()).c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  wait_for_journal(mpi, 4);
+  const pid_t one = find_rank(mpi, 1), two = find_rank(mpi, 2);
+  ASSERT_GT(one, 0) << "no rank 1 found";
+  ASSERT_GT(two, 0) << "no rank 2 found";
+  kill(one, SIGKILL);
+  kill(two, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(read_all(err).find("every MPI worker rank was lost (2 of 2)"), std::string::npos)
+      << read_all(err);
+  EXPECT_FALSE(fs::exists(mpi / "summary.json"));
+  ASSERT_TRUE(fs::exists(mpi / "journal.h5"));
+  const CliRun resumed = aggfit("sweep " + cfg + " -o " + mpi.string() + " --no-progress --json");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_GT(nlohmann::json::parse(resumed.out)["resumed"].get<long>(), 0);
+  EXPECT_EQ(read_all(omp / "table.csv"), read_all(mpi / "table.csv"));
+}
+
 TEST(MpiCli, SweepKilledUnderOpenMpCompletesUnderMpi) {
   const std::string cfg = sweep_config("sweep.yaml", 40);
   const fs::path whole = temp("whole"), killed = temp("killed");
