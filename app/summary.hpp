@@ -38,8 +38,9 @@ void set_quiet(bool quiet);
 nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Config& c,
                                            double wall_seconds);
 
-// A study under MPI that lost every worker rank has not run what it was asked: it ends with
-// SimulationDiverged (exit code 4) instead of writing a summary of failed runs; `journal`
+// A study under MPI that lost every worker rank has not run what it was asked (a worker is
+// declared lost only when a run it had does not come back, so that run is still to do): it ends
+// with SimulationDiverged (exit code 4) instead of writing a summary of failed runs; `journal`
 // keeps what finished, and running the command again resumes from it.
 void refuse_if_every_worker_lost(const std::string& backend, long lost_workers,
                                  const std::string& journal);
