@@ -335,6 +335,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   if (gp && !entries.empty()) {
     std::vector<double> idx, obj, running, ks;
     std::map<std::string, std::size_t> left_out;  // journal entries not plotted, by phase
+    std::size_t jacobian = 0;                     // plotted: the intervals' Jacobian steps
     std::vector<std::vector<double>> xs(paths.size());
     double r = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -345,6 +346,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
         ++left_out[e.candidate.phase];
         continue;
       }
+      jacobian += e.candidate.phase == "jacobian" ? 1 : 0;
       idx.push_back(static_cast<double>(idx.size() + 1));
       const double f =
           e.evaluation.ok() ? e.evaluation.objective : std::numeric_limits<double>::quiet_NaN();
@@ -360,8 +362,6 @@ std::string build_report(const std::string& dir, const json* summary_in) {
         "plot $H u 1:2 w p pt 7 ps 0.6 t 'candidate', $H u 1:3 w l lw 2 t 'best so far'";
     // The counts, so that they add up: the journal's entries = the points plotted + the rest.
     std::ostringstream counts;
-    std::size_t jacobian = 0;
-    for (const auto& e : entries) jacobian += e.candidate.phase == "jacobian" ? 1 : 0;
     counts << idx.size() - jacobian << " candidates of the driver";
     if (jacobian > 0) counts << " and " << jacobian << " Jacobian steps at the optimum";
     counts << " plotted, of " << entries.size() << " journal entries";
@@ -471,17 +471,19 @@ std::string build_report(const std::string& dir, const json* summary_in) {
   return h.str();
 }
 
-// A sweep's directory: a summary.json whose command is "sweep".
-bool is_sweep_directory(const std::string& dir) {
+// A sweep's summary.json (its command is "sweep"), parsed; null for any other directory.
+json sweep_summary(const std::string& dir) {
   std::ifstream in(fs::path(dir) / "summary.json");
-  if (!in) return false;
-  const json j = json::parse(in, nullptr, false);
-  return !j.is_discarded() && j.is_object() && j.contains("command") && j["command"].is_string() &&
-         j["command"].get<std::string>() == "sweep";
+  if (!in) return nullptr;
+  json j = json::parse(in, nullptr, false);
+  const bool sweep = !j.is_discarded() && j.is_object() && j.contains("command") &&
+                     j["command"].is_string() && j["command"].get<std::string>() == "sweep";
+  return sweep ? j : json(nullptr);
 }
 
 int run_report(const std::string& dir, bool json) {
-  const std::string html = is_sweep_directory(dir) ? build_sweep_report(dir) : build_report(dir);
+  const nlohmann::ordered_json sweep = sweep_summary(dir);
+  const std::string html = sweep.is_null() ? build_report(dir) : build_sweep_report(dir, sweep);
   OutputDir out(dir, OutputDir::Lock::kNone);  // beside a running calibration
   out.write_text("report.html", html);
   out.commit();

@@ -13,9 +13,10 @@ namespace aggfit::cli {
 std::string build_report(const std::string& dir, const nlohmann::ordered_json* summary = nullptr);
 
 // `json`: the summary ({"command": "report", ...}) on stdout instead of the text line.
-// The report of a finished sweep's directory, rebuilt from its summary.json, sweep.h5 and
-// config.resolved.yaml (app/sweep_command.cpp). Throws DataFormatError naming the file.
-std::string build_sweep_report(const std::string& dir);
+// The report of a finished sweep's directory, rebuilt from its summary.json (`summary`, as
+// parsed), sweep.h5 and config.resolved.yaml (app/sweep_command.cpp). Throws DataFormatError
+// naming the file.
+std::string build_sweep_report(const std::string& dir, const nlohmann::ordered_json& summary);
 
 // A calibration's directory (journal.h5, target.h5) or a sweep's (summary.json of a sweep).
 int run_report(const std::string& dir, bool json = false);

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -408,32 +407,13 @@ int run_sweep(const CommonOptions& o) {
 
 namespace {
 
-SweepResult sweep_result_from_files(const std::filesystem::path& d);
-
-}  // namespace
-
-std::string build_sweep_report(const std::string& dir) {
-  const std::filesystem::path d(dir);
-  try {
-    const SweepResult r = sweep_result_from_files(d);
-    std::ifstream in(d / "summary.json");
-    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in, nullptr, false);
-    return report(r, r.table.empty() ? "" : table_md(r),
-                  j.is_discarded() ? "" : provenance_text(j));
-  } catch (const nlohmann::json::exception& e) {  // a value of another type than written
-    throw DataFormatError((d / "summary.json").string() + ": not a sweep's summary (" + e.what() +
-                          ")");
-  }
-}
-
-namespace {
-
-SweepResult sweep_result_from_files(const std::filesystem::path& d) {
+// A finished sweep as its files keep it: `j` its summary.json, and sweep.h5 and
+// config.resolved.yaml in `d`.
+SweepResult sweep_result_from_files(const std::filesystem::path& d,
+                                    const nlohmann::ordered_json& j) {
   using json = nlohmann::ordered_json;
-  std::ifstream in(d / "summary.json");
-  const json j = json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || j.value("command", "") != "sweep" ||
-      !j.contains("results") || !j["results"].is_array())
+  if (!j.is_object() || j.value("command", "") != "sweep" || !j.contains("results") ||
+      !j["results"].is_array())
     throw DataFormatError((d / "summary.json").string() + ": not a finished sweep's summary");
   auto number = [](const json& v) {
     return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
@@ -469,9 +449,10 @@ SweepResult sweep_result_from_files(const std::filesystem::path& d) {
       throw DataFormatError((d / "summary.json").string() + ": results[" + std::to_string(i) +
                             "] has other parameters than results[0]");
     run.parameter = row.value("parameter", -1);
-    const std::string status = row.value("status", "");
-    if (status == "ok") {
-      run.evaluation.set_status(RunStatus::kOk);
+    std::string reason;
+    const RunStatus status = parse_status_text(row.value("status", ""), &reason);
+    run.evaluation.set_status(status, reason);
+    if (run.evaluation.ok()) {
       run.evaluation.features.clear();
       for (const char* name : kFeatureNames)
         run.evaluation.features.push_back(
@@ -479,8 +460,6 @@ SweepResult sweep_result_from_files(const std::filesystem::path& d) {
       if (width > 0 && (i + 1) * width <= curves.size())
         run.evaluation.curve.assign(curves.begin() + static_cast<long>(i * width),
                                     curves.begin() + static_cast<long>((i + 1) * width));
-    } else {
-      run.evaluation.set_status(RunStatus::kFailed, status);
     }
     r.runs.push_back(std::move(run));
   }
@@ -528,5 +507,16 @@ SweepResult sweep_result_from_files(const std::filesystem::path& d) {
 }
 
 }  // namespace
+
+std::string build_sweep_report(const std::string& dir, const nlohmann::ordered_json& summary) {
+  const std::filesystem::path d(dir);
+  try {
+    const SweepResult r = sweep_result_from_files(d, summary);
+    return report(r, r.table.empty() ? "" : table_md(r), provenance_text(summary));
+  } catch (const nlohmann::json::exception& e) {  // a value of another type than written
+    throw DataFormatError((d / "summary.json").string() + ": not a sweep's summary (" + e.what() +
+                          ")");
+  }
+}
 
 }  // namespace aggfit::cli

@@ -39,20 +39,10 @@ double log_ratio(double pl, double el) {
 // The model part of a config: every top-level section but those the schema marks as study
 // sections (SchemaNode::study).
 std::uint64_t model_hash(const Config& c) {
-  std::istringstream in(c.to_yaml());
-  std::string line;
-  bool skip = false;
-  Fnv1a h;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] != ' ' && line[0] != '#') {
-      const std::size_t colon = line.find(':');
-      const SchemaNode* section =
-          colon == std::string::npos ? nullptr : c.schema().child(line.substr(0, colon));
-      skip = section != nullptr && section->study;
-    }
-    if (!skip) h.add(line);
-  }
-  return h.value();
+  std::vector<std::string> study;
+  for (const SchemaNode& section : c.schema().children)
+    if (section.study) study.push_back(section.name);
+  return c.yaml_hash(study);
 }
 
 }  // namespace

@@ -456,17 +456,25 @@ std::string Config::to_yaml() const {
   return std::string(out.c_str()) + "\n";
 }
 
-std::string Config::hash() const {
+std::uint64_t Config::yaml_hash(const std::vector<std::string>& skipped) const {
   std::istringstream in(to_yaml());
   std::string line;
   bool skip = false;
   Fnv1a h;
   while (std::getline(in, line)) {
-    if (!line.empty() && line[0] != ' ' && line[0] != '#') skip = line.rfind("parallel:", 0) == 0;
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') {
+      const std::string section = line.substr(0, line.find(':'));
+      skip = std::find(skipped.begin(), skipped.end(), section) != skipped.end();
+    }
     if (!skip) h.add(line);
   }
+  return h.value();
+}
+
+std::string Config::hash() const {
   char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h.value()));
+  std::snprintf(text, sizeof text, "%016llx",
+                static_cast<unsigned long long>(yaml_hash({"parallel"})));
   return text;
 }
 

@@ -45,6 +45,9 @@ class Config {
   // to_yaml() without its `parallel` section (how a run is spread over threads and ranks does
   // not change its numbers). The same config and overrides give the same hash on any machine.
   std::string hash() const;
+  // FNV-1a over to_yaml() without the top-level sections named in `skipped`: hash() skips
+  // `parallel`, a journal's model hash every study section.
+  std::uint64_t yaml_hash(const std::vector<std::string>& skipped) const;
   const std::string& origin() const { return origin_; }
   // The schema the config was loaded against (its keys, their dimensions, which sections are
   // study sections).

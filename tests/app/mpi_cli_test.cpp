@@ -177,30 +177,36 @@ TEST(MpiCli, CalibrationGivesTheOpenMpResult) {
   }
 }
 
-TEST(MpiCli, AKilledWorkerLosesOnlyItsRuns) {
-  const std::string cfg = sweep_config("sweep.yaml", 40);
-  const fs::path omp = temp("omp"), mpi = temp("mpi");
-  fs::remove_all(omp);
-  fs::remove_all(mpi);
-  ASSERT_EQ(aggfit("sweep " + cfg + " -o " + omp.string() + " --no-progress").code, 0);
-  // --enable-recovery: Open MPI keeps the other ranks running when one dies.
-  // A worker is declared lost when a run of its takes longer than the timeout: 5 s is 50 runs
-  // of this sweep, but under the sanitizers a worker's first run (its equilibrated start)
-  // takes longer, and every worker would be lost.
+// The sweep of `cfg` into `out` on two worker ranks, started in the background with its
+// stderr in `err`; returns the shell's pid. --enable-recovery: Open MPI keeps the other ranks
+// running when one dies. A worker is declared lost when a run of its takes longer than the
+// timeout: 5 s is 50 runs of these sweeps, but under the sanitizers a worker's first run (its
+// equilibrated start) takes longer, and every worker would be lost.
+pid_t start_recoverable_sweep(const std::string& cfg, const fs::path& out, const fs::path& err) {
 #if defined(__SANITIZE_ADDRESS__)
   const char* timeout = "60";
 #else
   const char* timeout = "5";
 #endif
-  const std::string cmd = mpirun(3, "--enable-recovery") + " sweep " + cfg + " -o " + mpi.string() +
+  const std::string cmd = mpirun(3, "--enable-recovery") + " sweep " + cfg + " -o " + out.string() +
                           " --threads 1 --no-progress --worker-timeout " + timeout;
-  const fs::path err = temp("killed.err");
   const pid_t pid = fork();
   if (pid == 0) {
     execl("/bin/sh", "sh", "-c", (cmd + " >/dev/null 2>" + err.string()).c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
   }
+  return pid;
+}
+
+TEST(MpiCli, AKilledWorkerLosesOnlyItsRuns) {
+  const std::string cfg = sweep_config("sweep.yaml", 40);
+  const fs::path omp = temp("omp"), mpi = temp("mpi");
+  fs::remove_all(omp);
+  fs::remove_all(mpi);
+  ASSERT_EQ(aggfit("sweep " + cfg + " -o " + omp.string() + " --no-progress").code, 0);
+  const fs::path err = temp("killed.err");
+  const pid_t pid = start_recoverable_sweep(cfg, mpi, err);
   wait_for_journal(mpi, 4);
   const pid_t worker = find_rank(mpi, 2);
   ASSERT_GT(worker, 0) << "no rank 2 found";
@@ -227,20 +233,8 @@ TEST(MpiCli, ASweepThatLosesEveryWorkerFailsAndKeepsItsJournal) {
   fs::remove_all(omp);
   fs::remove_all(mpi);
   ASSERT_EQ(aggfit("sweep " + cfg + " -o " + omp.string() + " --no-progress").code, 0);
-#if defined(__SANITIZE_ADDRESS__)
-  const char* timeout = "60";
-#else
-  const char* timeout = "5";
-#endif
-  const std::string cmd = mpirun(3, "--enable-recovery") + " sweep " + cfg + " -o " + mpi.string() +
-                          " --threads 1 --no-progress --worker-timeout " + timeout;
   const fs::path err = temp("all-killed.err");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", (cmd + " >/dev/null 2>" + err.string()).c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_recoverable_sweep(cfg, mpi, err);
   wait_for_journal(mpi, 4);
   const pid_t one = find_rank(mpi, 1), two = find_rank(mpi, 2);
   ASSERT_GT(one, 0) << "no rank 1 found";
