@@ -2,6 +2,7 @@
 """Table 2 of a strength sweep, and issue 17's shape checks, as Markdown (docs/table2.md).
 
     python3 scripts/table2_shape.py out/table2 [--reference 1] [--paper-scale S]
+    python3 scripts/table2_shape.py DIR DIR [DIR ...] [--reference 1] [--paper-scale S]
 
 Reads DIR/summary.json of `aggfit sweep configs/table2-sweep.yaml -o DIR` (standard library
 only). Prints one row per strength N with the absolute features and MODEL.md §6a's checks of
@@ -11,6 +12,13 @@ breakage force against N below N*, the monotonicity and rise of Ep/Eel, n/n0 one
 N*, and the kinetic energy of every row. With --paper-scale S, a side-by-side table first:
 aggfit's row at N against the paper's row at N / S (MODEL.md §14, decision 11: the scale of N
 is not the paper's), both normalized to their reference rows.
+
+With several sweep directories (one per aggregate realization, e.g. `sweep.first_seed` 1, 2
+and 3), the population (MODEL.md §12a) instead: at the strengths every realization ran, the
+breakage force over each realization's own reference F_max and its mean over the realizations
+that broke, the median of Ep/Eel (it spans decades), the mean and SD of n/n0, and the shape
+checks read on those: the log-log slope of the mean breakage force, the monotonicity of the
+median Ep/Eel and of the mean n/n0.
 """
 import json
 import math
@@ -73,11 +81,93 @@ def slope(points):
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else float("nan")
 
 
+def read_rows(directory):
+    with open(directory + "/summary.json") as f:
+        summary = json.load(f)
+    rows = {}
+    for run in summary["results"]:
+        if run["status"] != "ok":
+            print(f"{directory}: N = {run['parameters'][PATH]}: {run['status']}", file=sys.stderr)
+            continue
+        rows[run["parameters"][PATH]] = {
+            k: (float("nan") if v is None else v) for k, v in run["outputs"].items()
+        }
+    return rows
+
+
+def median(values):
+    v = sorted(values)
+    return v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
+
+
+def population(directories, reference, scale):
+    """Table 2 over realizations: one sweep directory per aggregate."""
+    sets = [read_rows(d) for d in directories]
+    for d, rows in zip(directories, sets):
+        if reference not in rows:
+            sys.exit(f"{d}/summary.json: no row at the reference N = {fmt(reference)}")
+    ns = sorted(set.intersection(*(set(r) for r in sets)), reverse=True)
+    k = len(sets)
+    print(f"Over {k} realizations ({', '.join(directories)}), at the {len(ns)} strengths all "
+          "of them ran:\n")
+    print("| N | paper N | F_b / F_max,ref (each) | mean | paper | Ep/Eel (each) | median | paper "
+          "| n/n0 mean ± SD | paper |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    table = []
+    for n in ns:
+        fb = [r[n]["breakage_force"] / r[reference]["F_max"] for r in sets]
+        broke = [v for v in fb if not math.isnan(v) and v > 0]
+        ep = [r[n]["Ep_over_Eel"] for r in sets]
+        nn = [r[n]["intact_bond_fraction"] for r in sets]
+        mean_nn = sum(nn) / k
+        sd_nn = math.sqrt(sum((v - mean_nn) ** 2 for v in nn) / (k - 1))
+        mean_fb = sum(broke) / len(broke) if len(broke) == k else float("nan")
+        table.append((n, mean_fb, median(ep), mean_nn))
+        pn = n / scale
+        p = next((v for key, v in PAPER.items() if math.isclose(key, pn, rel_tol=1e-6)), None)
+        paper = (lambda i: "—" if p is None or p[i] is None else fmt(p[i]))
+        each_fb = ", ".join("none" if math.isnan(v) else fmt(v) for v in fb)
+        print(f"| {fmt(n)} | {fmt(pn) if p else '—'} | {each_fb} | "
+              f"{fmt(mean_fb) if len(broke) == k else ('—' if not broke else 'not all broke')} | "
+              f"{paper(3)} | {', '.join(fmt(v) for v in ep)} | {fmt(median(ep))} | {paper(2)} | "
+              f"{fmt(mean_nn)} ± {fmt(sd_nn, 2)} | {paper(4)} |")
+    print("\nShape checks on the population (issue 17):\n")
+    breaking = [(n, fb) for n, fb, _, _ in table if not math.isnan(fb)]
+    if len(breaking) >= 2:
+        mono = all(b[1] <= a[1] for a, b in zip(breaking, breaking[1:]))
+        print(f"- mean F_b / F_max,ref over the rows where every realization broke: "
+              f"{'monotonic' if mono else 'not monotonic'} in N, log-log slope "
+              f"{fmt(slope(breaking))} over "
+              f"{fmt(math.log10(breaking[0][0] / breaking[-1][0]), 2)} decades (N = "
+              f"{fmt(breaking[0][0])} to {fmt(breaking[-1][0])}; the issue asks 0.7-1.3)")
+    else:
+        print("- mean F_b: fewer than two rows where every realization broke")
+    ep = [m for _, _, m, _ in table]
+    rising = all(b >= a for a, b in zip(ep, ep[1:]))
+    print(f"- median Ep/Eel: {'rises monotonically' if rising else 'not monotonic'} as N falls, "
+          f"from {fmt(ep[0])} to {fmt(ep[-1])} ({fmt(math.log10(max(ep) / min(ep)), 2)} decades; "
+          "the issue asks >= 1.5 and below 1e3)")
+    nn = [m for _, _, _, m in table]
+    falling = all(b <= a + 1e-12 for a, b in zip(nn, nn[1:]))
+    print(f"- mean n/n0: {'falls monotonically' if falling else 'not monotonic'} as N falls, "
+          f"from {fmt(nn[0])} to {fmt(nn[-1])}")
+    ke = max(r[n].get("kinetic_to_work_max", float("nan")) for r in sets for n in r)
+    print(f"- kinetic energy over the punch work outside holds: largest {fmt(ke)} over every run "
+          "(the issue asks <= 0.01)")
+
+
 def main(argv):
-    if len(argv) < 2:
-        sys.exit("usage: table2_shape.py SWEEP_DIR [--reference N]")
+    directories = [a for i, a in enumerate(argv[1:], 1)
+                   if not a.startswith("--") and not argv[i - 1] in ("--reference", "--paper-scale")]
+    if not directories:
+        sys.exit("usage: table2_shape.py SWEEP_DIR [SWEEP_DIR ...] [--reference N] "
+                 "[--paper-scale S]")
     reference = float(argv[argv.index("--reference") + 1]) if "--reference" in argv else 1.0
-    with open(argv[1] + "/summary.json") as f:
+    scale = float(argv[argv.index("--paper-scale") + 1]) if "--paper-scale" in argv else 1.0
+    if len(directories) > 1:
+        population(directories, reference, scale)
+        return
+    with open(directories[0] + "/summary.json") as f:
         summary = json.load(f)
     rows = {}
     for run in summary["results"]:
