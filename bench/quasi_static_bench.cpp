@@ -9,7 +9,11 @@
 //       [--set K=V]... --case NAME [K=V ...] --case NAME [K=V ...] ...
 //
 // --set applies to every case; a case's own overrides follow its name; --holds lists every
-// hold (where, how long, bonds broken during it, kinetic energy at its beginning and end). Example
+// hold (where, how long, bonds broken during it, kinetic energy at its beginning and end);
+// --budget says where each case's steps went (docs/performance.md, "Where the steps go"): the
+// equilibrated start, the approach, the loading at the set speed and below it (governed by the
+// inertial number or slowed by the ramp), the holds, the unloading at the set speed and below
+// it (the balanced elastic recovery, the ramp), with the punch travel of each. Example
 // (docs/ quasi-static.md): the hold damping on the paper aggregate's first 25 nm,
 //   quasi_static_bench configs/paper.yaml data/aggregates/paper-random-3300.h5
 //       --set indentation.max_displacement=25nm --case a0.3 --case a0.9
@@ -42,6 +46,7 @@ struct Case {
   IndentationResult result;
   std::string error;
   double wall = 0;
+  double speed = 0;  // indentation.speed, m/s
 };
 
 // Median hold duration: the recorder marks each hold's beginning and end with a sample.
@@ -60,9 +65,45 @@ double median_hold(const IndentationResult& r) {
   return holds[holds.size() / 2];
 }
 
+// Where a run's steps went, from its samples: each interval between two samples belongs to the
+// phase of the sample that opens it (a sample's punch speed holds until the next one).
+void print_budget(const Case& c) {
+  const IndentationResult& r = c.result;
+  const double v_set = c.speed;
+  enum { kApproach, kLoadFull, kLoadSlow, kHold, kUnloadFull, kUnloadSlow, kPhases };
+  static const char* const kName[kPhases] = {"approach", "loading at v",   "loading < v",
+                                             "holds",    "unloading at v", "unloading < v"};
+  double time[kPhases] = {}, travel[kPhases] = {};
+  bool holding = false;
+  for (std::size_t k = 0; k + 1 < r.series.size(); ++k) {
+    const IndentationSample& a = r.series[k];
+    const IndentationSample& b = r.series[k + 1];
+    if (a.hold == HoldMark::kBegan) holding = true;
+    if (a.hold == HoldMark::kEnded) holding = false;
+    const bool full = std::fabs(a.punch_speed) >= 0.95 * v_set;
+    const int phase = holding       ? kHold
+                      : a.unloading ? (full ? kUnloadFull : kUnloadSlow)
+                      : a.h < 0.0   ? kApproach
+                      : full        ? kLoadFull
+                                    : kLoadSlow;
+    time[phase] += b.time - a.time;
+    travel[phase] += std::fabs(b.h - a.h);
+  }
+  const double total = r.steps > 0 ? static_cast<double>(r.steps) : 1.0;
+  std::printf("%s steps: equilibrated start %llu; test %llu (the least at v: %llu)\n",
+              c.name.c_str(), static_cast<unsigned long long>(r.equilibration_steps),
+              static_cast<unsigned long long>(r.steps),
+              static_cast<unsigned long long>(r.planned_steps));
+  for (int k = 0; k < kPhases; ++k) {
+    const double steps = time[k] / r.time_step;
+    std::printf("  %-15s %9.0f steps %5.1f %%  %7.1f nm  mean %.3g m/s\n", kName[k], steps,
+                100.0 * steps / total, travel[k] * 1e9, time[k] > 0 ? travel[k] / time[k] : 0.0);
+  }
+}
+
 int usage() {
   std::fprintf(stderr,
-               "usage: quasi_static_bench CONFIG AGGREGATE.h5 [--threads N] [--holds] "
+               "usage: quasi_static_bench CONFIG AGGREGATE.h5 [--threads N] [--holds] [--budget] "
                "[--set K=V]... --case NAME [K=V ...] ...\n");
   return 2;
 }
@@ -75,7 +116,7 @@ int main(int argc, char** argv) {
     Config base = Config::from_file(argv[1], aggfit_schema());
     const Aggregate aggregate = load_aggregate(argv[2]);
     int threads = 2;
-    bool list_holds = false;
+    bool list_holds = false, budget = false;
     std::vector<Case> cases;
     for (int i = 3; i < argc; ++i) {
       const std::string a = argv[i];
@@ -83,10 +124,12 @@ int main(int argc, char** argv) {
         threads = std::max(1, std::atoi(argv[++i]));
       } else if (a == "--holds") {
         list_holds = true;
+      } else if (a == "--budget") {
+        budget = true;
       } else if (a == "--set" && i + 1 < argc) {
         base.apply_override(argv[++i]);
       } else if (a == "--case" && i + 1 < argc) {
-        cases.push_back({argv[++i], {}, {}, {}, 0.0});
+        cases.push_back({argv[++i], {}, {}, {}, 0.0, 0.0});
       } else if (!cases.empty() && a.find('=') != std::string::npos) {
         cases.back().sets.push_back(a);
       } else {
@@ -117,6 +160,7 @@ int main(int argc, char** argv) {
         Config cfg = base;
         for (const std::string& s : c.sets) cfg.apply_override(s);
         cfg.apply_override("parallel.threads=1");
+        c.speed = cfg.number("indentation.speed");
         c.result = run_indentation(cfg, aggregate);
       } catch (const std::exception& e) {
         c.error = e.what();
@@ -165,6 +209,9 @@ int main(int argc, char** argv) {
           }
         }
       }
+    if (budget)
+      for (const Case& c : cases)
+        if (c.error.empty()) print_budget(c);
     std::printf("total %.1f s\n", bench::seconds_since(t0));
     return 0;
   } catch (const std::exception& e) {
