@@ -167,20 +167,11 @@ def main(argv):
     if len(directories) > 1:
         population(directories, reference, scale)
         return
-    with open(directories[0] + "/summary.json") as f:
-        summary = json.load(f)
-    rows = {}
-    for run in summary["results"]:
-        if run["status"] != "ok":
-            print(f"N = {run['parameters'][PATH]}: {run['status']}", file=sys.stderr)
-            continue
-        rows[run["parameters"][PATH]] = {
-            k: (float("nan") if v is None else v) for k, v in run["outputs"].items()
-        }
+    rows = read_rows(directories[0])
     ns = sorted(rows, reverse=True)  # strongest first
     ref = rows[reference]
     if "--paper-scale" in argv:
-        side_by_side(rows, ns, reference, float(argv[argv.index("--paper-scale") + 1]))
+        side_by_side(rows, ns, reference, scale)
 
     print("| N | F_max (µN) | E_el (J) | E_pl (J) | Ep/Eel | F_b (µN) | F_b / F_max(N = "
           f"{fmt(reference)}) | n/n0 | KE/W max | unrelaxed holds | drift / D |")
