@@ -158,7 +158,7 @@ def population(directories, reference, scale):
 
 def main(argv):
     directories = [a for i, a in enumerate(argv[1:], 1)
-                   if not a.startswith("--") and not argv[i - 1] in ("--reference", "--paper-scale")]
+                   if not a.startswith("--") and argv[i - 1] not in ("--reference", "--paper-scale")]
     if not directories:
         sys.exit("usage: table2_shape.py SWEEP_DIR [SWEEP_DIR ...] [--reference N] "
                  "[--paper-scale S]")
