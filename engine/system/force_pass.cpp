@@ -19,12 +19,15 @@
 
 namespace aggfit {
 
-[[gnu::always_inline]] inline bool System::classify_pair(std::size_t q, ContactLane& lane,
-                                                         PairLoad& load) {
+[[gnu::always_inline]] inline System::PairKind System::classify_pair(std::size_t q,
+                                                                     ContactLane& lane,
+                                                                     PairLoad& load) {
   // MODEL.md §5: Hertz–Mindlin when overlapping (bonded or not), cohesion within its slot's
   // range (bonded or not). Overlapping pairs are handed back as a lane for the batched contact
-  // kernel; a separated pair is evaluated here (its history released, cohesion) and is true when it
-  // exerts a load.
+  // kernel; a separated pair is evaluated here: cohesion alone is a force (kForce: only
+  // load.force_i is set; no torque, no loss, so the sums skip the zeros a full load would add,
+  // which changes no bit: sums that start at +0 never hold -0), a contact that just ended also
+  // releases its history (kLoad: the whole load).
   const Particles& p = particles_;
   const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
   const Vec3 dx = p.position[j] - p.position[i];
@@ -36,9 +39,8 @@ namespace aggfit {
     lane.j = j;
     lane.cohesive = cohesion_.on();
     pair_contact_.active[q] = 1;
-    return true;
+    return PairKind::kContact;
   }
-  lane.pair = kSeparated;
   double released = 0.0;
   if (pair_contact_.active[q]) {  // contact ended: its history is deleted (MODEL.md §2)
     released = pair_contact_.release(q);
@@ -46,14 +48,20 @@ namespace aggfit {
   }
   const double cohesion_reach = reach + cohesion_.pair_range();
   const bool attracts = cohesion_.on() && d2 < cohesion_reach * cohesion_reach;
-  if (!attracts && released == 0.0) return false;
-  load = PairLoad{};
-  load.friction_loss = released;  // the tangential spring's energy is lost with the history
+  if (!attracts && released == 0.0) return PairKind::kNone;
+  Vec3 force;
   if (attracts) {
     const double d = std::sqrt(d2);
-    load.force_i = (cohesion_.pair_force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
+    force = (cohesion_.pair_force(p.radius[i] * p.radius[j] / reach, d - reach) / d) * dx;
   }
-  return true;
+  if (released == 0.0) {
+    load.force_i = force;
+    return PairKind::kForce;
+  }
+  load = PairLoad{};
+  load.force_i = force;
+  load.friction_loss = released;  // the tangential spring's energy is lost with the history
+  return PairKind::kLoad;
 }
 
 ContactBatchContext System::contact_context() {
@@ -68,22 +76,23 @@ ContactBatchContext System::contact_context() {
   return c;
 }
 
-template <class Ranges, class Emit>
+template <class Ranges, class Emit, class EmitForce>
 [[gnu::always_inline]] inline void System::pair_pass(const Ranges& ranges, Emit&& emit,
-                                                     double& max_ratio) {
+                                                     EmitForce&& emit_force, double& max_ratio) {
   // Overlapping pairs go to the batched kernel four at a time; loads are emitted in visiting
   // order once their batch is done (separated pairs wait in the same queue). Cohesion on a
   // touching pair is added to its contact load by the cohesion slot.
   const ContactBatchContext context = contact_context();
   constexpr int kQueue = 32;
+  constexpr std::int8_t kLoadEntry = -1, kForceEntry = -2;
   std::uint32_t queued[kQueue];  // pair of each queued load
-  std::int8_t lane_of[kQueue];   // its batch lane, or -1: separated, in `separated`
-  PairLoad separated[kQueue];
+  std::int8_t lane_of[kQueue];   // its batch lane, or kLoadEntry, kForceEntry: in `separated`
+  PairLoad separated[kQueue];    // kForceEntry: only force_i
   ContactLane contacts[4];
   PairLoad batch_load[4];
   ContactGeometry geometry[4];
   int queue = 0, lanes = 0;
-  auto drain = [&] {
+  auto drain = [&]() AGGFIT_FORCE_INLINE {
     if (lanes > 0) {
       evaluate_contact_batch(context, contacts, lanes, batch_load, geometry, max_ratio);
       for (int l = 0; l < lanes; ++l) {
@@ -92,18 +101,24 @@ template <class Ranges, class Emit>
         batch_load[l].force_i += cohesion_.pair_force(g.r_eff, g.gap) * g.n;  // towards j
       }
     }
-    for (int k = 0; k < queue; ++k)
-      emit(queued[k], lane_of[k] >= 0 ? batch_load[lane_of[k]] : separated[k]);
+    for (int k = 0; k < queue; ++k) {
+      if (lane_of[k] == kForceEntry)
+        emit_force(queued[k], separated[k].force_i);
+      else
+        emit(queued[k], lane_of[k] >= 0 ? batch_load[lane_of[k]] : separated[k]);
+    }
     queue = lanes = 0;
   };
   const std::size_t count = ranges.count();
   for (std::size_t r = 0; r < count; ++r) {
     const std::size_t end = ranges.end(r);
     for (std::size_t q = ranges.begin(r); q < end; ++q) {
-      if (!classify_pair(q, contacts[lanes], separated[queue])) continue;
+      const PairKind kind = classify_pair(q, contacts[lanes], separated[queue]);
+      if (kind == PairKind::kNone) continue;
       queued[queue] = static_cast<std::uint32_t>(q);
-      lane_of[queue++] =
-          contacts[lanes].pair == kSeparated ? -1 : static_cast<std::int8_t>(lanes++);
+      lane_of[queue++] = kind == PairKind::kContact ? static_cast<std::int8_t>(lanes++)
+                         : kind == PairKind::kForce ? kForceEntry
+                                                    : kLoadEntry;
       if (lanes == 4 || queue == kQueue) drain();
     }
   }
@@ -219,9 +234,14 @@ void System::compute_forces() {
           p.force[j] -= l.force_i;
           p.torque[j] += l.torque_j;
         },
+        [&](std::uint32_t q, const Vec3& f) AGGFIT_FORCE_INLINE {
+          p.force[neighbors_.first(q)] += f;
+          p.force[neighbors_.second(q)] -= f;
+        },
         max_ratio);
     // Bonds in summation order (by the ranks of their ends), four at a time.
     bool broke = false;
+    const bool bond_damping = bond_law_.params().damping_ratio > 0.0;  // else its loss is +0
     auto add_bond = [&](std::uint32_t b, const BondResult& r) AGGFIT_FORCE_INLINE {
       if (r.broken != BondBreakMode::kIntact) {
         break_bond(b, r);
@@ -229,7 +249,7 @@ void System::compute_forces() {
         return;
       }
       const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
-      losses_[i].bond_damping += r.load.damping_loss;
+      if (bond_damping) losses_[i].bond_damping += r.load.damping_loss;
       p.force[i] += r.load.force_i;
       p.torque[i] += r.load.torque_i;
       p.force[j] -= r.load.force_i;
@@ -262,7 +282,11 @@ void System::compute_forces() {
           Chunk{begin, end},
           [&](std::uint32_t q, const PairLoad& l) AGGFIT_FORCE_INLINE {
             pair_load_[q] = l;
-            pair_loaded_[q] = 1;
+            pair_loaded_[q] = kPairLoad;
+          },
+          [&](std::uint32_t q, const Vec3& f) AGGFIT_FORCE_INLINE {
+            pair_load_[q].force_i = f;
+            pair_loaded_[q] = kPairForce;
           },
           max_ratio);
     }
@@ -302,7 +326,12 @@ void System::compute_forces() {
         const std::size_t q = *e >> 1;
         if (!pair_loaded_[q]) continue;
         const PairLoad& l = pair_load_[q];
-        if (*e & 1u) {
+        if (pair_loaded_[q] == kPairForce) {  // cohesion only: no torque, no loss
+          if (*e & 1u)
+            f -= l.force_i;
+          else
+            f += l.force_i;
+        } else if (*e & 1u) {
           f -= l.force_i;
           t += l.torque_j;
         } else {

@@ -194,15 +194,18 @@ class System {
   // cohesion), every intact bond through the bond slot, every near wall through the contact
   // and cohesion slots, in the fixed summation order of ARCHITECTURE.md.
   void compute_forces();
-  static constexpr std::uint32_t kSeparated = 0xffffffffu;
+  // What a listed pair exerts this step: nothing, a contact (for the batched kernel), a full
+  // load (a contact just ended: its released history, and cohesion) or a force alone
+  // (cohesion).
+  enum class PairKind : std::uint8_t { kNone, kContact, kLoad, kForce };
   // Listed pair q: overlapping pairs fill `lane` for the batched contact kernel; separated ones
-  // (lane.pair = kSeparated) are evaluated into `load` (cohesion, released history). False when
-  // the pair exerts nothing.
-  bool classify_pair(std::size_t q, ContactLane& lane, PairLoad& load);
+  // are evaluated into `load` (kLoad; kForce: only load.force_i).
+  PairKind classify_pair(std::size_t q, ContactLane& lane, PairLoad& load);
   // Evaluates the listed pairs of `ranges` (ranges r = 0 .. count(), pairs begin(r) .. end(r))
-  // and gives each pair that exerts a load to emit(q, load), in that order.
-  template <class Ranges, class Emit>
-  void pair_pass(const Ranges& ranges, Emit&& emit, double& max_ratio);
+  // and gives each pair that exerts a load to emit(q, load), or emit_force(q, force) when it is
+  // a force alone, in that order.
+  template <class Ranges, class Emit, class EmitForce>
+  void pair_pass(const Ranges& ranges, Emit&& emit, EmitForce&& emit_force, double& max_ratio);
   // Evaluates bonds list[0 .. count) (intact, 1 <= count <= 4) into results[0 .. count) and
   // gives each one's result to emit(b, result).
   template <class Emit>
@@ -242,7 +245,8 @@ class System {
   // threads, the pair's load and whether it is valid this step.
   ContactStates pair_contact_;
   std::vector<PairLoad> pair_load_;
-  std::vector<std::uint8_t> pair_loaded_;
+  std::vector<std::uint8_t> pair_loaded_;  // 0, kPairLoad or kPairForce (only force_i is valid)
+  static constexpr std::uint8_t kPairLoad = 1, kPairForce = 2;
   // Bonds: the table (the bond slot's per-pair state).
   BondTable bonds_;
   // Several threads: each intact bond's loads for the gather pass (what the sums read of a
