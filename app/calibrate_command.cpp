@@ -2,7 +2,8 @@
 // (MODEL.md §12). DIR/journal.h5 is written as candidates finish (the cache: re-running the
 // command resumes); at the end DIR/summary.json, calibrated.yaml, report.html and
 // config.resolved.yaml appear at once. SIGINT/SIGTERM (and SIGUSR1, for mpirun) finish cleanly
-// with the best so far.
+// with the best so far once the running indentations are done; a second signal abandons those
+// (app/stop_signals.hpp).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -99,7 +100,8 @@ int run_calibrate(const CommonOptions& o) {
   write_target_file(finished_before ? out.stage("target.h5") : out.final_path("target.h5"),
                     cal.objective().target());
 
-  std::optional<StopSignals> stop_signals(std::in_place);
+  cal.set_abandon_flag(StopSignals::abandon_flag());
+  std::optional<StopSignals> stop_signals(std::in_place, StopSignals::kTwoStage);
   const int budget = static_cast<int>(config.integer("calibration.max_evaluations"));
   const double profile_runs = static_cast<double>(cal.objective().space().size()) *
                               static_cast<double>(config.integer("calibration.profile_points"));
@@ -128,6 +130,12 @@ int run_calibrate(const CommonOptions& o) {
   progress.finish();
   stop_signals.reset();
   refuse_if_every_worker_lost(r.backend, r.lost_workers, journal);
+  if (r.stopped && !std::filesystem::exists(journal)) {  // nothing finished: nothing to report
+    std::fprintf(stderr,
+                 "aggfit calibrate: stopped before any candidate finished; no result written "
+                 "(the same command starts again)\n");
+    return 130;
+  }
 
   nlohmann::ordered_json j;
   j["command"] = "calibrate";

@@ -5,6 +5,11 @@
 // and the speed study stop at their next progress report with StopRequested, which main()
 // prints in one line before exit code 130 (their outputs appear only when a run completes,
 // so nothing is half-written).
+//
+// A study's guard is made `kTwoStage`: the first signal lets the running indentations finish
+// (their results are journaled), which on a paper-size aggregate can take many minutes, and
+// says so on stderr; a second one sets the abandon flag, and they are given up within a few
+// hundred steps (not journaled: a resume runs them again).
 #pragma once
 
 #include <atomic>
@@ -15,9 +20,12 @@ namespace aggfit::cli {
 
 class StopSignals {
  public:
-  // The flag the handlers set; hand it to the study before the guard exists.
+  enum Mode { kOneStage, kTwoStage };
+  // The flags the handlers set; hand them to the study before the guard exists.
   static std::atomic<bool>* flag();
-  StopSignals();   // clears the flag and installs the handlers
+  static std::atomic<bool>* abandon_flag();  // the second signal of a kTwoStage guard
+  // Clears the flags and installs the handlers.
+  explicit StopSignals(Mode mode = kOneStage);
   ~StopSignals();  // restores the previous handlers
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;

@@ -120,6 +120,9 @@ class Calibration {
   const Objective& objective() const { return *objective_; }
   int threads() const { return threads_; }  // candidates at once in this process
   const Journal& journal() const { return *journal_; }
+  // Running indentations are given up once `abandon` is set (Objective::set_abandon_flag):
+  // `stop` lets them finish, this does not.
+  void set_abandon_flag(const std::atomic<bool>* abandon) { objective_->set_abandon_flag(abandon); }
 
  private:
   // The posterior on a surrogate of the journal's evaluations: intervals, correlations, flags.

@@ -179,8 +179,10 @@ void OpenMpEvaluator::run(const std::vector<Candidate>& batch, const std::vector
       const Candidate& c = batch[todo[j]];
       if (stopped())
         cancelled[j] = true;
-      else if (k < c.seeds.size())
+      else if (k < c.seeds.size()) {
         runs[j][k] = objective_.run_seed(c, k);
+        if (runs[j][k].cancelled) cancelled[j] = true;  // abandoned while it ran
+      }
       if (left[j].fetch_sub(1) != 1) return;  // not the candidate's last seed
       Evaluation e;
       if (cancelled[j])

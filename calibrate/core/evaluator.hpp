@@ -36,7 +36,8 @@ struct EvaluatorStats {
 class Evaluator {
  public:
   // `stop` (SIGINT, budget): candidates not yet started come back "cancelled"; those already
-  // running finish and are journaled.
+  // running finish and are journaled, unless the objective's abandon flag is set
+  // (Objective::set_abandon_flag): then they come back "cancelled" too, not journaled.
   Evaluator(const Objective& objective, Journal& journal, const std::atomic<bool>* stop);
   virtual ~Evaluator() = default;
   Evaluator(const Evaluator&) = delete;

@@ -230,7 +230,7 @@ Evaluation Objective::evaluate(const Candidate& cand) const {
   std::vector<SeedRun> runs;
   for (std::size_t k = 0; k < cand.seeds.size(); ++k) {
     runs.push_back(run_seed(cand, k));
-    if (!runs.back().error.empty()) break;  // the candidate has failed
+    if (!runs.back().error.empty() || runs.back().cancelled) break;  // failed, or given up
   }
   return combine(cand, runs);
 }
@@ -244,7 +244,12 @@ SeedRun Objective::run_seed(const Candidate& cand, std::size_t k) const {
     const std::int64_t seed = cand.seeds.at(k);
     Config cs = c;
     cs.apply_override("aggregate.seed=" + std::to_string(seed));
-    const IndentationSummary r = indent(cs, *aggregate(c, seed));
+    const IndentationSummary r = indent(cs, *aggregate(c, seed), abandon_);
+    if (r.status == RunStatus::kCancelled) {
+      s.cancelled = true;
+      s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return s;
+    }
     if (!r.ok()) throw SimulationDiverged(r.reason);
     const Features& f = r.features;
     if (!(f.max_force > 0) || !std::isfinite(f.max_force))
@@ -276,6 +281,12 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
   e.curve.assign(2 * G, 0.0);
   e.seeds = runs.size();
   for (const SeedRun& s : runs) e.wall_seconds += s.wall_seconds;
+  for (const SeedRun& s : runs)
+    if (s.cancelled) {  // abandoned: not a result
+      e.set_status(RunStatus::kCancelled);
+      e.objective = std::numeric_limits<double>::infinity();
+      return e;
+    }
   for (const SeedRun& s : runs)
     if (!s.error.empty()) {  // the first failing seed, in seed order
       e.set_status(RunStatus::kFailed, s.error);

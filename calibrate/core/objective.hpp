@@ -5,6 +5,7 @@
 // 1/2 sum r^2. Thread-safe: candidates run concurrently.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -111,7 +112,8 @@ MeasuredTarget no_data_target(double h_max, int grid_intervals = 100);
 
 // One aggregate seed's indentation of a candidate, resampled on the target's grid.
 struct SeedRun {
-  std::string error;  // empty: ok
+  std::string error;       // empty: ok
+  bool cancelled = false;  // abandoned on the way (Objective::set_abandon_flag): nothing else
   std::vector<double> loading, unloading;
   double f_max = 0, e_el = 0, e_pl = 0, breakage_ratio = 1, breakage_force = 0,
          intact = 1;                                           // breakage_force NaN: none
@@ -130,6 +132,11 @@ class Objective {
   // the candidate, then the combination of all its seeds' runs (in seed order: the sums, and
   // so the bits, are those of evaluate).
   SeedRun run_seed(const Candidate& c, std::size_t k) const;
+  // A flag that, once set, makes running and later seed runs give up within a few hundred
+  // steps (SeedRun::cancelled; the candidate comes back "cancelled" and is not journaled): the
+  // second Ctrl-C of a study, when the first one's wait for the running indentations is too
+  // long. Null (the default): runs always finish.
+  void set_abandon_flag(const std::atomic<bool>* abandon) { abandon_ = abandon; }
   Evaluation combine(const Candidate& c, const std::vector<SeedRun>& runs) const;
   // Residuals and objective of a simulated mean curve, its spread and the features (the part of
   // evaluate after the simulations; public for tests).
@@ -185,6 +192,7 @@ class Objective {
   double broken_share_ = 0, loading_spread_ = 0, unloading_spread_ = 0;
   mutable std::mutex mutex_;
   mutable std::map<std::int64_t, std::shared_ptr<const Aggregate>> aggregates_;
+  const std::atomic<bool>* abandon_ = nullptr;
 };
 
 }  // namespace aggfit

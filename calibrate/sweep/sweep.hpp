@@ -75,6 +75,8 @@ class Sweep {
   SweepResult run(const std::function<void(long done, std::size_t total)>& progress = {});
   const Objective& objective() const { return *objective_; }
   int threads() const { return threads_; }  // candidates at once in this process
+  // As Calibration::set_abandon_flag.
+  void set_abandon_flag(const std::atomic<bool>* abandon) { objective_->set_abandon_flag(abandon); }
 
  private:
   Config config_;

@@ -29,10 +29,23 @@ Features features_of(const IndentationResult& r) {
   return f;
 }
 
-IndentationSummary indent(const Config& config, const Aggregate& aggregate) {
+namespace {
+
+// Thrown out of the progress callback to give a run up (never seen outside indent()).
+struct Abandoned {};
+
+}  // namespace
+
+IndentationSummary indent(const Config& config, const Aggregate& aggregate,
+                          const std::atomic<bool>* abandon) {
   IndentationSummary s;
+  IndentationProgress check;
+  if (abandon)
+    check = [abandon](double, const IndentationResult&) {
+      if (abandon->load()) throw Abandoned{};
+    };
   try {
-    IndentationResult r = run_indentation(config, aggregate);
+    IndentationResult r = run_indentation(config, aggregate, check);
     s.features = features_of(r);
     s.loading = std::move(r.loading);
     s.unloading = std::move(r.unloading);
@@ -41,6 +54,9 @@ IndentationSummary indent(const Config& config, const Aggregate& aggregate) {
   } catch (const SimulationDiverged& e) {
     s.status = RunStatus::kFailed;
     s.reason = e.what();
+  } catch (const Abandoned&) {
+    s.status = RunStatus::kCancelled;
+    s.reason = "abandoned";
   }
   return s;
 }

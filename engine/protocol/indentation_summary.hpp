@@ -3,6 +3,7 @@
 // ledger) stays with run_indentation and the `indent` command.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -50,7 +51,9 @@ struct IndentationSummary {
 
 // Runs the indentation of `config` on `aggregate`. A simulation that fails (SimulationDiverged)
 // is a status with its reason, not an exception; bad input (ConfigError, ...) is still thrown,
-// as by run_indentation.
-IndentationSummary indent(const Config& config, const Aggregate& aggregate);
+// as by run_indentation. With `abandon`, the run is given up within a few hundred steps of the
+// flag being set (the equilibrated start included): status kCancelled, nothing else filled.
+IndentationSummary indent(const Config& config, const Aggregate& aggregate,
+                          const std::atomic<bool>* abandon = nullptr);
 
 }  // namespace aggfit

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -265,6 +266,29 @@ TEST(Evaluator, SeedsInParallelGiveTheBitsOfOneAfterTheOther) {
       EXPECT_TRUE(BitwiseEqual(parallel[i].features, one.features));
     }
   }
+}
+
+TEST(Evaluator, AnAbandonedCandidateIsCancelledNotJournaledAndRunsAgainLater) {
+  // A study's second Ctrl-C (Objective::set_abandon_flag): the running seeds give up, the
+  // candidate comes back "cancelled" and is not journaled; with the flag down the same
+  // candidate runs as if nothing had happened.
+  Calibration cal(Config::from_yaml(kSmall, "small.yaml", aggfit_schema()), small_target(), "", 2);
+  std::atomic<bool> abandon{true};
+  cal.set_abandon_flag(&abandon);
+  const Objective& objective = cal.objective();
+  Journal journal("", objective.config_hash(), {"a", "b"}, "test");
+  OpenMpEvaluator evaluator(objective, journal, 2);
+  const Candidate c = {{8.0, 0.5}, {1, 2, 3}, "design", {0, 0}};
+  const Evaluation gone = evaluator.evaluate({c})[0];
+  EXPECT_EQ(gone.status_text(), "cancelled");
+  EXPECT_EQ(journal.size(), 0u);
+  EXPECT_EQ(objective.evaluate(c).status_text(), "cancelled");  // one seed after the other
+  abandon = false;
+  const Evaluation done = evaluator.evaluate({c})[0];
+  ASSERT_EQ(done.status_text(), "ok");
+  EXPECT_EQ(journal.size(), 1u);
+  cal.set_abandon_flag(nullptr);
+  EXPECT_EQ(done.objective, objective.evaluate(c).objective);
 }
 
 TEST(Calibration, JournalIsTheCache) {

@@ -5,9 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <thread>
+
 #include "engine/core/errors.hpp"
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
+#include "engine/protocol/relaxed_start.hpp"
 
 namespace aggfit {
 namespace {
@@ -66,6 +71,55 @@ TEST(IndentationSummary, AFailedSimulationIsAStatusWithItsReason) {
   const IndentationSummary s = indent(c, build_aggregate(c));
   EXPECT_EQ(s.status, RunStatus::kFailed);
   EXPECT_NE(s.reason.find("overlap"), std::string::npos) << s.reason;
+}
+
+TEST(IndentationSummary, AnAbandonedRunIsCancelledAndLeavesNoRelaxedStartBehind) {
+  // The abandon flag (a study's second Ctrl-C): set before the run, it is given up in the
+  // equilibrated start's first chunk; the half-relaxed start is not cached, so the next run
+  // relaxes afresh and gives the features of a run never interrupted.
+  Config c;
+  c.apply_override("aggregate.structure=fcc");
+  c.apply_override("aggregate.particle_count=60");
+  c.apply_override("indentation.max_displacement=20 nm");
+  const Aggregate a = build_aggregate(c);
+  clear_relaxed_start_cache();
+  const std::atomic<bool> abandon{true};
+  const IndentationSummary gone = indent(c, a, &abandon);
+  EXPECT_EQ(gone.status, RunStatus::kCancelled);
+  EXPECT_EQ(gone.reason, "abandoned");
+  EXPECT_TRUE(gone.loading.f.empty());
+  EXPECT_EQ(relaxed_start_cache_stats().entries, 0u);
+  const std::atomic<bool> down{false};
+  const IndentationSummary done = indent(c, a, &down);
+  ASSERT_TRUE(done.ok()) << done.reason;
+  clear_relaxed_start_cache();
+  const IndentationSummary plain = indent(c, a);
+  EXPECT_EQ(done.features.max_force, plain.features.max_force);
+  EXPECT_EQ(done.loading.f, plain.loading.f);
+}
+
+TEST(IndentationSummary, AFlagSetDuringTheRunGivesItUp) {
+  // The punch at 1e-2 of its speed (1.1e6 steps) takes tens of seconds; the flag comes 0.3 s
+  // into the run.
+  Config c;
+  c.apply_override("aggregate.structure=fcc");
+  c.apply_override("aggregate.particle_count=60");
+  c.apply_override("indentation.max_displacement=100 nm");
+  c.apply_override("indentation.speed=2.5e-3 m/s");
+  const Aggregate a = build_aggregate(c);
+  std::atomic<bool> abandon{false};
+  std::thread signal([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    abandon = true;
+  });
+  IndentationSummary s;
+  try {
+    s = indent(c, a, &abandon);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what();
+  }
+  signal.join();
+  EXPECT_EQ(s.status, RunStatus::kCancelled);
 }
 
 TEST(IndentationSummary, BadInputIsStillAConfigError) {
