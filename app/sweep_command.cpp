@@ -294,6 +294,12 @@ int run_sweep(const CommonOptions& o) {
   progress.finish();
   stop_signals.reset();
   refuse_if_every_worker_lost(r.backend, r.lost_workers, journal);
+  if (r.stopped && !std::filesystem::exists(journal)) {  // nothing finished: nothing to report
+    std::fprintf(stderr,
+                 "aggfit sweep: stopped before any run finished; no result written (the same "
+                 "command starts again)\n");
+    return 130;
+  }
 
   const std::string md = table_md(r);
   {

@@ -211,42 +211,55 @@ TEST(CalibrateCli, SigtermFinishesWithTheBestSoFar) {
 TEST(CalibrateCli, ASecondSignalAbandonsTheRunningIndentations) {
   // The first SIGTERM lets the running indentations finish (minutes each here: the punch at
   // 1e-3 of its speed) and says how to stop sooner; the second abandons them. Nothing had
-  // finished, so there is no result and no journal: only the running study's target.h5.
-  const fs::path out = temp("abandon"), err = temp("abandon.err");
-  fs::remove_all(out);
-  const std::string cfg = config();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string line = "exec " + std::string(AGGFIT_BINARY) + " calibrate " + cfg + " -o " +
-                             out.string() + " --no-progress --set indentation.speed=0.0005m/s 2>" +
-                             err.string();
-    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+  // finished, so there is no result and no journal (a calibration keeps its target.h5). The
+  // same for a sweep.
+  const std::string cfg = config(
+      "sweep:\n  parameters:\n    - {path: bond.strength_factor, values: \"10, 100\", "
+      "reference: 1000}\n");
+  for (const std::string command : {"calibrate", "sweep"}) {
+    SCOPED_TRACE(command);
+    const fs::path out = temp("abandon_" + command), err = temp("abandon_" + command + ".err");
+    fs::remove_all(out);
+    fs::remove(err);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string line = "exec " + std::string(AGGFIT_BINARY) + " " + command + " " + cfg +
+                               " -o " + out.string() +
+                               " --no-progress --set indentation.speed=0.0005m/s 2>" + err.string();
+      execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // The signal handlers are installed just after target.h5 (calibrate) or the design's line
+    // on stderr (sweep).
+    auto started = [&] {
+      return command == "calibrate" ? fs::exists(out / "target.h5")
+                                    : read_all(err).find("design") != std::string::npos;
+    };
+    for (int k = 0; k < 1200 && !started(); ++k) usleep(50000);
+    usleep(500000);
+    kill(pid, SIGTERM);
+    usleep(1000000);
+    int status = 0;
+    EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the first signal waits for the running runs";
+    kill(pid, SIGTERM);
+    pid_t done = 0;
+    for (int k = 0; k < 1200 && done == 0; ++k)
+      if ((done = waitpid(pid, &status, WNOHANG)) == 0) usleep(50000);
+    if (done == 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      FAIL() << "the running indentations were not abandoned within 60 s";
+    }
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const std::string message = read_all(err);
+    EXPECT_NE(message.find("signal again to abandon them"), std::string::npos) << message;
+    EXPECT_NE(message.find("abandoning the running indentations"), std::string::npos) << message;
+    EXPECT_NE(message.find("aggfit " + command + ": stopped before any"), std::string::npos)
+        << message;
+    EXPECT_FALSE(fs::exists(out / "journal.h5"));
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
   }
-  // target.h5 is written just before the signal handlers are installed.
-  for (int k = 0; k < 1200 && !fs::exists(out / "target.h5"); ++k) usleep(50000);
-  usleep(500000);
-  kill(pid, SIGTERM);
-  usleep(1000000);
-  int status = 0;
-  EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the first signal waits for the running runs";
-  kill(pid, SIGTERM);
-  pid_t done = 0;
-  for (int k = 0; k < 1200 && done == 0; ++k)
-    if ((done = waitpid(pid, &status, WNOHANG)) == 0) usleep(50000);
-  if (done == 0) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    FAIL() << "the running indentations were not abandoned within 60 s";
-  }
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
-  const std::string message = read_all(err);
-  EXPECT_NE(message.find("signal again to abandon them"), std::string::npos) << message;
-  EXPECT_NE(message.find("abandoning the running indentations"), std::string::npos) << message;
-  EXPECT_NE(message.find("stopped before any candidate finished"), std::string::npos) << message;
-  EXPECT_FALSE(fs::exists(out / "journal.h5"));
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 
 TEST(CalibrateCli, AnotherStudysJournalIsNotOverwritten) {
