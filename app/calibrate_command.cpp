@@ -100,8 +100,11 @@ int run_calibrate(const CommonOptions& o) {
   write_target_file(finished_before ? out.stage("target.h5") : out.final_path("target.h5"),
                     cal.objective().target());
 
+  // Without MPI a second signal abandons the running indentations; under mpirun the worker
+  // ranks run them, and mpirun ends the ranks on its own signals (docs/cluster.md).
   cal.set_abandon_flag(StopSignals::abandon_flag());
-  std::optional<StopSignals> stop_signals(std::in_place, StopSignals::kTwoStage);
+  std::optional<StopSignals> stop_signals(
+      std::in_place, mpi::size() > 1 ? StopSignals::kOneStage : StopSignals::kTwoStage);
   const int budget = static_cast<int>(config.integer("calibration.max_evaluations"));
   const double profile_runs = static_cast<double>(cal.objective().space().size()) *
                               static_cast<double>(config.integer("calibration.profile_points"));

@@ -286,8 +286,9 @@ int run_sweep(const CommonOptions& o) {
               mpi::backend({o.worker_timeout}));
   std::fprintf(stderr, "aggfit sweep: %s design, %zu runs\n", config.text("sweep.design").c_str(),
                sweep.run_count());
-  sweep.set_abandon_flag(StopSignals::abandon_flag());
-  std::optional<StopSignals> stop_signals(std::in_place, StopSignals::kTwoStage);
+  sweep.set_abandon_flag(StopSignals::abandon_flag());  // as in calibrate: without MPI
+  std::optional<StopSignals> stop_signals(
+      std::in_place, mpi::size() > 1 ? StopSignals::kOneStage : StopSignals::kTwoStage);
   Progress progress("sweep", static_cast<double>(sweep.run_count()), "runs", o.progress);
   const SweepResult r =
       sweep.run([&](long done, std::size_t) { progress.update(static_cast<double>(done)); });
