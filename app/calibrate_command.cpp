@@ -100,11 +100,8 @@ int run_calibrate(const CommonOptions& o) {
   write_target_file(finished_before ? out.stage("target.h5") : out.final_path("target.h5"),
                     cal.objective().target());
 
-  // Without MPI a second signal abandons the running indentations; under mpirun the worker
-  // ranks run them, and mpirun ends the ranks on its own signals (docs/cluster.md).
   cal.set_abandon_flag(StopSignals::abandon_flag());
-  std::optional<StopSignals> stop_signals(
-      std::in_place, mpi::size() > 1 ? StopSignals::kOneStage : StopSignals::kTwoStage);
+  std::optional<StopSignals> stop_signals(std::in_place, study_stop_mode());
   const int budget = static_cast<int>(config.integer("calibration.max_evaluations"));
   const double profile_runs = static_cast<double>(cal.objective().space().size()) *
                               static_cast<double>(config.integer("calibration.profile_points"));
@@ -133,12 +130,7 @@ int run_calibrate(const CommonOptions& o) {
   progress.finish();
   stop_signals.reset();
   refuse_if_every_worker_lost(r.backend, r.lost_workers, journal);
-  if (r.stopped && !std::filesystem::exists(journal)) {  // nothing finished: nothing to report
-    std::fprintf(stderr,
-                 "aggfit calibrate: stopped before any candidate finished; no result written "
-                 "(the same command starts again)\n");
-    return 130;
-  }
+  if (stopped_before_any_result("calibrate", "candidate", r.stopped, journal)) return 130;
 
   nlohmann::ordered_json j;
   j["command"] = "calibrate";

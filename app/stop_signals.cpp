@@ -5,6 +5,8 @@
 #include <csignal>
 #include <cstring>
 
+#include "calibrate/mpi/cluster.hpp"
+
 namespace aggfit::cli {
 namespace {
 
@@ -30,6 +32,9 @@ extern "C" void on_stop_signal(int) {
 }  // namespace
 
 std::atomic<bool>* StopSignals::flag() { return &g_stop; }
+StopSignals::Mode study_stop_mode() {
+  return mpi::size() > 1 ? StopSignals::kOneStage : StopSignals::kTwoStage;
+}
 std::atomic<bool>* StopSignals::abandon_flag() { return &g_abandon; }
 
 StopSignals::StopSignals(Mode mode) {

@@ -40,6 +40,11 @@ class StopRequested : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A study's (calibrate, sweep) guard: kTwoStage without MPI; kOneStage under mpirun, where the
+// worker ranks run the indentations and mpirun ends the ranks on its own signals
+// (docs/cluster.md), so a second signal here could abandon nothing.
+StopSignals::Mode study_stop_mode();
+
 // Whether a stop signal has come since the guard was made.
 inline bool stop_signalled() { return StopSignals::flag()->load(); }
 

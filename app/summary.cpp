@@ -1,6 +1,8 @@
 #include "app/summary.hpp"
 
+#include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 
 #include "calibrate/mpi/cluster.hpp"
@@ -66,6 +68,16 @@ void refuse_if_every_worker_lost(const std::string& backend, long lost_workers,
                            " of " + std::to_string(workers) +
                            "): the runs they had were not done; " + journal +
                            " keeps the runs that finished, and the same command resumes from it");
+}
+
+bool stopped_before_any_result(const char* command, const char* what, bool stopped,
+                               const std::string& journal) {
+  if (!stopped || std::filesystem::exists(journal)) return false;
+  std::fprintf(stderr,
+               "aggfit %s: stopped before any %s finished; no result written (the same command "
+               "starts again)\n",
+               command, what);
+  return true;
 }
 
 void write_backend(nlohmann::ordered_json& summary, const std::string& backend, long lost_workers,

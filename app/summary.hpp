@@ -45,6 +45,12 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
 void refuse_if_every_worker_lost(const std::string& backend, long lost_workers,
                                  const std::string& journal);
 
+// A study stopped before any run finished has nothing to summarize (`journal` was never
+// written): says so on stderr ("aggfit COMMAND: stopped before any WHAT finished") and is true,
+// so the command returns 130 without writing a result.
+bool stopped_before_any_result(const char* command, const char* what, bool stopped,
+                               const std::string& journal);
+
 // For a study's one-line summary: "" with the OpenMP backend, " of K MPI worker ranks" with MPI.
 std::string mpi_ranks_text(const std::string& backend);
 // A study's backend in its summary: "backend", and with MPI an "mpi" block (ranks, lost

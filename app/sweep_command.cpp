@@ -286,21 +286,15 @@ int run_sweep(const CommonOptions& o) {
               mpi::backend({o.worker_timeout}));
   std::fprintf(stderr, "aggfit sweep: %s design, %zu runs\n", config.text("sweep.design").c_str(),
                sweep.run_count());
-  sweep.set_abandon_flag(StopSignals::abandon_flag());  // as in calibrate: without MPI
-  std::optional<StopSignals> stop_signals(
-      std::in_place, mpi::size() > 1 ? StopSignals::kOneStage : StopSignals::kTwoStage);
+  sweep.set_abandon_flag(StopSignals::abandon_flag());
+  std::optional<StopSignals> stop_signals(std::in_place, study_stop_mode());
   Progress progress("sweep", static_cast<double>(sweep.run_count()), "runs", o.progress);
   const SweepResult r =
       sweep.run([&](long done, std::size_t) { progress.update(static_cast<double>(done)); });
   progress.finish();
   stop_signals.reset();
   refuse_if_every_worker_lost(r.backend, r.lost_workers, journal);
-  if (r.stopped && !std::filesystem::exists(journal)) {  // nothing finished: nothing to report
-    std::fprintf(stderr,
-                 "aggfit sweep: stopped before any run finished; no result written (the same "
-                 "command starts again)\n");
-    return 130;
-  }
+  if (stopped_before_any_result("sweep", "run", r.stopped, journal)) return 130;
 
   const std::string md = table_md(r);
   {

@@ -245,9 +245,8 @@ SeedRun Objective::run_seed(const Candidate& cand, std::size_t k) const {
     Config cs = c;
     cs.apply_override("aggregate.seed=" + std::to_string(seed));
     const IndentationSummary r = indent(cs, *aggregate(c, seed), abandon_);
-    if (r.status == RunStatus::kCancelled) {
+    if (r.status == RunStatus::kCancelled) {  // abandoned: nothing else to fill in
       s.cancelled = true;
-      s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return s;
     }
     if (!r.ok()) throw SimulationDiverged(r.reason);

@@ -241,7 +241,6 @@ void System::compute_forces() {
         max_ratio);
     // Bonds in summation order (by the ranks of their ends), four at a time.
     bool broke = false;
-    const bool bond_damping = bond_law_.params().damping_ratio > 0.0;  // else its loss is +0
     auto add_bond = [&](std::uint32_t b, const BondResult& r) AGGFIT_FORCE_INLINE {
       if (r.broken != BondBreakMode::kIntact) {
         break_bond(b, r);
@@ -249,7 +248,7 @@ void System::compute_forces() {
         return;
       }
       const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
-      if (bond_damping) losses_[i].bond_damping += r.load.damping_loss;
+      losses_[i].bond_damping += r.load.damping_loss;
       p.force[i] += r.load.force_i;
       p.torque[i] += r.load.torque_i;
       p.force[j] -= r.load.force_i;
