@@ -5,7 +5,10 @@
 // figures are statistics of a few dozen calibrations, documented in docs/calibration.md.
 //
 //   coverage [repetitions=12] [particles=60] [evaluations=24] [threads=2]
-//   [drivers=global+local,bayes]
+//   [drivers=global+local,bayes] [adaptive=0]
+//
+// adaptive > 3: calibration.adaptive_seeds.max (a candidate gets up to that many aggregates,
+// one at a time, while its objective's Monte-Carlo error is large); 0: three seeds each.
 #include <omp.h>
 
 #include <algorithm>
@@ -37,6 +40,11 @@ int main(int argc, char** argv) {
     std::string d;
     while (std::getline(in, d, ',')) drivers.push_back(d);
   }
+  const int adaptive = argc > 6 ? std::atoi(argv[6]) : 0;
+  if (adaptive != 0 && adaptive < 3) {
+    std::fprintf(stderr, "coverage: adaptive must be 0 (off) or at least 3, got %d\n", adaptive);
+    return 2;
+  }
   // The box: N in [4, 40], Nsf in [0.2, 2]; the truths are Sobol points of its inner half (in
   // log space), so no truth sits on a bound.
   const double lo[] = {4, 0.2}, hi[] = {40, 2};
@@ -50,6 +58,9 @@ int main(int argc, char** argv) {
       "    - {path: bond.strength_factor, lower: 4, upper: 40, scale: log}\n"
       "    - {path: bond.stiffness_factor, lower: 0.2, upper: 2, scale: log}\n"
       "  aggregate_seeds: 3\n"
+      "  adaptive_seeds: {max: " +
+      std::to_string(adaptive) +
+      "}\n"
       "  max_evaluations: " +
       std::to_string(evaluations) +
       "\n"
@@ -61,13 +72,15 @@ int main(int argc, char** argv) {
               static_cast<unsigned>(omp_get_num_procs()));
   std::printf(
       "model: random aggregates of %d particles, 50 nm; data: 5 aggregates (seeds 1000 + 10 r "
-      "...), fit on seeds 1-3; %d truths; %d evaluations per calibration\n",
-      particles, repetitions, evaluations);
+      "...), fit on seeds 1-3%s; %d truths; %d evaluations per calibration\n",
+      particles,
+      adaptive > 0 ? (" and up to seed " + std::to_string(adaptive) + " (adaptive)").c_str() : "",
+      repetitions, evaluations);
   const Design truths = sobol(repetitions, 2, 1);
   for (const std::string& driver : drivers) {
     std::vector<int> covered(2, 0), covered_linear(2, 0);
     std::vector<std::vector<double>> width(2);
-    std::vector<double> evals;
+    std::vector<double> evals, seeds;
     int done = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int r = 0; r < repetitions; ++r) {
@@ -87,6 +100,7 @@ int main(int argc, char** argv) {
       if (!res.found || res.parameters.size() != 2) continue;
       ++done;
       evals.push_back(static_cast<double>(res.simulated));
+      seeds.push_back(res.seeds_mean);
       std::printf("  %-12s truth N %.3g Nsf %.3g:", driver.c_str(), truth[0], truth[1]);
       for (int k = 0; k < 2; ++k) {
         const ParameterEstimate& e = res.parameters[static_cast<std::size_t>(k)];
@@ -98,7 +112,7 @@ int main(int argc, char** argv) {
         std::printf("  %.3g [%.3g, %.3g] (lin. [%.3g, %.3g])", e.value, e.ci_low, e.ci_high, ll,
                     lh);
       }
-      std::printf("\n");
+      std::printf("  seeds %.1f (optimum %zu)\n", res.seeds_mean, res.best_seeds);
       std::fflush(stdout);
     }
     const double wall =
@@ -106,10 +120,11 @@ int main(int argc, char** argv) {
     std::printf(
         "%s: %d calibrations in %.0f s; coverage of the 95 %% intervals: N %d/%d, Nsf %d/%d "
         "(linearized: N %d/%d, Nsf %d/%d); median width N %.2f, Nsf %.2f decades; median "
-        "simulated candidates %.0f\n",
+        "simulated %.0f (candidates; one-seed runs with adaptive seeds), seeds per candidate "
+        "%.1f\n",
         driver.c_str(), done, wall, covered[0], done, covered[1], done, covered_linear[0], done,
         covered_linear[1], done, quantile(width[0], 0.5), quantile(width[1], 0.5),
-        quantile(evals, 0.5));
+        quantile(evals, 0.5), quantile(seeds, 0.5));
   }
   return 0;
 }

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "engine/config/config.hpp"
 #include "engine/core/errors.hpp"
@@ -68,6 +71,20 @@ TEST(Schema, TheSimilarityTransformLeavesTheLayersSectionsAlone) {
   EXPECT_EQ(k.number("import.reference_depth"), 100e-9);
   EXPECT_EQ(k.number("synthetic.approach"), 30e-9);
   EXPECT_EQ(k.number("bond.radius"), 16.0 * c.number("bond.radius")) << "the model is scaled";
+}
+
+// Every config the repository ships loads against the full schema: a key renamed or removed in
+// the schema, or a value out of its range, fails here, not in a researcher's first run.
+TEST(Schema, EveryShippedConfigLoads) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(AGGFIT_SOURCE_DIR "/configs"))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 10u) << "the shipped configs were not found";
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.string());
+    EXPECT_NO_THROW(Config::from_file(f.string(), aggfit_schema()));
+  }
 }
 
 }  // namespace
