@@ -58,7 +58,7 @@ Config make_config(const py::object& source, const std::vector<std::string>& ove
   } else if (!source.is_none()) {
     throw py::type_error("Config(source): a dict, a path to a YAML file or None");
   }
-  for (const std::string& o : overrides) c.apply_override(o);
+  for (const std::string& o : overrides) c.apply_override(o, "aggfit.Config(overrides=...)");
   return c;
 }
 
@@ -237,12 +237,15 @@ PYBIND11_MODULE(aggfit, m) {
       .def(
           "__setitem__",
           [](Config& c, const std::string& key, const py::object& value) {
-            c.apply_override(key + "=" + yaml_of(value));
+            c.apply_override(key + "=" + yaml_of(value), "aggfit.Config");
           },
           py::arg("key"), py::arg("value"),
           "Sets a dotted key: a number (SI), or a string with a unit (\"400 nm\").")
       .def(
-          "set", [](Config& c, const std::string& assignment) { c.apply_override(assignment); },
+          "set",
+          [](Config& c, const std::string& assignment) {
+            c.apply_override(assignment, "aggfit.Config.set");
+          },
           py::arg("assignment"), "Applies \"dotted.key=value\".")
       .def("copy", [](const Config& c) { return c; })
       .def("to_yaml", &Config::to_yaml, "Every key with its SI value and unit, as YAML.")

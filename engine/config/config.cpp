@@ -50,9 +50,10 @@ std::string with_unit(double v, const Dimension& d) {
   return sym.empty() ? shortest(v) : shortest(v) + " " + sym;
 }
 
-// Where a YAML node came from, for messages: "file:12: " or "file: ".
-std::string where(const std::string& origin, const YAML::Node& node) {
-  if (origin.rfind("--set", 0) == 0) return origin + ": ";  // one line: no line numbers
+// Where a YAML node came from, for messages: "file:12: " or "file: "; an override is one line
+// and has no line numbers.
+std::string where(const std::string& origin, bool lines, const YAML::Node& node) {
+  if (!lines) return origin + ": ";
   const YAML::Mark m = node.Mark();
   if (m.line >= 0 && !m.is_null()) return origin + ":" + std::to_string(m.line + 1) + ": ";
   return origin + ": ";
@@ -68,8 +69,8 @@ class Merger {
  public:
   Merger(const std::string& origin, std::map<std::string, ConfigValue>& values,
          std::map<std::string, std::size_t>& sizes,
-         std::function<void(const SchemaNode&, const std::string&)> fill)
-      : origin_(origin), values_(values), sizes_(sizes), fill_(std::move(fill)) {}
+         std::function<void(const SchemaNode&, const std::string&)> fill, bool lines = true)
+      : origin_(origin), lines_(lines), values_(values), sizes_(sizes), fill_(std::move(fill)) {}
 
   void merge(const YAML::Node& n, const SchemaNode& s, const std::string& path) {
     switch (s.type) {
@@ -180,7 +181,7 @@ class Merger {
   }
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& msg) {
-    throw ConfigError(where(origin_, n) + path + ": " + msg);
+    throw ConfigError(where(origin_, lines_, n) + path + ": " + msg);
   }
 
   static std::string unknown_key_message(const SchemaNode& s, const std::string& key) {
@@ -194,6 +195,7 @@ class Merger {
 
  private:
   const std::string& origin_;
+  bool lines_;  // a file's nodes have line numbers; an override's do not
   std::map<std::string, ConfigValue>& values_;
   std::map<std::string, std::size_t>& sizes_;
   std::function<void(const SchemaNode&, const std::string&)> fill_;
@@ -331,11 +333,10 @@ void Config::merge_yaml(const std::string& text) {
   m.merge_section(doc, *root_, "");
 }
 
-void Config::apply_override(const std::string& assignment) {
-  const std::string origin = "--set " + assignment;
+void Config::apply_override(const std::string& assignment, const std::string& source) {
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set '" + assignment + "': expected dotted.key=value");
+    throw ConfigError(source + " '" + assignment + "': expected dotted.key=value");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   // Resolve the path in the schema, creating list items on append (index == size).
@@ -347,7 +348,7 @@ void Config::apply_override(const std::string& assignment) {
       std::size_t idx = 0;
       std::size_t& size = list_sizes_[walked];
       if (!parse_index(part, idx) || idx > size) {
-        throw ConfigError("--set: " + join(walked, part) + ": list index must be 0.." +
+        throw ConfigError(source + ": " + join(walked, part) + ": list index must be 0.." +
                           std::to_string(size) + " (" + std::to_string(size) + " appends an item)");
       }
       if (idx == size) {
@@ -361,7 +362,7 @@ void Config::apply_override(const std::string& assignment) {
     ends_at_item = false;
     const SchemaNode* c = node->type == SchemaNode::Type::kLeaf ? nullptr : node->child(part);
     if (!c)
-      throw ConfigError("--set: " + join(walked, part) + ": " +
+      throw ConfigError(source + ": " + join(walked, part) + ": " +
                         Merger::unknown_key_message(*node, part));
     node = c;
     walked = join(walked, part);
@@ -370,11 +371,12 @@ void Config::apply_override(const std::string& assignment) {
   try {
     value = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("--set: " + path + ": YAML syntax error in value: " + e.msg);
+    throw ConfigError(source + ": " + path + ": YAML syntax error in value: " + e.msg);
   }
-  const std::string set_origin = "--set";  // the Merger keeps a reference: it must outlive m
-  Merger m(set_origin, values_, list_sizes_,
-           [this](const SchemaNode& s, const std::string& p) { fill_defaults(s, p); });
+  // The Merger keeps a reference to source, which outlives it.
+  Merger m(
+      source, values_, list_sizes_,
+      [this](const SchemaNode& s, const std::string& p) { fill_defaults(s, p); }, false);
   if (ends_at_item) {
     // An item was addressed by index: the value is that item's section of keys.
     SchemaNode item = *node;

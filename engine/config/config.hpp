@@ -25,8 +25,9 @@ class Config {
   static Config from_yaml(const std::string& text, const std::string& origin,
                           const SchemaNode& root = engine_schema());
 
-  // Applies "dotted.key=value"; value is YAML ("400 nm", "[0, 0, -1]", "true").
-  void apply_override(const std::string& assignment);
+  // Applies "dotted.key=value"; value is YAML ("400 nm", "[0, 0, -1]", "true"). `source` names
+  // where the assignment came from in messages ("--set: bond.radius: must be positive").
+  void apply_override(const std::string& assignment, const std::string& source = "--set");
 
   double number(const std::string& path) const;
   std::int64_t integer(const std::string& path) const;

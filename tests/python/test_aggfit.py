@@ -79,7 +79,7 @@ class ConfigTest(unittest.TestCase):
         c = aggfit.Config(SMALL)
         with self.assertRaisesRegex(aggfit.ConfigError, "did you mean 'strength_factor'"):
             c["bond.strenght_factor"] = 3
-        with self.assertRaisesRegex(aggfit.ConfigError, "indentation.speed"):
+        with self.assertRaisesRegex(aggfit.ConfigError, "^aggfit.Config: indentation.speed"):
             c["indentation.speed"] = -1
         with self.assertRaisesRegex(aggfit.ConfigError, "nosuch"):
             aggfit.Config({"nosuch": {"key": 1}})

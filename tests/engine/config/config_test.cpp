@@ -20,10 +20,10 @@ std::string error_of(const std::string& yaml) {
   return "<no error>";
 }
 
-std::string override_error(const std::string& assignment) {
+std::string override_error(const std::string& assignment, const std::string& source = "--set") {
   try {
     Config c;
-    c.apply_override(assignment);
+    c.apply_override(assignment, source);
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -151,6 +151,11 @@ TEST(Config, OverrideErrorsNameTheKey) {
   EXPECT_EQ(override_error("simulate.walls.3.name=x"),
             "--set: simulate.walls.3: list index must be 0..0 (0 appends an item)");
   EXPECT_EQ(override_error("no_equals_sign"), "--set 'no_equals_sign': expected dotted.key=value");
+  // An override from elsewhere (the Python module's config[key] = value) names its source.
+  EXPECT_EQ(override_error("material.density=-5", "aggfit.Config"),
+            "aggfit.Config: material.density: -5: must be > 0");
+  EXPECT_EQ(override_error("material.sheer_modulus=1", "aggfit.Config"),
+            "aggfit.Config: material.sheer_modulus: unknown key (did you mean 'shear_modulus'?)");
 }
 
 TEST(Config, ResolvedYamlRoundTripsBitForBit) {
