@@ -11,18 +11,20 @@ endif()
 # Tests run optimized but with assertions on: RelWithDebInfo without NDEBUG.
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
 
-# The version every output records (engine/core/version.hpp), with the commit of a checkout.
-set(AGGFIT_VERSION_TEXT ${PROJECT_VERSION})
+# The version every output records (engine/core/version.hpp), with the commit of a checkout:
+# written at configure time and refreshed at every build (cmake/version.cmake).
 find_package(Git QUIET)
-if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE aggfit_commit
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE aggfit_git_result)
-  if(aggfit_git_result EQUAL 0 AND aggfit_commit)
-    set(AGGFIT_VERSION_TEXT "${PROJECT_VERSION} (git ${aggfit_commit})")
-  endif()
-endif()
-configure_file(cmake/version.cpp.in ${PROJECT_BINARY_DIR}/generated/version.cpp @ONLY)
+set(AGGFIT_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+set(AGGFIT_BINARY_DIR ${PROJECT_BINARY_DIR})
+set(AGGFIT_PROJECT_VERSION ${PROJECT_VERSION})
+set(AGGFIT_GIT "${GIT_EXECUTABLE}")
+include(cmake/version.cmake)
+add_custom_target(aggfit_version
+  COMMAND ${CMAKE_COMMAND} -DAGGFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DAGGFIT_BINARY_DIR=${PROJECT_BINARY_DIR} -DAGGFIT_PROJECT_VERSION=${PROJECT_VERSION}
+          "-DAGGFIT_GIT=${GIT_EXECUTABLE}" -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/version.cpp
+  VERBATIM)
 
 option(AGGFIT_WERROR "Treat warnings as errors" OFF)
 option(AGGFIT_BUILD_TESTS "Build the test suite" ON)

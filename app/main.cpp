@@ -11,6 +11,7 @@
 #include "calibrate/mpi/cluster.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/suggest.hpp"
+#include "engine/core/version.hpp"
 
 #ifndef AGGFIT_VERSION
 #define AGGFIT_VERSION "unknown"
@@ -105,7 +106,7 @@ int main(int argc, char** argv) {
   const aggfit::mpi::Session mpi_session(argc, argv);
   CLI::App app{"aggfit " AGGFIT_VERSION
                " - DEM calibration of nanostructured aggregates against nanoindentation"};
-  app.set_version_flag("--version", std::string("aggfit ") + AGGFIT_VERSION);
+  app.set_version_flag("--version", std::string("aggfit ") + aggfit::version());  // with the commit
   app.require_subcommand(1);
 
   aggfit::cli::CommonOptions simulate;

@@ -44,6 +44,7 @@ add_library(aggfit_engine STATIC
   analysis/force_analysis.cpp
   analysis/series_recorder.cpp
 )
+add_dependencies(aggfit_engine aggfit_version)  # generated/version.cpp, refreshed each build
 add_library(aggfit::engine ALIAS aggfit_engine)
 # Headers as #include "engine/...": the source tree, or include/aggfit once installed.
 target_include_directories(aggfit_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -16,6 +16,7 @@
 
 #include "calibrate/schema.hpp"
 #include "engine/config/config.hpp"
+#include "engine/core/version.hpp"
 #include "engine/io/hdf5_file.hpp"
 
 namespace aggfit::testing {
@@ -45,6 +46,12 @@ TEST(Cli, HelpAndVersion) {
   const CliRun version = aggfit("--version");
   EXPECT_EQ(version.code, 0);
   EXPECT_EQ(version.out.rfind("aggfit ", 0), 0u) << version.out;
+  // The version every output records, with the commit the binary was built from (refreshed at
+  // every build by cmake/version.cmake, not frozen at the last configure).
+  EXPECT_EQ(version.out, std::string("aggfit ") + aggfit::version() + "\n");
+  if (fs::exists(AGGFIT_SOURCE_DIR "/.git")) {
+    EXPECT_NE(version.out.find("(git "), std::string::npos) << version.out;
+  }
 }
 
 TEST(Cli, SimulateWritesSummaryResolvedConfigAndHdf5) {
