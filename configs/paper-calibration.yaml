@@ -1,7 +1,8 @@
 # Issue 21's paper-size calibration (bench/paper-calibration): N and Nsf of the paper's
 # 3300-particle aggregates (the configs/paper.yaml defaults: bond.create_gap 32 nm, 600 nm and
 # back) against five synthetic tests of paper aggregates the fit never sees (seeds 101-105,
-# truth N = 30, Nsf = 1: bonds break at about half the peak force, docs/table2.md). The
+# truth N = 20, Nsf = 0.7: bonds break at about a third of the peak force, docs/table2.md; off
+# the centre of the box, N = 30 and Nsf = 1, which the Sobol design samples first). The
 # calibration starts on three aggregates per candidate and adds seeds one at a time up to six
 # where its objective's Monte-Carlo error is large (MODEL.md §12a). Each indentation takes
 # 5-10 minutes of one core, so a full run is hours on 2 cores (docs/performance.md):
@@ -9,7 +10,8 @@
 #   bash bench/paper-calibration --minutes 60   # stop after an hour and project the rest
 bond:
   create_gap: 32 nm
-  strength_factor: 30     # the truth of the synthetic set (synthesize); the fit starts from the box
+  strength_factor: 20     # the truth of the synthetic set (synthesize); the fit searches the box
+  stiffness_factor: 0.7
 import:
   normalization: fixed-reference
 synthetic:
