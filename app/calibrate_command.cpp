@@ -201,10 +201,12 @@ int run_calibrate(const CommonOptions& o) {
   if (fn) fm /= static_cast<double>(fn);
   for (double f : r.fresh_objective)
     if (std::isfinite(f)) fs += (f - fm) * (f - fm);
-  j["fresh_seeds"] = {{"seeds", r.fresh_seeds},
-                      {"objective", r.fresh_objective},
-                      {"mean", fn ? num(fm) : nullptr},
-                      {"sd", fn > 1 ? num(std::sqrt(fs / static_cast<double>(fn - 1))) : nullptr}};
+  j["fresh_seeds"] = {
+      {"seeds", r.fresh_seeds},
+      {"objective", r.fresh_objective},
+      {"mean", fn ? num(fm) : nullptr},
+      {"sd", fn > 1 ? num(std::sqrt(fs / static_cast<double>(fn - 1))) : nullptr},
+      {"together", std::isfinite(r.fresh_together) ? num(r.fresh_together) : nullptr}};
   nlohmann::ordered_json profiles = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < space.size() && k < r.profile_x.size(); ++k) {
     nlohmann::ordered_json obj = nlohmann::ordered_json::array();
@@ -247,8 +249,11 @@ int run_calibrate(const CommonOptions& o) {
                   e.ci_low, e.ci_high, e.undetermined ? "  UNDETERMINED (the search range)" : "",
                   e.at_bound ? "  AT BOUND" : "");
     std::printf("  objective %.5g", r.objective);
-    if (fn)
-      std::printf("; on %zu fresh aggregate seeds %.4g +- %.2g", fn, fm,
+    if (std::isfinite(r.fresh_together))
+      std::printf("; on %zu fresh aggregate seeds together %.5g (one by one %.4g +- %.2g)", fn,
+                  r.fresh_together, fm, fn > 1 ? std::sqrt(fs / static_cast<double>(fn - 1)) : 0.0);
+    else if (fn)
+      std::printf("; on %zu fresh aggregate seed%s %.4g +- %.2g", fn, fn > 1 ? "s" : "", fm,
                   fn > 1 ? std::sqrt(fs / static_cast<double>(fn - 1)) : 0.0);
     std::printf("\n");
     for (const auto& f : r.flags) std::printf("  flag: %s\n", f.c_str());

@@ -248,12 +248,29 @@ CalibrationResult Calibration::run(
         res.fresh_objective.push_back(f);
       }
     }
+    // The fresh seeds together: the optimum scored on them as the fit scores its own seeds
+    // (their mean curve, spread and broken share), the statistic the fitted objective is, so
+    // the two compare like with like; one by one each is a one-seed candidate.
+    if (res.fresh_seeds.size() >= 2) {
+      std::vector<SeedRun> runs;
+      for (std::size_t b = 0; b < batch.size(); ++b)
+        if (batch[b].phase == "fresh-seed")
+          runs.push_back(Objective::seed_run_of(extra[b], objective_->target().grid.size()));
+      const Candidate together{res.best_candidate.x, res.fresh_seeds, "fresh-seed", {4, -1, 0, 0}};
+      const Evaluation e = objective_->combine(together, runs);
+      if (e.ok()) res.fresh_together = e.objective;
+    }
+    // One by one, each fresh seed's residuals are scaled by the measured SD alone, which is
+    // what the widening of the intervals below assumes; the flag compares like with like.
     double fresh = 0;
     int fresh_n = 0;
     for (double f : res.fresh_objective)
       if (std::isfinite(f)) fresh += f, ++fresh_n;
-    if (fresh_n > 0 && fresh / fresh_n > 2.0 * d.objective + 1e-12)
-      res.flags.push_back("on fresh aggregate seeds the objective is " + fmt(fresh / fresh_n) +
+    const double fresh_compared = std::isfinite(res.fresh_together) ? res.fresh_together
+                                  : fresh_n > 0                     ? fresh / fresh_n
+                                                                    : 0.0;
+    if (fresh_n > 0 && fresh_compared > 2.0 * d.objective + 1e-12)
+      res.flags.push_back("on fresh aggregate seeds the objective is " + fmt(fresh_compared) +
                           ", against " + fmt(d.objective) +
                           " on the fitted seeds: the fit depends on the aggregate "
                           "realization (raise calibration.aggregate_seeds)");

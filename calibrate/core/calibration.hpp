@@ -78,7 +78,10 @@ struct CalibrationResult {
   // Per parameter: physical values and objectives along the 1-D profile.
   std::vector<std::vector<double>> profile_x, profile_objective;
   std::vector<std::int64_t> fresh_seeds;
-  std::vector<double> fresh_objective;
+  std::vector<double> fresh_objective;  // one by one
+  // The optimum on all the fresh seeds together, scored as the fitted candidate is (NaN with
+  // fewer than two fresh seeds or if one failed).
+  double fresh_together = std::numeric_limits<double>::quiet_NaN();
   int evaluations = 0;  // requested by the driver
   // Aggregate seeds per evaluated candidate (all phases but the fresh seeds): with adaptive
   // seeds they differ; min, mean, max, and those of the best candidate.

@@ -54,6 +54,10 @@ SchemaNode calibration_schema_section() {
                              "population: measured and simulated sets compared as samples, "
                              "both spreads counted (MODEL.md §12a); mean: the simulated mean "
                              "against the measured one"),
+                      choice("curve_variance", "welch", {"welch", "measured"},
+                             "population: the variance of the two means' difference; welch: "
+                             "s_m^2/M + s_s^2/K with the seeds' SD; measured: the measured SD for "
+                             "both samples, s_m^2 (1/M + 1/K) (docs/calibration.md)"),
                       number("loading_weight", dim::kNone, 1.0, Rule::nonnegative(),
                              "weight of the loading branch (balanced by point count)"),
                       number("unloading_weight", dim::kNone, 1.0, Rule::nonnegative(),

@@ -130,6 +130,7 @@ ObjectiveOptions ObjectiveOptions::from_config(const Config& c) {
   o.breakage_weight = c.number(p + "breakage_weight");
   o.fmax_weight = c.number(p + "fmax_weight");
   o.model = c.text(p + "model");
+  o.curve_variance = c.text(p + "curve_variance");
   o.spread_weight = c.number(p + "spread_weight");
   o.broken_share_weight = c.number(p + "broken_share_weight");
   o.seeds = static_cast<std::size_t>(c.integer("calibration.aggregate_seeds"));
@@ -366,14 +367,18 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
   const double M = static_cast<double>(std::max<std::size_t>(1, target_.curves()));
   const double K = static_cast<double>(std::max<std::size_t>(1, seed_count));
   // The difference of two means (M measured curves, K simulated) has the variance
-  // s_m^2 / M + s_s^2 / K (Welch). The population model estimates s_s from the seeds where
-  // there are two; the mean model (and one seed) takes the measured s_m for both sides.
+  // s_m^2 / M + s_s^2 / K (Welch), s_s estimated from the seeds where there are two
+  // (curve_variance: welch); or s^2 (1/M + 1/K) if both sides are drawn from one population of
+  // SD s, taken as the measured s_m, which the candidate cannot change by scattering more
+  // (curve_variance: measured; its scatter is compared by the spread residuals below). The
+  // mean model and one seed take s_m for both sides.
   const bool population = o_.population() && target_.curves() > 0;
   const bool sim_spread = population && seed_count >= 2 && e.curve_sd.size() == 2 * G;
+  const bool welch_scale = sim_spread && o_.welch();
   const double mean_factor = std::sqrt(1.0 / M + 1.0 / K);
   auto welch = [&](double measured, double simulated, double floor) {
     const double sm = std::max(valid(measured) ? measured : 0.0, floor);
-    if (!sim_spread) return sm * mean_factor;
+    if (!welch_scale) return sm * mean_factor;
     const double ss = std::max(valid(simulated) ? simulated : 0.0, floor);
     return std::sqrt(sm * sm / M + ss * ss / K);
   };
@@ -397,7 +402,7 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
       if (!fitted(unloading, g)) continue;
       double scale = 1.0;
       if (scaled_by_sd_)
-        scale = welch(count[g] >= 2 ? sd_v[g] : 0.0, sim_spread ? e.curve_sd[offset + g] : 0.0,
+        scale = welch(count[g] >= 2 ? sd_v[g] : 0.0, welch_scale ? e.curve_sd[offset + g] : 0.0,
                       o_.sd_floor);
       e.residuals.push_back(w * (e.curve[offset + g] - mean_v[g]) / scale);
     }

@@ -24,10 +24,17 @@ struct Aggregate;
 
 struct ObjectiveOptions {
   // "population" (MODEL.md §12a, docs/calibration.md): the measured and simulated sets are two
-  // samples of populations, compared with both sides' spreads (Welch), their spreads compared
-  // too, and the share of curves that broke; "mean": the simulated mean against the measured
-  // one with the measured spread on both sides (before version 0.11).
+  // samples of populations, compared point by point, their spreads compared too, and the share
+  // of curves that broke; "mean": the simulated mean against the measured one with the measured
+  // spread on both sides (before version 0.11).
   std::string model = "population";
+  // The variance of the difference of the two means (population model): "welch",
+  // s_m^2/M + s_s^2/K with the seeds' own SD s_s; "measured", the measured SD for both
+  // samples, s_m^2 (1/M + 1/K): the variance under the hypothesis that both are drawn from one
+  // population, estimated where it does not depend on the candidate, so that a candidate
+  // cannot lower its residuals by scattering more, as it can with Welch's (docs/calibration.md,
+  // "Which variance": on the README demo it did not do better, so it is not the default).
+  std::string curve_variance = "welch";
   double loading_weight = 1, unloading_weight = 1;
   bool use_sd = true;
   double sd_floor = 0.01;
@@ -40,6 +47,7 @@ struct ObjectiveOptions {
   std::size_t max_seeds = 0;
   double se_tolerance = 1.0, se_relative = 0.05;
   bool population() const { return model == "population"; }
+  bool welch() const { return curve_variance == "welch"; }
   bool adaptive() const { return max_seeds > seeds; }
   static ObjectiveOptions from_config(const Config& c);
 };

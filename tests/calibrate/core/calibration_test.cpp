@@ -136,6 +136,14 @@ TEST(Calibration, OtherSeedTruthInsideTheIntervalOrFlagged) {
     EXPECT_TRUE((truth[k] >= e.ci_low && truth[k] <= e.ci_high) || flagged)
         << e.path << " = " << e.value << " [" << e.ci_low << ", " << e.ci_high << "]";
   }
+  // The fresh seeds together are scored as the fit scores its own: bitwise the optimum run on
+  // both fresh seeds as one candidate.
+  ASSERT_EQ(r.fresh_seeds.size(), 2u);
+  ASSERT_EQ(r.fresh_objective.size(), 2u);
+  const Evaluation together =
+      cal.objective().evaluate({r.best_candidate.x, r.fresh_seeds, "fresh-seed", {4, -1, 0, 0}});
+  ASSERT_TRUE(together.ok());
+  EXPECT_EQ(r.fresh_together, together.objective);
 }
 
 // The small, fast problem for the mechanics (resume, threads, failures): 60 particles, one
@@ -473,12 +481,13 @@ TEST(Objective, ResidualsByHandAndPointsFewCurvesReach) {
 }
 
 TEST(Objective, PopulationResidualsAreWelchsTwoSampleStatisticsByHand) {
-  // MODEL.md §12a, docs/calibration.md: M = 5 measured curves against K = 3 seeds. A point's
-  // residual is the difference of the means over sqrt(s_m^2 / M + s_s^2 / K); the share of
-  // curves that broke is a two-sample binomial comparison; each branch's spread enters as
-  // log(RMS SD simulated / RMS SD measured) over its standard error.
+  // MODEL.md §12a, docs/calibration.md, curve_variance: welch: M = 5 measured curves against
+  // K = 3 seeds. A point's residual is the difference of the means over sqrt(s_m^2 / M +
+  // s_s^2 / K); the share of curves that broke is a two-sample binomial comparison; each
+  // branch's spread enters as log(RMS SD simulated / RMS SD measured) over its standard error.
   Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
   c.apply_override("calibration.aggregate_seeds=3");
+  c.apply_override("calibration.objective.curve_variance=welch");
   const MeasuredTarget t = population_target();
   const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
   // 6 points, the broken share, two spreads.
@@ -531,6 +540,61 @@ TEST(Objective, PopulationResidualsAreWelchsTwoSampleStatisticsByHand) {
   EXPECT_FALSE(o.scorable(old, 3));
   EXPECT_TRUE(o.scorable(old, 1));
   EXPECT_TRUE(o.scorable(e, 3));
+}
+
+TEST(Objective, TheMeasuredVarianceCannotBeLoweredByScattering) {
+  // curve_variance: measured: a point's residual is the difference of the means
+  // over s_m sqrt(1/M + 1/K), whatever the seeds' own spread, which only the spread residuals
+  // see. So the objective is smallest where the seeds scatter as the measured curves do, while
+  // Welch's statistic rewards a candidate that scatters more than they (its curve term falls
+  // with the seeds' SD faster than its one spread residual per branch grows): the bias that
+  // lets a candidate at its seeds' breakage threshold look better (docs/calibration.md).
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.aggregate_seeds=3");
+  c.apply_override("calibration.objective.curve_variance=measured");
+  const MeasuredTarget t = population_target();
+  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  ASSERT_FALSE(o.options().welch());
+  ASSERT_EQ(o.residual_count(), 9u);
+  Evaluation e;
+  e.curve = {0.0, 0.6, 0.9, 0.0, 0.2, 1.0};  // loading off by 0.1 at 0.5, where s_m = 0.1
+  e.curve_sd = {0.2, 0.2, 0.2, 0.05, 0.005, 0.05};
+  e.features.assign(kFeatureCount, 0.0);
+  e.features[kBrokenShare] = 1.0 / 3.0;
+  o.score(e, 3);
+  const double M = 5, K = 3;
+  EXPECT_TRUE(IsClose(e.residuals[1], 0.1 / (0.1 * std::sqrt(1 / M + 1 / K)), 1e-12));
+  Evaluation wide = e;
+  for (double& v : wide.curve_sd) v *= 4.0;
+  o.score(wide, 3);
+  EXPECT_EQ(wide.residuals[1], e.residuals[1]);
+  EXPECT_GT(std::fabs(wide.residuals[7]), std::fabs(e.residuals[7]));
+
+  // The objective against the seeds' spread, s_s = k s_m on every point, the means off by
+  // s_m everywhere: its minimum is at k = 1 with the measured variance, beyond it with Welch's.
+  auto objective_at = [&](const Objective& obj, double k) {
+    Evaluation x;
+    x.curve.resize(6);
+    x.curve_sd.resize(6);
+    const std::vector<double> measured = {t.loading[0],   t.loading[1],   t.loading[2],
+                                          t.unloading[0], t.unloading[1], t.unloading[2]};
+    const std::vector<double> sd = {t.loading_sd[0],   t.loading_sd[1],   t.loading_sd[2],
+                                    t.unloading_sd[0], t.unloading_sd[1], t.unloading_sd[2]};
+    for (std::size_t g = 0; g < 6; ++g) {
+      const double s_m = std::max(sd[g], 0.01);
+      x.curve[g] = measured[g] + s_m;
+      x.curve_sd[g] = k * s_m;
+    }
+    x.features.assign(kFeatureCount, 0.0);
+    x.features[kBrokenShare] = 0.4;
+    obj.score(x, 3);
+    return x.objective;
+  };
+  EXPECT_LT(objective_at(o, 1.0), objective_at(o, 0.5));
+  EXPECT_LT(objective_at(o, 1.0), objective_at(o, 2.0));
+  c.apply_override("calibration.objective.curve_variance=welch");
+  const Objective w(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  EXPECT_GT(objective_at(w, 1.0), objective_at(w, 2.0));
 }
 
 TEST(Objective, TwoSetsThatNeverBreakCompareAsEqual) {
