@@ -5,10 +5,11 @@
 // figures are statistics of a few dozen calibrations, documented in docs/calibration.md.
 //
 //   coverage [repetitions=12] [particles=60] [evaluations=24] [threads=2]
-//   [drivers=global+local,bayes] [adaptive=0]
+//   [drivers=global+local,bayes] [adaptive=0] [variance=welch]
 //
 // adaptive > 3: calibration.adaptive_seeds.max (a candidate gets up to that many aggregates,
 // one at a time, while its objective's Monte-Carlo error is large); 0: three seeds each.
+// variance: calibration.objective.curve_variance (welch or measured).
 #include <omp.h>
 
 #include <algorithm>
@@ -45,6 +46,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "coverage: adaptive must be 0 (off) or at least 3, got %d\n", adaptive);
     return 2;
   }
+  const std::string variance = argc > 7 ? argv[7] : "welch";
+  if (variance != "welch" && variance != "measured") {
+    std::fprintf(stderr, "coverage: variance must be welch or measured, got %s\n",
+                 variance.c_str());
+    return 2;
+  }
   // The box: N in [4, 40], Nsf in [0.2, 2]; the truths are Sobol points of its inner half (in
   // log space), so no truth sits on a bound.
   const double lo[] = {4, 0.2}, hi[] = {40, 2};
@@ -64,6 +71,9 @@ int main(int argc, char** argv) {
       "  max_evaluations: " +
       std::to_string(evaluations) +
       "\n"
+      "  objective: {curve_variance: " +
+      variance +
+      "}\n"
       "  profile_points: 0\n"
       "  fresh_seeds: 0\n"
       "  global: {points: " +
@@ -72,10 +82,10 @@ int main(int argc, char** argv) {
               static_cast<unsigned>(omp_get_num_procs()));
   std::printf(
       "model: random aggregates of %d particles, 50 nm; data: 5 aggregates (seeds 1000 + 10 r "
-      "...), fit on seeds 1-3%s; %d truths; %d evaluations per calibration\n",
+      "...), fit on seeds 1-3%s; %d truths; %d evaluations per calibration; curve variance %s\n",
       particles,
       adaptive > 0 ? (" and up to seed " + std::to_string(adaptive) + " (adaptive)").c_str() : "",
-      repetitions, evaluations);
+      repetitions, evaluations, variance.c_str());
   const Design truths = sobol(repetitions, 2, 1);
   for (const std::string& driver : drivers) {
     std::vector<int> covered(2, 0), covered_linear(2, 0);
