@@ -3,6 +3,7 @@
 
     python3 scripts/table2_shape.py out/table2 [--reference 1] [--paper-scale S]
     python3 scripts/table2_shape.py DIR DIR [DIR ...] [--reference 1] [--paper-scale S]
+    python3 scripts/table2_shape.py --realizations CSV [DIR ...] [--reference 1] [--paper-scale S]
 
 Reads DIR/summary.json of `aggfit sweep configs/table2-sweep.yaml -o DIR` (standard library
 only). Prints one row per strength N with the absolute features and MODEL.md §6a's checks of
@@ -18,8 +19,11 @@ and 3), the population (MODEL.md §12a) instead: at the strengths every realizat
 breakage force over each realization's own reference F_max and its mean over the realizations
 that broke, the median of Ep/Eel (it spans decades), the mean and SD of n/n0, and the shape
 checks read on those: the log-log slope of the mean breakage force, the monotonicity of the
-median Ep/Eel and of the mean n/n0.
+median Ep/Eel and of the mean n/n0. --realizations CSV adds realizations whose directories
+are gone, one set of rows per seed (data/table2/realizations.csv: seed, N, F_max and F_b in
+uN, Ep/Eel, n/n0, KE/W max), to those of the directories.
 """
+import csv
 import json
 import math
 import sys
@@ -95,14 +99,35 @@ def read_rows(directory):
     return rows
 
 
+def read_realizations(path):
+    """Rows per seed from a CSV (comment lines start with #), as read_rows gives them."""
+    sets = {}
+    with open(path, newline="") as f:
+        lines = [line for line in f if not line.startswith("#")]
+    for k, rec in enumerate(csv.DictReader(lines), 2):
+        try:
+            fb = rec["F_b_uN"].strip()
+            sets.setdefault(rec["seed"], {})[float(rec["N"])] = {
+                "F_max": float(rec["F_max_uN"]) * 1e-6,
+                "breakage_force": float(fb) * 1e-6 if fb else float("nan"),
+                "Ep_over_Eel": float(rec["Ep_over_Eel"]),
+                "intact_bond_fraction": float(rec["n_over_n0"]),
+                "kinetic_to_work_max": float(rec["KE_over_W_max"]),
+            }
+        except (KeyError, TypeError, ValueError) as e:
+            sys.exit(f"{path}: data row {k}: {e}")
+    return [(f"{path} (seed {seed})", rows) for seed, rows in sets.items()]
+
+
 def median(values):
     v = sorted(values)
     return v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
 
 
-def population(directories, reference, scale):
-    """Table 2 over realizations: one sweep directory per aggregate."""
-    sets = [read_rows(d) for d in directories]
+def population(named_sets, reference, scale):
+    """Table 2 over realizations: (name, rows) per aggregate."""
+    directories = [d for d, _ in named_sets]
+    sets = [rows for _, rows in named_sets]
     for d, rows in zip(directories, sets):
         if reference not in rows:
             sys.exit(f"{d}/summary.json: no row at the reference N = {fmt(reference)}")
@@ -157,17 +182,21 @@ def population(directories, reference, scale):
 
 
 def main(argv):
+    options = ("--reference", "--paper-scale", "--realizations")
     directories = [a for i, a in enumerate(argv[1:], 1)
-                   if not a.startswith("--") and argv[i - 1] not in ("--reference", "--paper-scale")]
-    if not directories:
-        sys.exit("usage: table2_shape.py SWEEP_DIR [SWEEP_DIR ...] [--reference N] "
-                 "[--paper-scale S]")
+                   if not a.startswith("--") and argv[i - 1] not in options]
+    named = [(d, read_rows(d)) for d in directories]
+    if "--realizations" in argv:
+        named = read_realizations(argv[argv.index("--realizations") + 1]) + named
+    if not named:
+        sys.exit("usage: table2_shape.py SWEEP_DIR [SWEEP_DIR ...] [--realizations CSV] "
+                 "[--reference N] [--paper-scale S]")
     reference = float(argv[argv.index("--reference") + 1]) if "--reference" in argv else 1.0
     scale = float(argv[argv.index("--paper-scale") + 1]) if "--paper-scale" in argv else 1.0
-    if len(directories) > 1:
-        population(directories, reference, scale)
+    if len(named) > 1:
+        population(named, reference, scale)
         return
-    rows = read_rows(directories[0])
+    rows = named[0][1]
     ns = sorted(rows, reverse=True)  # strongest first
     ref = rows[reference]
     if "--paper-scale" in argv:
