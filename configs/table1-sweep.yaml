@@ -2,7 +2,8 @@
 # the others at the defaults: bond radius, Hamaker constant (the Table 1 values 0.01 ... 10,000
 # of the paper's scaled system in physical units, A_H scaling with s^4: MODEL.md §7), the
 # eleven Table 2 strengths and the bond stiffness proportionality. 33 indentations of the
-# 3300-particle aggregate: about 20 minutes on 2 cores.
+# 3300-particle aggregate: about 8 hours on 2 cores with the quasi-static test at its shipped
+# defaults (docs/sweeps.md; it took 20 minutes before step 10).
 #   aggfit sweep configs/table1-sweep.yaml -o out/table1
 sweep:
   design: one-at-a-time
