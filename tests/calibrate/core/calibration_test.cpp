@@ -480,16 +480,22 @@ TEST(Objective, ResidualsByHandAndPointsFewCurvesReach) {
   EXPECT_TRUE(o.scaled_by_sd());
 }
 
+// The small problem's population objective on three seeds against population_target(), the
+// curve residuals scaled by `curve_variance` (welch or measured).
+Objective three_seed_objective(const std::string& curve_variance) {
+  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
+  c.apply_override("calibration.aggregate_seeds=3");
+  c.apply_override("calibration.objective.curve_variance=" + curve_variance);
+  return Objective(c, ParameterSpace::from_config(c), population_target(),
+                   ObjectiveOptions::from_config(c));
+}
+
 TEST(Objective, PopulationResidualsAreWelchsTwoSampleStatisticsByHand) {
   // MODEL.md §12a, docs/calibration.md, curve_variance: welch: M = 5 measured curves against
   // K = 3 seeds. A point's residual is the difference of the means over sqrt(s_m^2 / M +
   // s_s^2 / K); the share of curves that broke is a two-sample binomial comparison; each
   // branch's spread enters as log(RMS SD simulated / RMS SD measured) over its standard error.
-  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
-  c.apply_override("calibration.aggregate_seeds=3");
-  c.apply_override("calibration.objective.curve_variance=welch");
-  const MeasuredTarget t = population_target();
-  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  const Objective o = three_seed_objective("welch");
   // 6 points, the broken share, two spreads.
   ASSERT_EQ(o.residual_count(), 9u);
   Evaluation e;
@@ -549,11 +555,8 @@ TEST(Objective, TheMeasuredVarianceCannotBeLoweredByScattering) {
   // Welch's statistic rewards a candidate that scatters more than they (its curve term falls
   // with the seeds' SD faster than its one spread residual per branch grows): the bias that
   // lets a candidate at its seeds' breakage threshold look better (docs/calibration.md).
-  Config c = Config::from_yaml(kSmall, "small.yaml", aggfit_schema());
-  c.apply_override("calibration.aggregate_seeds=3");
-  c.apply_override("calibration.objective.curve_variance=measured");
   const MeasuredTarget t = population_target();
-  const Objective o(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  const Objective o = three_seed_objective("measured");
   ASSERT_FALSE(o.options().welch());
   ASSERT_EQ(o.residual_count(), 9u);
   Evaluation e;
@@ -592,8 +595,7 @@ TEST(Objective, TheMeasuredVarianceCannotBeLoweredByScattering) {
   };
   EXPECT_LT(objective_at(o, 1.0), objective_at(o, 0.5));
   EXPECT_LT(objective_at(o, 1.0), objective_at(o, 2.0));
-  c.apply_override("calibration.objective.curve_variance=welch");
-  const Objective w(c, ParameterSpace::from_config(c), t, ObjectiveOptions::from_config(c));
+  const Objective w = three_seed_objective("welch");
   EXPECT_GT(objective_at(w, 1.0), objective_at(w, 2.0));
 }
 
