@@ -201,11 +201,12 @@ int run_calibrate(const CommonOptions& o) {
   if (fn) fm /= static_cast<double>(fn);
   for (double f : r.fresh_objective)
     if (std::isfinite(f)) fs += (f - fm) * (f - fm);
+  const double fresh_sd = fn > 1 ? std::sqrt(fs / static_cast<double>(fn - 1)) : 0.0;
   j["fresh_seeds"] = {
       {"seeds", r.fresh_seeds},
       {"objective", r.fresh_objective},
       {"mean", fn ? num(fm) : nullptr},
-      {"sd", fn > 1 ? num(std::sqrt(fs / static_cast<double>(fn - 1))) : nullptr},
+      {"sd", fn > 1 ? num(fresh_sd) : nullptr},
       {"together", std::isfinite(r.fresh_together) ? num(r.fresh_together) : nullptr}};
   nlohmann::ordered_json profiles = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < space.size() && k < r.profile_x.size(); ++k) {
@@ -251,10 +252,10 @@ int run_calibrate(const CommonOptions& o) {
     std::printf("  objective %.5g", r.objective);
     if (std::isfinite(r.fresh_together))
       std::printf("; on %zu fresh aggregate seeds together %.5g (one by one %.4g +- %.2g)", fn,
-                  r.fresh_together, fm, fn > 1 ? std::sqrt(fs / static_cast<double>(fn - 1)) : 0.0);
+                  r.fresh_together, fm, fresh_sd);
     else if (fn)
       std::printf("; on %zu fresh aggregate seed%s %.4g +- %.2g", fn, fn > 1 ? "s" : "", fm,
-                  fn > 1 ? std::sqrt(fs / static_cast<double>(fn - 1)) : 0.0);
+                  fresh_sd);
     std::printf("\n");
     for (const auto& f : r.flags) std::printf("  flag: %s\n", f.c_str());
     std::printf("  report: %s/report.html; calibrated set: %s/calibrated.yaml\n", o.output.c_str(),

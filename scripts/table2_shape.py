@@ -130,7 +130,7 @@ def population(named_sets, reference, scale):
     sets = [rows for _, rows in named_sets]
     for d, rows in zip(directories, sets):
         if reference not in rows:
-            sys.exit(f"{d}/summary.json: no row at the reference N = {fmt(reference)}")
+            sys.exit(f"{d}: no row at the reference N = {fmt(reference)}")
     ns = sorted(set.intersection(*(set(r) for r in sets)), reverse=True)
     k = len(sets)
     print(f"Over {k} realizations ({', '.join(directories)}), at the {len(ns)} strengths all "

@@ -376,7 +376,7 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
   const bool sim_spread = population && seed_count >= 2 && e.curve_sd.size() == 2 * G;
   const bool welch_scale = sim_spread && o_.welch();
   const double mean_factor = std::sqrt(1.0 / M + 1.0 / K);
-  auto welch = [&](double measured, double simulated, double floor) {
+  auto mean_scale = [&](double measured, double simulated, double floor) {
     const double sm = std::max(valid(measured) ? measured : 0.0, floor);
     if (!welch_scale) return sm * mean_factor;
     const double ss = std::max(valid(simulated) ? simulated : 0.0, floor);
@@ -402,8 +402,8 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
       if (!fitted(unloading, g)) continue;
       double scale = 1.0;
       if (scaled_by_sd_)
-        scale = welch(count[g] >= 2 ? sd_v[g] : 0.0, welch_scale ? e.curve_sd[offset + g] : 0.0,
-                      o_.sd_floor);
+        scale = mean_scale(count[g] >= 2 ? sd_v[g] : 0.0,
+                           welch_scale ? e.curve_sd[offset + g] : 0.0, o_.sd_floor);
       e.residuals.push_back(w * (e.curve[offset + g] - mean_v[g]) / scale);
     }
   };
@@ -412,7 +412,7 @@ void Objective::score(Evaluation& e, std::size_t seed_count) const {
   auto feature = [&](double w, double sim, double meas, double spread, double sim_sd,
                      double floor) {
     if (w <= 0) return;
-    const double scale = scaled_by_sd_ ? welch(spread, sim_sd, floor) : floor;
+    const double scale = scaled_by_sd_ ? mean_scale(spread, sim_sd, floor) : floor;
     e.residuals.push_back(std::sqrt(w) * (sim - meas) / scale);
   };
   const std::vector<double>& f = e.features;
