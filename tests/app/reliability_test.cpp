@@ -330,8 +330,20 @@ TEST(Reliability, KilledRunsLeaveReadableFilesAndTheNextRunCleansUp) {
   }
 }
 
-// Runs `aggfit ARGS` with stderr to `err`, sends SIGINT once `ready()` (polled every 50 ms,
-// at most 60 s) and returns the exit status as waitpid gives it.
+// Whether process `pid` has a handler for SIGINT (the SigCgt mask of /proc/PID/status): a
+// signal sent before aggfit installs its stop handler ends it by the default action, which on a
+// loaded machine can be seconds after the fork.
+bool catches_sigint(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("SigCgt:", 0) == 0)
+      return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1u;
+  return false;
+}
+
+// Runs `aggfit ARGS` with stderr to `err`, sends SIGINT once `ready()` and aggfit catches the
+// signal (polled every 50 ms, at most 60 s) and returns the exit status as waitpid gives it.
 int interrupted(const std::string& args, const fs::path& err, const std::function<bool()>& ready) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -340,7 +352,7 @@ int interrupted(const std::string& args, const fs::path& err, const std::functio
     execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  for (int k = 0; k < 1200 && !ready(); ++k) usleep(50000);
+  for (int k = 0; k < 1200 && !(ready() && catches_sigint(pid)); ++k) usleep(50000);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
