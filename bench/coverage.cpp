@@ -5,11 +5,14 @@
 // figures are statistics of a few dozen calibrations, documented in docs/calibration.md.
 //
 //   coverage [repetitions=12] [particles=60] [evaluations=24] [threads=2]
-//   [drivers=global+local,bayes] [adaptive=0] [variance=welch]
+//   [drivers=global+local,bayes] [adaptive=0] [variance=welch] [fresh=0]
 //
 // adaptive > 3: calibration.adaptive_seeds.max (a candidate gets up to that many aggregates,
 // one at a time, while its objective's Monte-Carlo error is large); 0: three seeds each.
 // variance: calibration.objective.curve_variance (welch or measured).
+// fresh: calibration.fresh_seeds, the aggregates the optimum is re-run on; their objective
+// widens the intervals where it is larger than the fit's (the schema's default is 3; 0 keeps
+// the studies of sessions 12-16 reproducible).
 #include <omp.h>
 
 #include <algorithm>
@@ -52,6 +55,11 @@ int main(int argc, char** argv) {
                  variance.c_str());
     return 2;
   }
+  const int fresh = argc > 8 ? std::atoi(argv[8]) : 0;
+  if (fresh < 0) {
+    std::fprintf(stderr, "coverage: fresh must be at least 0, got %d\n", fresh);
+    return 2;
+  }
   // The box: N in [4, 40], Nsf in [0.2, 2]; the truths are Sobol points of its inner half (in
   // log space), so no truth sits on a bound.
   const double lo[] = {4, 0.2}, hi[] = {40, 2};
@@ -75,17 +83,20 @@ int main(int argc, char** argv) {
       variance +
       "}\n"
       "  profile_points: 0\n"
-      "  fresh_seeds: 0\n"
+      "  fresh_seeds: " +
+      std::to_string(fresh) +
+      "\n"
       "  global: {points: " +
       std::to_string(std::max(4, evaluations / 2)) + ", refine: 1, local: ceres}\n";
   std::printf("machine: %s, %u hardware threads\n", bench::cpu_model().c_str(),
               static_cast<unsigned>(omp_get_num_procs()));
   std::printf(
       "model: random aggregates of %d particles, 50 nm; data: 5 aggregates (seeds 1000 + 10 r "
-      "...), fit on seeds 1-3%s; %d truths; %d evaluations per calibration; curve variance %s\n",
+      "...), fit on seeds 1-3%s; %d truths; %d evaluations per calibration; curve variance %s; %d "
+      "fresh seeds\n",
       particles,
       adaptive > 0 ? (" and up to seed " + std::to_string(adaptive) + " (adaptive)").c_str() : "",
-      repetitions, evaluations, variance.c_str());
+      repetitions, evaluations, variance.c_str(), fresh);
   const Design truths = sobol(repetitions, 2, 1);
   for (const std::string& driver : drivers) {
     std::vector<int> covered(2, 0), covered_linear(2, 0);

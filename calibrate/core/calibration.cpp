@@ -30,6 +30,24 @@ std::string fmt(double v) {
 
 }  // namespace
 
+std::vector<std::string> posterior_interval_flags(const ParameterEstimate& e) {
+  std::vector<std::string> flags;
+  if (e.open_low || e.open_high)
+    flags.push_back(e.path + ": the posterior reaches " +
+                    std::string(e.open_low && e.open_high ? "both sides"
+                                : e.open_low              ? "the lower side"
+                                                          : "the upper side") +
+                    " of the search range: the interval is open there");
+  if (!e.undetermined && (e.value < e.ci_low || e.value > e.ci_high))
+    flags.push_back(e.path + ": the best candidate, " + fmt(e.value) +
+                    ", lies outside its posterior interval [" + fmt(e.ci_low) + ", " +
+                    fmt(e.ci_high) +
+                    "]: its objective is a minimum of the noise; the posterior "
+                    "median, " +
+                    fmt(e.posterior_median) + ", is the better estimate");
+  return flags;
+}
+
 double student_t95(double dof) {
   // Fewer than one degree of freedom (one curve, or as many residuals as parameters) has no
   // scale estimate at all; one degree of freedom is the widest the formula can say.
@@ -139,12 +157,7 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
     if (e.undetermined) continue;  // the whole range already
     e.ci_low = space.to_physical(i, p.low[i]);
     e.ci_high = space.to_physical(i, p.high[i]);
-    if (e.open_low || e.open_high)
-      res.flags.push_back(e.path + ": the posterior reaches " +
-                          std::string(e.open_low && e.open_high ? "both sides"
-                                      : e.open_low              ? "the lower side"
-                                                                : "the upper side") +
-                          " of the search range: the interval is open there");
+    for (std::string& flag : posterior_interval_flags(e)) res.flags.push_back(std::move(flag));
   }
   res.interval_method =
       "posterior: exp(-objective) on a Gaussian-process surrogate of " + std::to_string(p.points) +

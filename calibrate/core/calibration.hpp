@@ -50,6 +50,11 @@ struct ParameterEstimate {
   bool open_low = false, open_high = false;  // the posterior reaches the search range's side
 };
 
+// The flags a posterior interval raises on its parameter: a side open at the search range's
+// bound, and a best candidate outside its own interval (a minimum the objective's noise made:
+// the surrogate, which smooths that noise, puts the probable values elsewhere).
+std::vector<std::string> posterior_interval_flags(const ParameterEstimate& e);
+
 struct CalibrationResult {
   std::string driver, termination;
   std::vector<ParameterEstimate> parameters;

@@ -186,6 +186,33 @@ TEST(Calibration, StudentsTQuantileIsTheTablesToSevenDigits) {
   EXPECT_EQ(student_t95(0), student_t95(1)) << "no scale estimate: the widest the formula says";
 }
 
+TEST(Calibration, APosteriorIntervalFlagsItsOpenSidesAndABestCandidateOutsideIt) {
+  // The coverage study (docs/calibration.md, session 17) found a best candidate outside its own
+  // posterior interval (Nsf 0.818 against [0.826, 1.88]): the report must say so.
+  ParameterEstimate e;
+  e.path = "bond.stiffness_factor";
+  e.value = 0.818, e.ci_low = 0.826, e.ci_high = 1.88, e.posterior_median = 1.1;
+  std::vector<std::string> flags = posterior_interval_flags(e);
+  ASSERT_EQ(flags.size(), 1u);
+  EXPECT_EQ(flags[0].rfind("bond.stiffness_factor: the best candidate, 0.818, lies outside its "
+                           "posterior interval [0.826, 1.88]",
+                           0),
+            0u)
+      << flags[0];
+  EXPECT_NE(flags[0].find("median, 1.1,"), std::string::npos) << flags[0];
+  e.value = 1.0;  // inside: no flag; the upper side open: one
+  EXPECT_TRUE(posterior_interval_flags(e).empty());
+  e.open_high = true;
+  flags = posterior_interval_flags(e);
+  ASSERT_EQ(flags.size(), 1u);
+  EXPECT_NE(flags[0].find("reaches the upper side of the search range"), std::string::npos);
+  e.open_low = true;
+  EXPECT_NE(posterior_interval_flags(e)[0].find("both sides"), std::string::npos);
+  e = ParameterEstimate{};  // undetermined: its interval is the box, whatever the value
+  e.undetermined = true, e.value = 5, e.ci_low = 1, e.ci_high = 2;
+  EXPECT_TRUE(posterior_interval_flags(e).empty());
+}
+
 TEST(Calibration, TheLagOneCorrelationOfAnAr1SeriesIsItsCoefficient) {
   // x_i = rho x_(i-1) + e_i with rho = 0.8 over 4,000 points in two branches: the estimate is
   // within 0.03 (its standard error is about sqrt((1 - rho^2) / n) = 0.01); white noise gives
