@@ -42,8 +42,8 @@ std::vector<std::string> posterior_interval_flags(const ParameterEstimate& e) {
     flags.push_back(e.path + ": the best candidate, " + fmt(e.value) +
                     ", lies outside its posterior interval [" + fmt(e.ci_low) + ", " +
                     fmt(e.ci_high) +
-                    "]: its objective is a minimum of the noise; the posterior "
-                    "median, " +
+                    "]: its low objective is partly noise, which the surrogate smooths; "
+                    "the posterior median, " +
                     fmt(e.posterior_median) + ", is the better estimate");
   return flags;
 }
