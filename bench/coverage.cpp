@@ -12,7 +12,9 @@
 // variance: calibration.objective.curve_variance (welch or measured).
 // fresh: calibration.fresh_seeds, the aggregates the optimum is re-run on; their objective
 // widens the intervals where it is larger than the fit's (the schema's default is 3; 0 keeps
-// the studies of sessions 12-16 reproducible).
+// the studies of sessions 12-16 reproducible). The fresh seeds are 1001, 1002, ..., which
+// for the first truth (data seeds 1000-1004) are three of its measured aggregates: its fresh
+// check is the fit against its own data, and can only be too lenient.
 #include <omp.h>
 
 #include <algorithm>
