@@ -6,6 +6,7 @@
 //
 //   coverage [repetitions=12] [particles=60] [evaluations=24] [threads=2]
 //   [drivers=global+local,bayes] [adaptive=0] [variance=welch] [fresh=0]
+//   [stride=0]
 //
 // adaptive > 3: calibration.adaptive_seeds.max (a candidate gets up to that many aggregates,
 // one at a time, while its objective's Monte-Carlo error is large); 0: three seeds each.
@@ -15,6 +16,9 @@
 // the studies of sessions 12-16 reproducible). The fresh seeds are 1001, 1002, ..., which
 // for the first truth (data seeds 1000-1004) are three of its measured aggregates: its fresh
 // check is the fit against its own data, and can only be too lenient.
+// stride: truth r fits aggregate seeds from 1 + stride r (calibration.first_seed) instead of
+// every truth from 1, so that the truths' calibrations are independent trials, not all bound
+// to the same fit aggregates (100 keeps every fit, fresh and data seed of a truth apart).
 #include <omp.h>
 
 #include <algorithm>
@@ -62,6 +66,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "coverage: fresh must be at least 0, got %d\n", fresh);
     return 2;
   }
+  const int stride = argc > 9 ? std::atoi(argv[9]) : 0;
+  if (stride < 0) {
+    std::fprintf(stderr, "coverage: stride must be at least 0, got %d\n", stride);
+    return 2;
+  }
   // The box: N in [4, 40], Nsf in [0.2, 2]; the truths are Sobol points of its inner half (in
   // log space), so no truth sits on a bound.
   const double lo[] = {4, 0.2}, hi[] = {40, 2};
@@ -95,10 +104,10 @@ int main(int argc, char** argv) {
   std::printf(
       "model: random aggregates of %d particles, 50 nm; data: 5 aggregates (seeds 1000 + 10 r "
       "...), fit on seeds 1-3%s; %d truths; %d evaluations per calibration; curve variance %s; %d "
-      "fresh seeds\n",
+      "fresh seeds; fit seeds from 1 + %d r\n",
       particles,
       adaptive > 0 ? (" and up to seed " + std::to_string(adaptive) + " (adaptive)").c_str() : "",
-      repetitions, evaluations, variance.c_str(), fresh);
+      repetitions, evaluations, variance.c_str(), fresh, stride);
   const Design truths = sobol(repetitions, 2, 1);
   for (const std::string& driver : drivers) {
     std::vector<int> covered(2, 0), covered_linear(2, 0);
@@ -115,6 +124,7 @@ int main(int argc, char** argv) {
           Config::from_yaml(base + "  driver: " + driver + "\n", "coverage", aggfit_schema());
       c.set_number("bond.strength_factor", truth[0]);
       c.set_number("bond.stiffness_factor", truth[1]);
+      c.apply_override("calibration.first_seed=" + std::to_string(1 + stride * r));
       std::vector<std::int64_t> data_seeds;
       for (int k = 0; k < 5; ++k) data_seeds.push_back(1000 + 10 * r + k);
       const MeasuredTarget target = simulated_target(c, data_seeds, 40, "fixed-reference");
