@@ -103,11 +103,12 @@ int main(int argc, char** argv) {
               static_cast<unsigned>(omp_get_num_procs()));
   std::printf(
       "model: random aggregates of %d particles, 50 nm; data: 5 aggregates (seeds 1000 + 10 r "
-      "...), fit on seeds 1-3%s; %d truths; %d evaluations per calibration; curve variance %s; %d "
-      "fresh seeds; fit seeds from 1 + %d r\n",
+      "...), fit on seeds s-(s+2)%s with s = 1 + %d r; %d truths; %d evaluations per calibration; "
+      "curve variance %s; %d fresh seeds\n",
       particles,
-      adaptive > 0 ? (" and up to seed " + std::to_string(adaptive) + " (adaptive)").c_str() : "",
-      repetitions, evaluations, variance.c_str(), fresh, stride);
+      adaptive > 0 ? (" and up to seed s+" + std::to_string(adaptive - 1) + " (adaptive)").c_str()
+                   : "",
+      stride, repetitions, evaluations, variance.c_str(), fresh);
   const Design truths = sobol(repetitions, 2, 1);
   for (const std::string& driver : drivers) {
     std::vector<int> covered(2, 0), covered_linear(2, 0);
