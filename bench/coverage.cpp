@@ -19,9 +19,18 @@
 // stride: truth r fits aggregate seeds from 1 + stride r (calibration.first_seed) instead of
 // every truth from 1, so that the truths' calibrations are independent trials, not all bound
 // to the same fit aggregates (100 keeps every fit, fresh and data seed of a truth apart).
+//
+// Beyond coverage, the calibration of the posterior itself (simulation-based calibration,
+// Talts et al. 2018): in each trial, the share q of the posterior's samples below the truth,
+// per parameter. For honest posteriors q is uniform over the trials; z = Phi^-1(q) is then a
+// standard normal, so the SD of z (and its robust twin from the median |z|) is the factor by
+// which the intervals are too narrow (> 1) or too wide (< 1), and its mean the bias in SDs.
+// Printed per trial with the intervals' two widening factors (fresh seeds, correlation of
+// neighbouring residuals), so the trials the intervals fail can be told apart.
 #include <omp.h>
 
 #include <algorithm>
+#include <boost/math/distributions/normal.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,6 +47,54 @@
 #include "engine/config/config.hpp"
 
 using namespace aggfit;
+
+namespace {
+
+// The share of the posterior samples of parameter k below `truth` (ties count half), kept
+// inside [1/(S+1), S/(S+1)] so that a truth beyond every sample has a finite z.
+double truth_quantile(const std::vector<std::vector<double>>& samples, std::size_t k,
+                      double truth) {
+  double below = 0;
+  for (const auto& s : samples) below += s[k] < truth ? 1.0 : s[k] == truth ? 0.5 : 0.0;
+  const double n = static_cast<double>(samples.size());
+  return std::clamp(below / n, 1.0 / (n + 1), n / (n + 1));
+}
+
+// Lag-1 correlation estimators of the curve's residuals r (loading then unloading, n_l and
+// n_u points), pooled over the branches: `centered` removes each branch's mean (what
+// Calibration uses, docs/decisions.md 60); otherwise about zero, the residuals' expectation
+// under the model; `ranks` replaces each branch's residuals by their ranks first (a few
+// large residuals cannot set it).
+double lag1(const std::vector<double>& r, std::size_t n_l, std::size_t n_u, bool centered,
+            bool ranks) {
+  double num = 0, den = 0;
+  std::size_t begin = 0;
+  for (std::size_t len : {n_l, n_u}) {
+    if (len >= 3 && begin + len <= r.size()) {
+      std::vector<double> x(r.begin() + static_cast<std::ptrdiff_t>(begin),
+                            r.begin() + static_cast<std::ptrdiff_t>(begin + len));
+      if (ranks) {
+        std::vector<std::size_t> order(len);
+        for (std::size_t i = 0; i < len; ++i) order[i] = i;
+        std::sort(order.begin(), order.end(), [&](auto a, auto b) { return x[a] < x[b]; });
+        for (std::size_t i = 0; i < len; ++i) x[order[i]] = static_cast<double>(i);
+      }
+      double m = 0;
+      if (centered || ranks) {
+        for (double v : x) m += v;
+        m /= static_cast<double>(len);
+      }
+      for (std::size_t i = 0; i < len; ++i) {
+        den += (x[i] - m) * (x[i] - m);
+        if (i + 1 < len) num += (x[i] - m) * (x[i + 1] - m);
+      }
+    }
+    begin += len;
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::atoi(argv[1]) : 12;
@@ -114,6 +171,8 @@ int main(int argc, char** argv) {
     std::vector<int> covered(2, 0), covered_linear(2, 0);
     std::vector<std::vector<double>> width(2);
     std::vector<double> evals, seeds;
+    std::vector<std::vector<double>> z(2);  // Phi^-1 of the truth's posterior quantile
+    std::vector<std::vector<int>> pit(2, std::vector<int>(10, 0));
     int done = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int r = 0; r < repetitions; ++r) {
@@ -146,7 +205,30 @@ int main(int argc, char** argv) {
         std::printf("  %.3g [%.3g, %.3g] (lin. [%.3g, %.3g])", e.value, e.ci_low, e.ci_high, ll,
                     lh);
       }
-      std::printf("  seeds %.1f (optimum %zu)\n", res.seeds_mean, res.best_seeds);
+      std::printf("  seeds %.1f (optimum %zu)", res.seeds_mean, res.best_seeds);
+      if (res.posterior && !res.posterior_samples.empty()) {
+        std::printf("  q");
+        for (std::size_t k = 0; k < 2; ++k) {
+          const double q = truth_quantile(res.posterior_samples, k, truth[k]);
+          z[k].push_back(boost::math::quantile(boost::math::normal(), q));
+          ++pit[k][std::min(9, static_cast<int>(10 * q))];
+          std::printf(" %.3f", q);
+        }
+      }
+      // The variance scale's two widenings: fresh seeds (s^2 beyond the share's) and the
+      // correlation of neighbouring residuals (1 / share), as factors on the intervals.
+      std::printf("  widened %.2fx fresh, %.2fx correlation",
+                  std::sqrt(res.variance_scale * res.independent_share),
+                  std::sqrt(1 / res.independent_share));
+      {
+        const std::size_t nl = cal.objective().loading_residuals(),
+                          nu = cal.objective().unloading_residuals();
+        std::printf("  lag1 centered %.3f zero-mean %.3f ranks %.3f (curve %zu of %zu)\n",
+                    lag1(res.best.residuals, nl, nu, true, false),
+                    lag1(res.best.residuals, nl, nu, false, false),
+                    lag1(res.best.residuals, nl, nu, true, true), nl + nu,
+                    res.best.residuals.size());
+      }
       std::fflush(stdout);
     }
     const double wall =
@@ -159,6 +241,25 @@ int main(int argc, char** argv) {
         driver.c_str(), done, wall, covered[0], done, covered[1], done, covered_linear[0], done,
         covered_linear[1], done, quantile(width[0], 0.5), quantile(width[1], 0.5),
         quantile(evals, 0.5), quantile(seeds, 0.5));
+    const char* names[] = {"N", "Nsf"};
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (z[k].size() < 2) continue;
+      double mean = 0, var = 0;
+      for (double v : z[k]) mean += v;
+      mean /= static_cast<double>(z[k].size());
+      for (double v : z[k]) var += (v - mean) * (v - mean);
+      var /= static_cast<double>(z[k].size() - 1);
+      std::vector<double> abs_z;
+      for (double v : z[k]) abs_z.push_back(std::fabs(v));
+      // For a standard normal, median |z| = 0.6745: the robust SD.
+      std::printf(
+          "%s: posterior calibration of %s over %zu trials: z = Phi^-1(q) mean %.2f, SD "
+          "%.2f (robust %.2f; 1 when honest); PIT deciles",
+          driver.c_str(), names[k], z[k].size(), mean, std::sqrt(var),
+          quantile(abs_z, 0.5) / 0.6744897501960817);
+      for (int b : pit[k]) std::printf(" %d", b);
+      std::printf("\n");
+    }
   }
   return 0;
 }

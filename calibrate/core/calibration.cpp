@@ -70,19 +70,18 @@ double extrapolated(const Parameter& p, double u) {
 
 }  // namespace
 
-// The lag-1 autocorrelation of the curve's residuals, within each branch (its mean removed),
-// pooled over the branches; 0 for fewer than three points.
+// The lag-1 autocorrelation of the curve's residuals within each branch, pooled over the
+// branches, about zero (their expectation under the model, not their sample mean: a share of
+// the misfit common to a whole branch is a correlated component, docs/decisions.md 60);
+// 0 for fewer than three points.
 double lag1_correlation(const std::vector<double>& r, std::size_t n_load, std::size_t n_unload) {
   double num = 0, den = 0;
   std::size_t begin = 0;
   for (std::size_t len : {n_load, n_unload}) {
     if (len >= 3 && begin + len <= r.size()) {
-      double m = 0;
-      for (std::size_t i = begin; i < begin + len; ++i) m += r[i];
-      m /= static_cast<double>(len);
       for (std::size_t i = begin; i < begin + len; ++i) {
-        den += (r[i] - m) * (r[i] - m);
-        if (i + 1 < begin + len) num += (r[i] - m) * (r[i + 1] - m);
+        den += r[i] * r[i];
+        if (i + 1 < begin + len) num += r[i] * r[i + 1];
       }
     }
     begin += len;

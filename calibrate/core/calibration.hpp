@@ -26,9 +26,10 @@ SchemaNode calibration_schema_section();
 double student_t95(double dof);
 
 // The lag-1 autocorrelation of a residual vector's curve part: the loading branch's n_load
-// residuals, then the unloading's n_unload, each with its mean removed, pooled; 0 for fewer
-// than three points. The calibration's intervals count a curve of n points as n (1 - rho) /
-// (1 + rho) independent ones (AR(1)).
+// residuals, then the unloading's n_unload, about zero (the residuals' expectation under the
+// model; a branch's mean is not removed), pooled; 0 for fewer than three points. The
+// calibration's intervals count a curve of n points as n (1 - rho) / (1 + rho) independent
+// ones (AR(1)).
 double lag1_correlation(const std::vector<double>& r, std::size_t n_load, std::size_t n_unload);
 
 struct ParameterEstimate {

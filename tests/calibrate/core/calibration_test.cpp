@@ -216,23 +216,27 @@ TEST(Calibration, APosteriorIntervalFlagsItsOpenSidesAndABestCandidateOutsideIt)
 TEST(Calibration, TheLagOneCorrelationOfAnAr1SeriesIsItsCoefficient) {
   // x_i = rho x_(i-1) + e_i with rho = 0.8 over 4,000 points in two branches: the estimate is
   // within 0.03 (its standard error is about sqrt((1 - rho^2) / n) = 0.01); white noise gives
-  // |rho| < 0.05; a branch mean is removed (a constant offset is not a correlation).
+  // |rho| < 0.05. The residuals' expectation under the model is zero, so a branch's mean is
+  // not removed: white noise about an offset c shared by the branch has lag-1 correlation
+  // c^2 / (c^2 + 1) (0.9 for c = 3), the offset being the component all its points share.
   Random g(11);
   auto normal = [&] {
     return std::sqrt(-2 * std::log(1 - g.uniform())) * std::cos(2 * M_PI * g.uniform());
   };
-  std::vector<double> ar, white;
+  std::vector<double> ar, white, offset;
   for (int b = 0; b < 2; ++b) {
     double x = 0;
     for (int i = 0; i < 2000; ++i) {
       x = 0.8 * x + normal();
-      ar.push_back(x + 5.0 * b);
-      white.push_back(normal() + 3.0);
+      ar.push_back(x);
+      white.push_back(normal());
+      offset.push_back(normal() + (b == 0 ? 3.0 : -3.0));
     }
   }
   ar.push_back(100.0);  // a feature residual after the curve: not part of it
   EXPECT_NEAR(lag1_correlation(ar, 2000, 2000), 0.8, 0.03);
   EXPECT_LT(std::fabs(lag1_correlation(white, 2000, 2000)), 0.05);
+  EXPECT_NEAR(lag1_correlation(offset, 2000, 2000), 0.9, 0.02);
   EXPECT_EQ(lag1_correlation({1.0, 2.0}, 2, 0), 0.0);
 }
 
