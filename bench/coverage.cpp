@@ -60,13 +60,12 @@ double truth_quantile(const std::vector<std::vector<double>>& samples, std::size
   return std::clamp(below / n, 1.0 / (n + 1), n / (n + 1));
 }
 
-// Lag-1 correlation estimators of the curve's residuals r (loading then unloading, n_l and
-// n_u points), pooled over the branches: `centered` removes each branch's mean (what
-// Calibration uses, docs/decisions.md 60); otherwise about zero, the residuals' expectation
-// under the model; `ranks` replaces each branch's residuals by their ranks first (a few
-// large residuals cannot set it).
-double lag1(const std::vector<double>& r, std::size_t n_l, std::size_t n_u, bool centered,
-            bool ranks) {
+// Lag-1 correlations of the curve's residuals r (loading then unloading, n_l and n_u points)
+// about each branch's mean, pooled over the branches, beside Calibration's estimate about zero
+// (lag1_correlation, docs/decisions.md 60 as amended in session 18; the mean was removed
+// before): of the values (`ranks` false, the old estimate) or of their ranks within the branch
+// (a few large residuals cannot set it). For comparing estimators in the study.
+double lag1_about_mean(const std::vector<double>& r, std::size_t n_l, std::size_t n_u, bool ranks) {
   double num = 0, den = 0;
   std::size_t begin = 0;
   for (std::size_t len : {n_l, n_u}) {
@@ -80,10 +79,8 @@ double lag1(const std::vector<double>& r, std::size_t n_l, std::size_t n_u, bool
         for (std::size_t i = 0; i < len; ++i) x[order[i]] = static_cast<double>(i);
       }
       double m = 0;
-      if (centered || ranks) {
-        for (double v : x) m += v;
-        m /= static_cast<double>(len);
-      }
+      for (double v : x) m += v;
+      m /= static_cast<double>(len);
       for (std::size_t i = 0; i < len; ++i) {
         den += (x[i] - m) * (x[i] - m);
         if (i + 1 < len) num += (x[i] - m) * (x[i + 1] - m);
@@ -224,9 +221,9 @@ int main(int argc, char** argv) {
         const std::size_t nl = cal.objective().loading_residuals(),
                           nu = cal.objective().unloading_residuals();
         std::printf("  lag1 centered %.3f zero-mean %.3f ranks %.3f (curve %zu of %zu)\n",
-                    lag1(res.best.residuals, nl, nu, true, false),
-                    lag1(res.best.residuals, nl, nu, false, false),
-                    lag1(res.best.residuals, nl, nu, true, true), nl + nu,
+                    lag1_about_mean(res.best.residuals, nl, nu, false),
+                    lag1_correlation(res.best.residuals, nl, nu),
+                    lag1_about_mean(res.best.residuals, nl, nu, true), nl + nu,
                     res.best.residuals.size());
       }
       std::fflush(stdout);
