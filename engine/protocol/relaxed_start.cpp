@@ -136,10 +136,14 @@ struct Entry {
   }
 };
 
-// Process-wide, most recently used first. Four entries: a calibration of N and Nsf with a few
-// seeds needs one per seed; a relaxed 3300-particle system is a few MB.
+// Process-wide, most recently used first. A calibration of N and Nsf visits its seeds in turn
+// (adaptive seeds up to six and two fresh ones: eight), so a cache smaller than that misses on
+// every visit (an LRU cycled through more keys than it holds keeps none of them). It holds
+// every start up to 100,000 particles in all (about 3 kB each relaxed: 300 MB at most) and at
+// least the four most recent whatever their size.
 struct Cache {
-  static constexpr std::size_t kCapacity = 4;
+  static constexpr std::size_t kMinEntries = 4;
+  static constexpr std::size_t kParticleBudget = 100000;
   std::mutex mutex;
   std::list<std::shared_ptr<Entry>> entries;
   RelaxedStartCacheStats stats;
@@ -178,7 +182,12 @@ RelaxedStart relaxed_start(const Config& config, const Aggregate& aggregate,
       entry->radius = aggregate.radius;
       entry->start = made.get_future().share();
       c.entries.push_front(entry);
-      if (c.entries.size() > Cache::kCapacity) c.entries.pop_back();
+      std::size_t particles = 0;
+      for (const auto& e : c.entries) particles += e->radius.size();
+      while (c.entries.size() > Cache::kMinEntries && particles > Cache::kParticleBudget) {
+        particles -= c.entries.back()->radius.size();
+        c.entries.pop_back();
+      }
       ++c.stats.misses;
       mine = true;
     }

@@ -6,7 +6,8 @@
 //
 // Nothing of the relaxation depends on the bonds (made after it), the test's damping, the
 // breakage analysis or the punch protocol, so a calibration of N and Nsf relaxes its aggregate
-// once: a process-wide cache keeps the last few relaxed systems, keyed by the aggregate and
+// once: a process-wide cache keeps the recent relaxed systems (every one up to 100,000 particles
+// in all, the four latest whatever their size), keyed by the aggregate and
 // every model number the relaxation reads, and hands out copies. A copy continues bitwise as
 // the relaxed system itself would (System is a value type), so a hit changes no result, only
 // the time: test RelaxedStartCache.

@@ -386,10 +386,16 @@ TEST(Reliability, ALongRunIsAnnouncedInItsFirstSeconds) {
   const fs::path dir = temp("long_run");
   fs::remove_all(dir);
   const fs::path err = temp("long_run.err");
-  // The notice comes after 2 s of the punch's steps, the first partial record after 3 s.
-  const int status =
-      interrupted("indent " + slow + " -o " + dir.string() + " --set indentation.speed=5e-5", err,
-                  [&] { return fs::exists(dir / "run.partial.h5"); });
+  // The notice comes after 2 s of the punch's steps, the first partial record after 3 s; on a
+  // loaded machine the two can come in either order, so the signal waits for both (the notice
+  // whole: its line ended), within the minute interrupted() allows.
+  const int status = interrupted(
+      "indent " + slow + " -o " + dir.string() + " --set indentation.speed=5e-5", err, [&] {
+        const std::string text = read_all(err);
+        const std::size_t rate = text.find(" steps/s (");
+        return fs::exists(dir / "run.partial.h5") && rate != std::string::npos &&
+               text.find('\n', rate) != std::string::npos;
+      });
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string message = read_all(err);

@@ -7,6 +7,8 @@
 
 #include <cstring>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "engine/protocol/aggregate_builder.hpp"
 #include "engine/protocol/indentation.hpp"
@@ -70,6 +72,24 @@ TEST(RelaxedStartCache, WhatTheRelaxationReadsIsPartOfTheKey) {
   EXPECT_EQ(relaxed_start_cache_stats().hits, 0u);
   (void)relaxed_start(c, moved);
   EXPECT_EQ(relaxed_start_cache_stats().hits, 1u);
+}
+
+// A calibration with adaptive seeds visits up to eight aggregates in turn, candidate after
+// candidate; a cache that held fewer would miss on every visit (least recently used, cycled).
+TEST(RelaxedStartCache, EightSeedsVisitedInTurnAreRelaxedOnceEach) {
+  Config c = small_random();
+  c.apply_override("indentation.equilibrate.max_steps=400");  // the key, not the rest, matters
+  std::vector<Aggregate> seeds;
+  for (int k = 1; k <= 8; ++k) {
+    c.apply_override("aggregate.seed=" + std::to_string(k));
+    seeds.push_back(build_aggregate(c));
+  }
+  clear_relaxed_start_cache();
+  for (int pass = 0; pass < 3; ++pass)
+    for (const Aggregate& a : seeds) (void)relaxed_start(c, a);
+  EXPECT_EQ(relaxed_start_cache_stats().misses, 8u);
+  EXPECT_EQ(relaxed_start_cache_stats().hits, 16u);
+  EXPECT_EQ(relaxed_start_cache_stats().entries, 8u);
 }
 
 TEST(RelaxedStartCache, TheBondLawIsFixedOnceBondsExist) {
