@@ -80,6 +80,7 @@ indentation:              # flat punch, MODEL.md §9
     kinetic_tolerance: 1e-14  # relaxed below this kinetic / cohesive energy
     min_steps: 2000
     max_steps: 200000     # then stops, reported as not converged
+    quench_interval: 2000  # velocities zeroed this often (0: never; docs/quasi-static.md)
   layer_spacing: 0.1      # Fig. 8 slices, in aggregate radii
   layers: 5
 breakage:

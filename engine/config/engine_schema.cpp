@@ -207,6 +207,9 @@ SchemaNode indentation_section() {
                               "relax at least this many steps"),
                       integer("max_steps", 200000, Rule::closed(1, 1e9),
                               "stop there, reported as not converged"),
+                      integer("quench_interval", 2000, Rule::closed(0, 1e9),
+                              "set every velocity to zero every this many steps (0: never; "
+                              "docs/quasi-static.md)"),
                   }),
           list("snapshots", "extra snapshots on the loading branch (max and end always)",
                {number("at", dim::kNone, 0.5, Rule::closed(0.0, 1.0), "h / h_max")}),

@@ -73,10 +73,15 @@ RelaxedStart relax(const Config& c, const Aggregate& aggregate,
   const std::uint64_t start = s.step_count();
   constexpr std::uint64_t kChunk = 200;
   // Local damping settles what forces drive; modes that cost nothing (an unbonded aggregate
-  // rolling on the substrate, a rattler nothing pulls) it cannot stop, so every tenth chunk
-  // starts from rest (a quench).
+  // rolling on the substrate, a rattler nothing pulls) it cannot stop, so every
+  // `quench_interval` steps (2000: every tenth chunk) the system starts from rest (a quench).
+  // A slow mode that a force drives (the whole aggregate tipping on the substrate under its
+  // vdW torque) is stopped by each quench before it gets anywhere: quench_interval 0 lets
+  // local damping finish it (docs/quasi-static.md, "A start that does not converge").
+  const auto quench =
+      static_cast<std::uint64_t>(c.integer("indentation.equilibrate.quench_interval"));
   for (std::uint64_t chunk = 0;; ++chunk) {
-    if (chunk % 10 == 0) s.stop_particles();
+    if (quench > 0 && (chunk * kChunk) % quench < kChunk) s.stop_particles();
     s.run(kChunk);
     r.steps = s.step_count() - start;
     e_ref = std::max(e_ref, std::fabs(s.vdw_energy()) + s.contact_energy());
@@ -94,11 +99,11 @@ RelaxedStart relax(const Config& c, const Aggregate& aggregate,
   return r;
 }
 
-// What the relaxation reads: every model number except those of the bonds (made after it), the
-// test's damping, the analysis, the punch protocol and the aggregate recipe (the aggregate
-// itself is part of the key), plus gravity. Numbers are compared by their bits. A key that
-// holds too much only costs a relaxation; one that holds too little would be a wrong result,
-// so only sections known not to be read are left out.
+// What the relaxation reads: every model number (and the relaxation's integers) except those
+// of the bonds (made after it), the test's damping, the analysis, the punch protocol and the
+// aggregate recipe (the aggregate itself is part of the key), plus gravity. Numbers are
+// compared by their bits. A key that holds too much only costs a relaxation; one that holds
+// too little would be a wrong result, so only sections known not to be read are left out.
 std::vector<double> key_numbers(const Config& c) {
   static const char* const kSkipped[] = {"bond.",      "damping.",     "breakage.",
                                          "aggregate.", "indentation.", "parallel."};
@@ -116,6 +121,14 @@ std::vector<double> key_numbers(const Config& c) {
   }
   const Vec3 g = c.vector3("gravity");
   key.insert(key.end(), {g.x, g.y, g.z});
+  // The relaxation's own integers (min_steps, max_steps, quench_interval): model_numbers()
+  // lists number leaves only, and each of these changes where the relaxation stops.
+  const SchemaNode* indentation = c.schema().child("indentation");
+  const SchemaNode* equilibrate = indentation ? indentation->child("equilibrate") : nullptr;
+  if (equilibrate)
+    for (const SchemaNode& leaf : equilibrate->children)
+      if (leaf.type == SchemaNode::Type::kLeaf && leaf.kind == ValueKind::kInteger)
+        key.push_back(static_cast<double>(c.integer("indentation.equilibrate." + leaf.name)));
   return key;
 }
 

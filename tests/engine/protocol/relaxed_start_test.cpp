@@ -65,10 +65,12 @@ TEST(RelaxedStartCache, WhatTheRelaxationReadsIsPartOfTheKey) {
   (void)relaxed_start(c, a);
   c.apply_override("material.friction=0.3");
   (void)relaxed_start(c, a);
+  c.apply_override("indentation.equilibrate.max_steps=150000");  // an integer of the key
+  (void)relaxed_start(c, a);
   Aggregate moved = a;
   moved.position[7].x += 1e-12;
   (void)relaxed_start(c, moved);
-  EXPECT_EQ(relaxed_start_cache_stats().misses, 4u);
+  EXPECT_EQ(relaxed_start_cache_stats().misses, 5u);
   EXPECT_EQ(relaxed_start_cache_stats().hits, 0u);
   (void)relaxed_start(c, moved);
   EXPECT_EQ(relaxed_start_cache_stats().hits, 1u);
@@ -90,6 +92,45 @@ TEST(RelaxedStartCache, EightSeedsVisitedInTurnAreRelaxedOnceEach) {
   EXPECT_EQ(relaxed_start_cache_stats().misses, 8u);
   EXPECT_EQ(relaxed_start_cache_stats().hits, 16u);
   EXPECT_EQ(relaxed_start_cache_stats().entries, 8u);
+}
+
+// The quench (every velocity zeroed every `quench_interval` steps) stops modes nothing damps,
+// but also a slow one a force drives: the 300-particle aggregate of seed 1 tips as a rigid body
+// on the substrate under its vdW torque (its top particles all move at one angular velocity,
+// the spin of each equal to it), and each quench stops the tipping before it gets anywhere, so
+// at the default interval the relaxation reaches max_steps with the kinetic energy 1e-6 of the
+// cohesive one. Without the quench local damping lets it finish and come to rest at the
+// tolerance (docs/quasi-static.md, "A start that does not converge"). The default interval
+// itself is the explicit one, bit for bit.
+TEST(RelaxedStart, ATippingAggregateThatTheQuenchHoldsBackComesToRestWithoutIt) {
+  Config c;
+  c.apply_override("aggregate.particle_count=300");
+  c.apply_override("aggregate.seed=1");
+  c.apply_override("indentation.equilibrate.max_steps=100000");  // 200,000 by default: the same
+  const Aggregate a = build_aggregate(c);
+  clear_relaxed_start_cache();
+  const RelaxedStart quenched = relaxed_start(c, a);
+  EXPECT_FALSE(quenched.converged);
+  EXPECT_EQ(quenched.steps, 100000u);
+  EXPECT_GT(quenched.kinetic_ratio, 1e-8);
+  c.apply_override("indentation.equilibrate.quench_interval=0");
+  const RelaxedStart free = relaxed_start(c, a);
+  EXPECT_TRUE(free.converged);
+  EXPECT_LE(free.kinetic_ratio, 1e-14);
+  EXPECT_LT(free.steps, 100000u);  // measured 79,000
+  EXPECT_EQ(relaxed_start_cache_stats().misses, 2u) << "the interval is part of the key";
+  Config small = small_random();
+  clear_relaxed_start_cache();
+  const RelaxedStart by_default = relaxed_start(small, build_aggregate(small));
+  small.apply_override("indentation.equilibrate.quench_interval=2000");
+  clear_relaxed_start_cache();
+  const RelaxedStart explicit_2000 = relaxed_start(small, build_aggregate(small));
+  EXPECT_EQ(by_default.steps, explicit_2000.steps);
+  ASSERT_EQ(by_default.system.particles().size(), explicit_2000.system.particles().size());
+  EXPECT_EQ(std::memcmp(by_default.system.particles().position.data(),
+                        explicit_2000.system.particles().position.data(),
+                        sizeof(Vec3) * by_default.system.particles().size()),
+            0);
 }
 
 TEST(RelaxedStartCache, TheBondLawIsFixedOnceBondsExist) {
