@@ -3,9 +3,11 @@
 // order (ARCHITECTURE.md, "One time step"). No law is written here: contacts are evaluated by
 // contact_math (four at a time), bonds by bond_math, cohesion by its slot
 // (engine/interactions/cohesion.hpp). With one thread the loads are added to both particles as
-// they come; with several they are written to per-pair and per-bond slots and gathered per
-// particle. Both deliver every particle's loads in the same order, so the results are bitwise
-// the same at any thread count (the determinism tests compare them).
+// they come; with several each block of ranks does the same for the particles all of whose
+// loads it evaluates, and writes the loads that reach the others (the blocks' boundary) to
+// per-pair and per-bond slots, gathered per particle afterwards. Every way delivers each
+// particle's loads in the same order, so the results are bitwise the same at any thread count
+// (the determinism tests compare 1, 2 and 3 threads).
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -139,6 +141,42 @@ void System::refresh_intact_list() {
     if (bonds_.intact[b]) intact_list_.push_back(b);
   intact_list_valid_ = true;
   bond_flags_clear_ = false;
+  block_bonds_valid_ = false;
+}
+
+void System::refresh_partition() {
+  const std::size_t n = particles_.size();
+  const auto blocks = static_cast<std::size_t>(std::max(1, options_.threads));
+  if (!partition_valid_ || partition_threads_ != options_.threads ||
+      partition_bonds_ != bonds_.size() || block_of_.size() != n) {
+    block_begin_.assign(blocks + 1, 0);
+    block_of_.assign(n, 0);
+    for (std::size_t t = 0; t <= blocks; ++t) block_begin_[t] = n * t / blocks;
+    for (std::size_t t = 0; t < blocks; ++t)
+      for (std::size_t r = block_begin_[t]; r < block_begin_[t + 1]; ++r)
+        block_of_[rank_order_[r]] = static_cast<std::uint32_t>(t);
+    // A pair is evaluated by its row's block (its first particle's), a bond by its i's block.
+    boundary_.assign(n, 0);
+    for (std::size_t q = 0; q < neighbors_.pair_count(); ++q)
+      if (block_of_[neighbors_.first(q)] != block_of_[neighbors_.second(q)])
+        boundary_[neighbors_.second(q)] = 1;
+    for (std::size_t b = 0; b < bonds_.size(); ++b)
+      if (block_of_[bonds_.index_i[b]] != block_of_[bonds_.index_j[b]])
+        boundary_[bonds_.index_j[b]] = 1;
+    boundary_list_.clear();
+    for (const std::size_t a : rank_order_)
+      if (boundary_[a]) boundary_list_.push_back(static_cast<std::uint32_t>(a));
+    partition_threads_ = options_.threads;
+    partition_bonds_ = bonds_.size();
+    partition_valid_ = true;
+    block_bonds_valid_ = false;
+  }
+  if (!block_bonds_valid_) {
+    block_bonds_.assign(blocks, {});
+    for (const std::uint32_t b : intact_list_)
+      block_bonds_[block_of_[bonds_.index_i[b]]].push_back(b);
+    block_bonds_valid_ = true;
+  }
 }
 
 void System::break_bond(std::size_t b, const BondResult& r) {
@@ -262,33 +300,11 @@ void System::compute_forces() {
     if (broke) intact_list_valid_ = false;
     for (std::size_t a = 0; a < n; ++a) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
   } else {
-    // Several threads: pass 1 writes every pair and bond into its own slot, pass 2 gathers per
-    // particle.
-    const std::size_t pairs = neighbors_.pair_count();
-    constexpr std::size_t kChunk = 256;
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-    for (std::size_t begin = 0; begin < pairs; begin += kChunk) {
-      const std::size_t end = std::min(pairs, begin + kChunk);
-      std::fill(pair_loaded_.begin() + static_cast<std::ptrdiff_t>(begin),
-                pair_loaded_.begin() + static_cast<std::ptrdiff_t>(end), std::uint8_t{0});
-      struct Chunk {  // one range of pairs
-        std::size_t first, last;
-        std::size_t count() const { return 1; }
-        std::size_t begin(std::size_t) const { return first; }
-        std::size_t end(std::size_t) const { return last; }
-      };
-      pair_pass(
-          Chunk{begin, end},
-          [&](std::uint32_t q, const PairLoad& l) AGGFIT_FORCE_INLINE {
-            pair_load_[q] = l;
-            pair_loaded_[q] = kPairLoad;
-          },
-          [&](std::uint32_t q, const Vec3& f) AGGFIT_FORCE_INLINE {
-            pair_load_[q].force_i = f;
-            pair_loaded_[q] = kPairForce;
-          },
-          max_ratio);
-    }
+    // Several threads: each block of ranks evaluates its rows, its bonds and its walls in the
+    // one-thread order, adding every load straight into its interior particles and writing the
+    // loads that reach a boundary particle into their slots; then the boundary particles gather
+    // theirs (refresh_partition, block_of_).
+    refresh_partition();
     const std::size_t nb = bonds_.size();
     if (bond_flag_.size() != nb || !bond_flags_clear_) {
       bond_load_.resize(nb);
@@ -296,64 +312,140 @@ void System::compute_forces() {
       bond_broken_.resize(nb);
       bond_flags_clear_ = true;
     }
-    const std::size_t batches = (intact_list_.size() + 3) / 4;
+    const std::size_t blocks = block_begin_.size() - 1;
     std::size_t breaking = 0;
-#pragma omp parallel for schedule(static) reduction(+ : breaking) num_threads(options_.threads)
-    for (std::size_t k = 0; k < batches; ++k) {
-      const int count = static_cast<int>(std::min<std::size_t>(4, intact_list_.size() - 4 * k));
-      BondResult results[4];
-      bond_batch(intact_list_.data() + 4 * k, count, results,
-                 [&](std::uint32_t b, const BondResult& r) AGGFIT_FORCE_INLINE {
-                   const PairLoad& load = r.load;
-                   bond_load_[b] = {load.force_i, load.torque_i, load.torque_j, load.damping_loss};
-                   bond_flag_[b] = r.broken == BondBreakMode::kIntact ? 1 : 2;
-                   if (bond_flag_[b] == 2) bond_broken_[b] = r, ++breaking;
-                 });
+#pragma omp parallel num_threads(options_.threads) reduction(max : max_ratio) reduction(+ : breaking)
+    {
+#pragma omp for schedule(static, 1)
+      for (std::size_t t = 0; t < blocks; ++t) {
+        const std::size_t r0 = block_begin_[t], r1 = block_begin_[t + 1];
+        for (std::size_t r = r0; r < r1; ++r) {
+          const std::size_t a = rank_order_[r];
+          std::fill(pair_loaded_.begin() + static_cast<std::ptrdiff_t>(neighbors_.row_begin(a)),
+                    pair_loaded_.begin() + static_cast<std::ptrdiff_t>(neighbors_.row_end(a)),
+                    std::uint8_t{0});
+          if (boundary_[a]) continue;
+          p.force[a] = body_force(a);
+          p.torque[a] = Vec3{};
+        }
+        struct Rows {  // the block's rows in rank order
+          const System& s;
+          std::size_t first, last;
+          std::size_t count() const { return last - first; }
+          std::size_t begin(std::size_t r) const {
+            return s.neighbors_.row_begin(s.rank_order_[first + r]);
+          }
+          std::size_t end(std::size_t r) const {
+            return s.neighbors_.row_end(s.rank_order_[first + r]);
+          }
+        };
+        pair_pass(
+            Rows{*this, r0, r1},
+            [&](std::uint32_t q, const PairLoad& l) AGGFIT_FORCE_INLINE {
+              const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+              if (boundary_[i] | boundary_[j]) {
+                pair_load_[q] = l;
+                pair_loaded_[q] = kPairLoad;
+              }
+              if (!boundary_[i]) {
+                losses_[i].add_contact(l);
+                p.force[i] += l.force_i;
+                p.torque[i] += l.torque_i;
+              }
+              if (!boundary_[j]) {
+                p.force[j] -= l.force_i;
+                p.torque[j] += l.torque_j;
+              }
+            },
+            [&](std::uint32_t q, const Vec3& f) AGGFIT_FORCE_INLINE {
+              const std::uint32_t i = neighbors_.first(q), j = neighbors_.second(q);
+              if (boundary_[i] | boundary_[j]) {
+                pair_load_[q].force_i = f;
+                pair_loaded_[q] = kPairForce;
+              }
+              if (!boundary_[i]) p.force[i] += f;
+              if (!boundary_[j]) p.force[j] -= f;
+            },
+            max_ratio);
+        const std::vector<std::uint32_t>& list = block_bonds_[t];
+        BondResult results[4];
+        for (std::size_t k = 0; k < list.size(); k += 4)
+          bond_batch(
+              list.data() + k, static_cast<int>(std::min<std::size_t>(4, list.size() - k)), results,
+              [&](std::uint32_t b, const BondResult& r) AGGFIT_FORCE_INLINE {
+                if (r.broken != BondBreakMode::kIntact) {  // recorded below, in order
+                  bond_flag_[b] = 2;
+                  bond_broken_[b] = r;
+                  ++breaking;
+                  return;
+                }
+                const std::uint32_t i = bonds_.index_i[b], j = bonds_.index_j[b];
+                if (boundary_[i] | boundary_[j]) {
+                  const PairLoad& load = r.load;
+                  bond_load_[b] = {load.force_i, load.torque_i, load.torque_j, load.damping_loss};
+                  bond_flag_[b] = 1;
+                }
+                if (!boundary_[i]) {
+                  losses_[i].bond_damping += r.load.damping_loss;
+                  p.force[i] += r.load.force_i;
+                  p.torque[i] += r.load.torque_i;
+                }
+                if (!boundary_[j]) {
+                  p.force[j] -= r.load.force_i;
+                  p.torque[j] += r.load.torque_j;
+                }
+              });
+        for (std::size_t r = r0; r < r1; ++r) {
+          const std::size_t a = rank_order_[r];
+          if (!boundary_[a]) add_wall_loads(a, p.force[a], p.torque[a], max_ratio);
+        }
+      }
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < boundary_list_.size(); ++k) {
+        const std::size_t a = boundary_list_[k];
+        Vec3 f = body_force(a);
+        Vec3 t;
+        for (const std::uint32_t* e = neighbors_.incidence_begin(a);
+             e != neighbors_.incidence_end(a); ++e) {
+          const std::size_t q = *e >> 1;
+          if (!pair_loaded_[q]) continue;
+          const PairLoad& l = pair_load_[q];
+          if (pair_loaded_[q] == kPairForce) {  // cohesion only: no torque, no loss
+            if (*e & 1u)
+              f -= l.force_i;
+            else
+              f += l.force_i;
+          } else if (*e & 1u) {
+            f -= l.force_i;
+            t += l.torque_j;
+          } else {
+            losses_[a].add_contact(l);  // booked on the first particle, as in the one-thread pass
+            f += l.force_i;
+            t += l.torque_i;
+          }
+        }
+        for (const std::uint32_t* e = bonds_.incidence_begin(a); e != bonds_.incidence_end(a);
+             ++e) {
+          if (bond_flag_[*e] != 1) continue;
+          const BondSlot& l = bond_load_[*e];
+          if (bonds_.index_j[*e] == a) {
+            f -= l.force_i;
+            t += l.torque_j;
+          } else {
+            losses_[a].bond_damping += l.damping_loss;
+            f += l.force_i;
+            t += l.torque_i;
+          }
+        }
+        add_wall_loads(a, f, t, max_ratio);
+        p.force[a] = f;
+        p.torque[a] = t;
+      }
     }
     if (breaking > 0) {
       for (const std::uint32_t b : intact_list_)  // breakage recorded in summation order
         if (bond_flag_[b] == 2) break_bond(b, bond_broken_[b]);
       intact_list_valid_ = false;  // the next step drops them (and zeroes their flags)
-    }
-
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) num_threads(options_.threads)
-    for (std::size_t a = 0; a < n; ++a) {
-      Vec3 f = body_force(a);
-      Vec3 t;
-      for (const std::uint32_t* e = neighbors_.incidence_begin(a); e != neighbors_.incidence_end(a);
-           ++e) {
-        const std::size_t q = *e >> 1;
-        if (!pair_loaded_[q]) continue;
-        const PairLoad& l = pair_load_[q];
-        if (pair_loaded_[q] == kPairForce) {  // cohesion only: no torque, no loss
-          if (*e & 1u)
-            f -= l.force_i;
-          else
-            f += l.force_i;
-        } else if (*e & 1u) {
-          f -= l.force_i;
-          t += l.torque_j;
-        } else {
-          losses_[a].add_contact(l);  // booked on the first particle, as in the one-thread pass
-          f += l.force_i;
-          t += l.torque_i;
-        }
-      }
-      for (const std::uint32_t* e = bonds_.incidence_begin(a); e != bonds_.incidence_end(a); ++e) {
-        if (bond_flag_[*e] != 1) continue;
-        const BondSlot& l = bond_load_[*e];
-        if (bonds_.index_j[*e] == a) {
-          f -= l.force_i;
-          t += l.torque_j;
-        } else {
-          losses_[a].bond_damping += l.damping_loss;
-          f += l.force_i;
-          t += l.torque_i;
-        }
-      }
-      add_wall_loads(a, f, t, max_ratio);
-      p.force[a] = f;
-      p.torque[a] = t;
     }
   }
   max_overlap_ratio_ = max_ratio;

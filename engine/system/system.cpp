@@ -252,6 +252,7 @@ void System::rebuild_neighbors() {
   }
   bonds_.remap(particles_);
   intact_list_valid_ = false;
+  partition_valid_ = false;
   NeighborList::Options o;
   o.skin = options_.skin;
   o.extra_gap = cohesion_.pair_range();  // cohesive pairs are listed too

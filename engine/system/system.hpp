@@ -211,6 +211,9 @@ class System {
   template <class Emit>
   void bond_batch(const std::uint32_t* list, int count, BondResult* results, Emit&& emit);
   void refresh_intact_list();
+  // Several threads: the blocks and boundary particles of the current list and rank order, and
+  // each block's intact bonds (see block_of_).
+  void refresh_partition();
   ContactBatchContext contact_context();
   void break_bond(std::size_t b, const BondResult& r);
   // Adds particle a's wall contacts and wall cohesion (recording each wall's share).
@@ -263,6 +266,20 @@ class System {
   // (rebuild_neighbors, which initialize calls), so a step scans no broken bonds.
   std::vector<std::uint32_t> intact_list_;
   bool intact_list_valid_ = false;
+  // Several threads: the particles in `threads` blocks of consecutive ranks. A block's thread
+  // evaluates the pairs of its rows, the bonds of its particles as i and their walls. A particle
+  // whose every load its own block evaluates (interior) takes them straight into its sums in the
+  // one-thread order; the others (boundary: a pair or bond of another block's row reaches them)
+  // get all theirs through the slots, gathered per particle once every block is done.
+  std::vector<std::uint32_t> block_of_;       // per storage index
+  std::vector<std::uint8_t> boundary_;        // per storage index
+  std::vector<std::uint32_t> boundary_list_;  // the boundary particles, by rank
+  std::vector<std::size_t> block_begin_;      // block t: ranks block_begin_[t] .. [t + 1]
+  std::vector<std::vector<std::uint32_t>> block_bonds_;  // intact, in summation order
+  int partition_threads_ = 0;
+  std::size_t partition_bonds_ = 0;
+  bool partition_valid_ = false;    // for the list, the ranks and the bond table's indices
+  bool block_bonds_valid_ = false;  // for the intact list
   double broken_bond_energy_ = 0.0;
   // Per particle (storage index, permuted with the particles): energy dissipated so far in the
   // pairs it is the first of, its bonds as i and its walls.

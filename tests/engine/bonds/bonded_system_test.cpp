@@ -374,8 +374,10 @@ BondSnapshot crush(int threads, bool sort) {
 }
 
 TEST(BondedDeterminism, SameResultAtOneAndTwoThreadsWhileBondsBreak) {
-  const BondSnapshot a = crush(1, true), b = crush(2, true), c = crush(2, false);
-  for (const BondSnapshot* other : {&b, &c}) {
+  // Three threads: three blocks of ranks, so a particle can take loads from two other blocks.
+  const BondSnapshot a = crush(1, true), b = crush(2, true), c = crush(2, false),
+                     d = crush(3, true);
+  for (const BondSnapshot* other : {&b, &c, &d}) {
     EXPECT_EQ(0, std::memcmp(a.x.data(), other->x.data(), a.x.size() * sizeof(Vec3)));
     EXPECT_EQ(a.intact, other->intact);
     EXPECT_EQ(a.broken_step, other->broken_step);

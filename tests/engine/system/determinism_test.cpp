@@ -74,7 +74,9 @@ std::vector<std::size_t> identity(std::size_t n) {
 
 TEST(Determinism, SameTrajectoryAtOneAndTwoThreads) {
   const auto order = identity(600);
-  expect_identical(run_compression(1, order), run_compression(2, order));
+  const Snapshot one = run_compression(1, order);
+  expect_identical(one, run_compression(2, order));
+  expect_identical(one, run_compression(3, order));  // three blocks of ranks
 }
 
 TEST(Determinism, SameTrajectoryWhateverTheStorageOrder) {
