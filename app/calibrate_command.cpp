@@ -146,6 +146,8 @@ int run_calibrate(const CommonOptions& o) {
                        r.posterior ? nlohmann::ordered_json{num(e.linear_low), num(e.linear_high)}
                                    : nlohmann::ordered_json{num(e.ci_low), num(e.ci_high)}},
                       {"posterior_median", num(e.posterior_median)},
+                      {"ci95_given_seeds", {num(e.given_seeds_low), num(e.given_seeds_high)}},
+                      {"seed_sd_unit", num(e.seed_sd_unit)},
                       {"open", {e.open_low, e.open_high}},
                       {"at_bound", e.at_bound},
                       {"undetermined", e.undetermined}};
@@ -187,6 +189,10 @@ int run_calibrate(const CommonOptions& o) {
                       {"evaluations", r.posterior_points},
                       {"surrogate_error", r.surrogate_error},
                       {"correlation", r.posterior_correlation},
+                      {"seed_jackknife",
+                       {{"seeds", r.seed_jackknife_seeds},
+                        {"covariance_unit", r.seed_covariance},
+                        {"why_not", r.seed_jackknife_why}}},
                       {"samples", samples}};
   }
   j["singular_values"] = r.singular_values;

@@ -340,7 +340,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     double r = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const auto& e = entries[i];
-      // One-seed runs of adaptive seeds are parts of candidates, which are plotted whole.
+      // One-seed runs are parts of candidates, which are plotted whole.
       if (e.candidate.phase == "profile" || e.candidate.phase == "fresh-seed" ||
           e.candidate.phase == "seed") {
         ++left_out[e.candidate.phase];
@@ -368,7 +368,7 @@ std::string build_report(const std::string& dir, const json* summary_in) {
     const std::pair<const char*, const char*> kinds[] = {
         {"profile", "profile points"},
         {"fresh-seed", "fresh-seed runs"},
-        {"seed", "one-seed runs of adaptive seeds (in their candidates)"}};
+        {"seed", "one-seed runs (parts of their candidates, plotted whole)"}};
     for (const auto& [phase, label] : kinds)
       if (left_out.count(phase)) counts << "; " << left_out[phase] << " " << label;
     h << "<h2>Objective over evaluations</h2><p class='note'>" << escape(counts.str()) << ".</p>"

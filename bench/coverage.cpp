@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
       stride, repetitions, evaluations, variance.c_str(), fresh);
   const Design truths = sobol(repetitions, 2, 1);
   for (const std::string& driver : drivers) {
-    std::vector<int> covered(2, 0), covered_linear(2, 0);
+    std::vector<int> covered(2, 0), covered_linear(2, 0), covered_given(2, 0);
     std::vector<std::vector<double>> width(2);
     std::vector<double> evals, seeds;
     std::vector<std::vector<double>> z(2);  // Phi^-1 of the truth's posterior quantile
@@ -220,12 +220,23 @@ int main(int argc, char** argv) {
       {
         const std::size_t nl = cal.objective().loading_residuals(),
                           nu = cal.objective().unloading_residuals();
-        std::printf("  lag1 centered %.3f zero-mean %.3f ranks %.3f (curve %zu of %zu)\n",
+        std::printf("  lag1 centered %.3f zero-mean %.3f ranks %.3f (curve %zu of %zu)",
                     lag1_about_mean(res.best.residuals, nl, nu, false),
                     lag1_correlation(res.best.residuals, nl, nu),
                     lag1_about_mean(res.best.residuals, nl, nu, true), nl + nu,
                     res.best.residuals.size());
       }
+      // The posterior given the fit's aggregates, before the seed jackknife widened it.
+      std::printf("  given seeds");
+      for (int k = 0; k < 2; ++k) {
+        const ParameterEstimate& e = res.parameters[static_cast<std::size_t>(k)];
+        const bool has = std::isfinite(e.given_seeds_low);
+        const double gl = has ? e.given_seeds_low : e.ci_low;
+        const double gh = has ? e.given_seeds_high : e.ci_high;
+        covered_given[k] += truth[k] >= gl && truth[k] <= gh;
+        std::printf(" [%.3g, %.3g]", gl, gh);
+      }
+      std::printf(" jackknife %zu seeds\n", res.seed_jackknife_seeds);
       std::fflush(stdout);
     }
     const double wall =
@@ -234,10 +245,10 @@ int main(int argc, char** argv) {
         "%s: %d calibrations in %.0f s; coverage of the 95 %% intervals: N %d/%d, Nsf %d/%d "
         "(linearized: N %d/%d, Nsf %d/%d); median width N %.2f, Nsf %.2f decades; median "
         "simulated %.0f (candidates; one-seed runs with adaptive seeds), seeds per candidate "
-        "%.1f\n",
+        "%.1f; given the fit's seeds (before the seed jackknife): N %d/%d, Nsf %d/%d\n",
         driver.c_str(), done, wall, covered[0], done, covered[1], done, covered_linear[0], done,
         covered_linear[1], done, quantile(width[0], 0.5), quantile(width[1], 0.5),
-        quantile(evals, 0.5), quantile(seeds, 0.5));
+        quantile(evals, 0.5), quantile(seeds, 0.5), covered_given[0], done, covered_given[1], done);
     const char* names[] = {"N", "Nsf"};
     for (std::size_t k = 0; k < 2; ++k) {
       if (z[k].size() < 2) continue;

@@ -10,34 +10,21 @@
 #include "engine/core/random.hpp"
 
 namespace aggfit {
-namespace {
+StandardNormal::StandardNormal(std::uint64_t seed) : random_(seed) {}
 
-// A standard normal deviate (Box–Muller on our own uniforms: the same stream everywhere).
-class Normal {
- public:
-  explicit Normal(std::uint64_t seed) : random_(seed) {}
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double u = 0;
-    while (u <= 0) u = random_.uniform();
-    const double v = random_.uniform();
-    const double r = std::sqrt(-2.0 * std::log(u));
-    spare_ = r * std::sin(2.0 * M_PI * v);
-    has_spare_ = true;
-    return r * std::cos(2.0 * M_PI * v);
+double StandardNormal::operator()() {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
   }
-  double uniform() { return random_.uniform(); }
-
- private:
-  Random random_;
-  double spare_ = 0;
-  bool has_spare_ = false;
-};
-
-}  // namespace
+  double u = 0;
+  while (u <= 0) u = random_.uniform();
+  const double v = random_.uniform();
+  const double r = std::sqrt(-2.0 * std::log(u));
+  spare_ = r * std::sin(2.0 * M_PI * v);
+  has_spare_ = true;
+  return r * std::cos(2.0 * M_PI * v);
+}
 
 MetropolisResult metropolis(const std::function<double(const std::vector<double>&)>& log_density,
                             const std::vector<double>& start, const std::vector<double>& lower,
@@ -48,7 +35,7 @@ MetropolisResult metropolis(const std::function<double(const std::vector<double>
   std::vector<double> x = start;
   double lp = log_density(x);
   if (!std::isfinite(lp)) throw std::invalid_argument("metropolis: the start has zero density");
-  Normal normal(o.seed);
+  StandardNormal normal(o.seed);
   // Proposal: x + L z, L the Cholesky factor of the proposal covariance.
   Eigen::MatrixXd L =
       Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(d)) *

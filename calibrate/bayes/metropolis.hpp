@@ -8,7 +8,22 @@
 #include <functional>
 #include <vector>
 
+#include "engine/core/random.hpp"
+
 namespace aggfit {
+
+// Standard normal deviates (Box–Muller on our own uniforms: the same stream everywhere).
+class StandardNormal {
+ public:
+  explicit StandardNormal(std::uint64_t seed);
+  double operator()();
+  double uniform() { return random_.uniform(); }
+
+ private:
+  Random random_;
+  double spare_ = 0;
+  bool has_spare_ = false;
+};
 
 struct MetropolisOptions {
   std::size_t samples = 20000;  // kept, after the burn-in

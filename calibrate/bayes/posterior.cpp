@@ -1,13 +1,82 @@
 #include "calibrate/bayes/posterior.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "calibrate/bayes/gaussian_process.hpp"
 #include "calibrate/bayes/metropolis.hpp"
 
 namespace aggfit {
+namespace {
+
+// Quantiles, open sides, mean, correlation and the thinned samples of p.chain.
+void summarize(SurrogatePosterior& p) {
+  const std::size_t d = p.chain.empty() ? 0 : p.chain.front().size();
+  p.low.assign(d, 0.0), p.median.assign(d, 0.0), p.high.assign(d, 0.0);
+  p.open_low.assign(d, false), p.open_high.assign(d, false);
+  p.mean.assign(d, 0.0);
+  for (std::size_t k = 0; k < d; ++k) {
+    std::vector<double> c;
+    for (const auto& smp : p.chain) c.push_back(smp[k]);
+    p.low[k] = quantile(c, 0.025);
+    p.median[k] = quantile(c, 0.5);
+    p.high[k] = quantile(c, 0.975);
+    p.open_low[k] = p.low[k] < 0.05;
+    p.open_high[k] = p.high[k] > 0.95;
+    p.mean[k] = std::accumulate(c.begin(), c.end(), 0.0) / static_cast<double>(c.size());
+  }
+  p.correlation.assign(d * d, 0.0);
+  std::vector<double> var(d, 0.0);
+  for (const auto& smp : p.chain)
+    for (std::size_t a = 0; a < d; ++a)
+      for (std::size_t b = 0; b < d; ++b)
+        p.correlation[a * d + b] += (smp[a] - p.mean[a]) * (smp[b] - p.mean[b]);
+  for (std::size_t a = 0; a < d; ++a) var[a] = p.correlation[a * d + a];
+  for (std::size_t a = 0; a < d; ++a)
+    for (std::size_t b = 0; b < d; ++b) {
+      const double den = std::sqrt(var[a] * var[b]);
+      p.correlation[a * d + b] = den > 0 ? p.correlation[a * d + b] / den : (a == b ? 1 : 0);
+    }
+  p.samples.clear();
+  for (std::size_t i = 0; i < p.chain.size(); i += 20) p.samples.push_back(p.chain[i]);
+}
+
+// x folded into [0, 1] by reflection at its ends (a triangle wave of period 2).
+double reflected(double x) {
+  double y = std::fmod(std::fabs(x), 2.0);
+  return y > 1.0 ? 2.0 - y : y;
+}
+
+}  // namespace
+
+void widen_posterior(SurrogatePosterior& p, const std::vector<double>& covariance,
+                     std::uint64_t seed) {
+  if (!p.ok || p.chain.empty()) return;
+  const std::size_t d = p.chain.front().size();
+  if (covariance.size() != d * d) throw std::invalid_argument("widen_posterior: covariance size");
+  // A square root that a semi-definite matrix has too (a jackknife over fewer seeds than
+  // parameters has rank below n): V diag(sqrt(max(lambda, 0))).
+  Eigen::MatrixXd c(d, d);
+  for (std::size_t a = 0; a < d; ++a)
+    for (std::size_t b = 0; b < d; ++b)
+      c(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
+          0.5 * (covariance[a * d + b] + covariance[b * d + a]);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(c);
+  const Eigen::MatrixXd root =
+      eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  StandardNormal normal(seed);
+  Eigen::VectorXd z(static_cast<Eigen::Index>(d));
+  for (auto& smp : p.chain) {
+    for (std::size_t k = 0; k < d; ++k) z[static_cast<Eigen::Index>(k)] = normal();
+    const Eigen::VectorXd step = root * z;
+    for (std::size_t k = 0; k < d; ++k)
+      smp[k] = reflected(smp[k] + step[static_cast<Eigen::Index>(k)]);
+  }
+  summarize(p);
+}
 
 SurrogatePosterior surrogate_posterior(const std::vector<std::vector<double>>& u,
                                        const std::vector<double>& f,
@@ -59,32 +128,8 @@ SurrogatePosterior surrogate_posterior(const std::vector<std::vector<double>>& u
         metropolis([&](const std::vector<double>& v) { return -objective(v); }, start,
                    std::vector<double>(d, 0.0), std::vector<double>(d, 1.0), o);
     p.acceptance = r.acceptance;
-    p.low.resize(d), p.median.resize(d), p.high.resize(d);
-    p.open_low.resize(d), p.open_high.resize(d);
-    std::vector<double> mean(d, 0.0);
-    for (std::size_t k = 0; k < d; ++k) {
-      std::vector<double> c;
-      for (const auto& smp : r.samples) c.push_back(smp[k]);
-      p.low[k] = quantile(c, 0.025);
-      p.median[k] = quantile(c, 0.5);
-      p.high[k] = quantile(c, 0.975);
-      p.open_low[k] = p.low[k] < 0.05;
-      p.open_high[k] = p.high[k] > 0.95;
-      mean[k] = std::accumulate(c.begin(), c.end(), 0.0) / static_cast<double>(c.size());
-    }
-    p.correlation.assign(d * d, 0.0);
-    std::vector<double> var(d, 0.0);
-    for (const auto& smp : r.samples)
-      for (std::size_t a = 0; a < d; ++a)
-        for (std::size_t b = 0; b < d; ++b)
-          p.correlation[a * d + b] += (smp[a] - mean[a]) * (smp[b] - mean[b]);
-    for (std::size_t a = 0; a < d; ++a) var[a] = p.correlation[a * d + a];
-    for (std::size_t a = 0; a < d; ++a)
-      for (std::size_t b = 0; b < d; ++b) {
-        const double den = std::sqrt(var[a] * var[b]);
-        p.correlation[a * d + b] = den > 0 ? p.correlation[a * d + b] / den : (a == b ? 1 : 0);
-      }
-    for (std::size_t i = 0; i < r.samples.size(); i += 20) p.samples.push_back(r.samples[i]);
+    p.chain = r.samples;
+    summarize(p);
     p.ok = true;
   } catch (const std::exception& e) {
     p.why = std::string("the surrogate failed: ") + e.what();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "calibrate/bayes/posterior.hpp"
@@ -111,6 +112,7 @@ Calibration::Calibration(const Config& config, MeasuredTarget target,
   profile_points_ = static_cast<int>(config.integer("calibration.profile_points"));
   fresh_seeds_ = static_cast<int>(config.integer("calibration.fresh_seeds"));
   first_seed_ = config.integer("calibration.first_seed");
+  seed_jackknife_ = config.boolean("calibration.seed_jackknife");
 }
 
 Calibration::~Calibration() = default;
@@ -118,11 +120,13 @@ Calibration::~Calibration() = default;
 void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<double>& u_best) {
   // Every evaluation of the fitted objective so far (this run's and a resumed journal's): the
   // design, the local search, its stencils and the profiles; not the fresh seeds (another
-  // objective) nor the one-seed parts of adaptive candidates.
+  // objective) nor the one-seed parts of candidates.
   const ParameterSpace& space = objective_->space();
   const std::size_t n = space.size();
+  const std::size_t G = objective_->target().grid.size();
   std::vector<std::vector<double>> u;
   std::vector<double> f;
+  std::vector<Candidate> candidates;
   for (const JournalEntry& e : journal_->entries()) {
     const std::string& ph = e.candidate.phase;
     if (ph == "fresh-seed" || ph == "seed" || !e.evaluation.ok()) continue;
@@ -130,18 +134,22 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
     objective_->score(ev, e.candidate.seeds.size());  // the weights of this run
     u.push_back(space.to_unit(e.candidate.x));
     f.push_back(ev.objective);
+    candidates.push_back(e.candidate);
   }
   // The likelihood exp(-f / s^2), tempered by (1.96 / t)^2: the residual scale s^2 and
   // Student's t of the linearized intervals (the SD comes from a few curves), so that in the
   // Gaussian limit both methods give the same interval.
   const double temper =
       std::pow(1.959963984540054 / res.interval_quantile, 2) / std::max(res.variance_scale, 1e-300);
-  for (double& v : f) v *= temper;
-  const SurrogatePosterior p = surrogate_posterior(u, f, u_best, 1);
+  std::vector<double> tempered = f;
+  for (double& v : tempered) v *= temper;
+  SurrogatePosterior p = surrogate_posterior(u, tempered, u_best, 1);
   if (!p.ok) {
     res.flags.push_back("no posterior: " + p.why + "; the intervals are linearized");
     return;
   }
+  const SurrogatePosterior given = p;
+  if (seed_jackknife_) seed_jackknife(res, p, u, f, candidates, temper, u_best, G);
   res.posterior = true;
   res.posterior_points = p.points;
   res.surrogate_error = p.loo_rms;
@@ -153,10 +161,25 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
     e.linear_low = e.ci_low, e.linear_high = e.ci_high;
     e.posterior_median = space.to_physical(i, p.median[i]);
     e.open_low = p.open_low[i], e.open_high = p.open_high[i];
+    if (!res.seed_covariance.empty())
+      e.seed_sd_unit = std::sqrt(std::max(0.0, res.seed_covariance[i * n + i]));
     if (e.undetermined) continue;  // the whole range already
+    e.given_seeds_low = space.to_physical(i, given.low[i]);
+    e.given_seeds_high = space.to_physical(i, given.high[i]);
     e.ci_low = space.to_physical(i, p.low[i]);
     e.ci_high = space.to_physical(i, p.high[i]);
     for (std::string& flag : posterior_interval_flags(e)) res.flags.push_back(std::move(flag));
+  }
+  if (res.seed_jackknife_seeds > 0) {
+    std::string widened;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double w0 = given.high[i] - given.low[i], w1 = p.high[i] - p.low[i];
+      widened += (i ? ", " : "") + space[i].path + " " + (w0 > 0 ? fmt(w1 / w0) : "1") + "x";
+    }
+    res.flags.push_back(
+        "intervals widened for the fit's own aggregates (the posterior mean's "
+        "spread over them, each of " +
+        std::to_string(res.seed_jackknife_seeds) + " seeds left out in turn): " + widened);
   }
   res.interval_method =
       "posterior: exp(-objective) on a Gaussian-process surrogate of " + std::to_string(p.points) +
@@ -165,12 +188,90 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
       (res.interval_dof > 0 ? "Student's t (" + fmt(res.interval_dof) + " degrees of freedom)"
                             : std::string("the normal quantile (no covariance at the optimum)")) +
       ", Metropolis 2.5-97.5 % quantiles (surrogate leave-one-out error " + fmt(p.loo_rms) +
-      " near the optimum)";
+      " near the optimum)" +
+      (res.seed_jackknife_seeds > 0
+           ? ", convolved with the posterior mean's jackknife covariance over the " +
+                 std::to_string(res.seed_jackknife_seeds) + " fit seeds"
+           : std::string(", given the fit's aggregates (no seed jackknife: ") +
+                 (seed_jackknife_ ? res.seed_jackknife_why : std::string("off")) + ")");
   if (p.loo_rms > 1.0)
     res.flags.push_back("the surrogate's leave-one-out error near the optimum is " +
                         fmt(p.loo_rms) +
                         " (objective units, > 1): the posterior intervals are rough; more "
                         "evaluations near the optimum would sharpen them");
+}
+
+void Calibration::seed_jackknife(CalibrationResult& res, SurrogatePosterior& p,
+                                 const std::vector<std::vector<double>>& u,
+                                 const std::vector<double>& f,
+                                 const std::vector<Candidate>& candidates, double temper,
+                                 const std::vector<double>& u_best, std::size_t grid) {
+  // The posterior is conditioned on the aggregates the fit simulated: another draw of them
+  // moves it (their strength and stiffness together, docs/calibration.md "Where the misses
+  // point"). By the law of total variance the spread of its mean over those draws adds to
+  // its own; the jackknife estimates that spread from the fit's seeds, each left out in turn,
+  // from the journaled runs of every candidate's seeds (a recombination, no simulation).
+  const std::size_t n = u_best.size();
+  std::vector<std::int64_t> seeds;  // every seed a surrogate point was evaluated on
+  std::vector<std::vector<SeedRun>> runs(candidates.size());
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const Candidate& cand = candidates[c];
+    if (cand.seeds.size() < 3) {
+      res.seed_jackknife_why = "a candidate has fewer than three seeds";
+      return;
+    }
+    for (std::int64_t s : cand.seeds) {
+      const std::optional<Evaluation> one =
+          journal_->find(objective_->key({cand.x, {s}, "seed", cand.order}));
+      if (!one) {
+        res.seed_jackknife_why =
+            "the journal lacks a candidate's seed runs (a journal written "
+            "before the seed jackknife)";
+        return;
+      }
+      runs[c].push_back(Objective::seed_run_of(*one, grid));
+      if (std::find(seeds.begin(), seeds.end(), s) == seeds.end()) seeds.push_back(s);
+    }
+  }
+  std::sort(seeds.begin(), seeds.end());
+  const std::size_t k = seeds.size();
+  std::vector<std::vector<double>> means;
+  for (std::int64_t left_out : seeds) {
+    std::vector<double> fj = f;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      const Candidate& cand = candidates[c];
+      const auto at = std::find(cand.seeds.begin(), cand.seeds.end(), left_out);
+      if (at == cand.seeds.end()) continue;  // not evaluated on it: unchanged
+      Candidate rest = cand;
+      std::vector<SeedRun> rest_runs = runs[c];
+      const auto pos = static_cast<std::ptrdiff_t>(at - cand.seeds.begin());
+      rest.seeds.erase(rest.seeds.begin() + pos);
+      rest_runs.erase(rest_runs.begin() + pos);
+      const Evaluation e = objective_->combine(rest, rest_runs);
+      fj[c] = e.ok() ? e.objective : std::numeric_limits<double>::quiet_NaN();
+    }
+    for (double& v : fj) v *= temper;
+    // The same chain seed as the full posterior: the differences are the seed's, not the
+    // chain's.
+    const SurrogatePosterior pj = surrogate_posterior(u, fj, u_best, 1);
+    if (!pj.ok) {
+      res.seed_jackknife_why = "a leave-one-seed-out surrogate failed: " + pj.why;
+      return;
+    }
+    means.push_back(pj.mean);
+  }
+  std::vector<double> centre(n, 0.0);
+  for (const auto& m : means)
+    for (std::size_t i = 0; i < n; ++i) centre[i] += m[i] / static_cast<double>(k);
+  std::vector<double> cov(n * n, 0.0);
+  const double factor = static_cast<double>(k - 1) / static_cast<double>(k);
+  for (const auto& m : means)
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b)
+        cov[a * n + b] += factor * (m[a] - centre[a]) * (m[b] - centre[b]);
+  widen_posterior(p, cov, 2);
+  res.seed_jackknife_seeds = k;
+  res.seed_covariance = cov;
 }
 
 CalibrationResult Calibration::run(

@@ -17,6 +17,7 @@
 namespace aggfit {
 
 struct SchemaNode;
+struct SurrogatePosterior;
 
 // The `calibration` config section (a study section; calibrate/schema.hpp).
 SchemaNode calibration_schema_section();
@@ -49,6 +50,14 @@ struct ParameterEstimate {
   double linear_low = 0, linear_high = 0;
   double posterior_median = std::numeric_limits<double>::quiet_NaN();
   bool open_low = false, open_high = false;  // the posterior reaches the search range's side
+  // The posterior's interval given the fit's aggregates, before the seed jackknife widened it
+  // (the reported one then; NaN without a posterior).
+  double given_seeds_low = std::numeric_limits<double>::quiet_NaN(),
+         given_seeds_high = std::numeric_limits<double>::quiet_NaN();
+  // The seed jackknife's standard deviation of the posterior mean over the fit's aggregates,
+  // in the search box's unit (a log parameter: of its decades / the box's decades); NaN when
+  // not estimated.
+  double seed_sd_unit = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The flags a posterior interval raises on its parameter: a side open at the search range's
@@ -79,6 +88,12 @@ struct CalibrationResult {
   double surrogate_error = 0;  // its leave-one-out RMS near the optimum, objective units
   std::vector<double> posterior_correlation;
   std::vector<std::vector<double>> posterior_samples;  // physical, thinned (corner plot)
+  // The seed jackknife (docs/calibration.md): the seeds left out one at a time (0: not done,
+  // `seed_jackknife_why` says why) and the covariance of the posterior mean over them (unit
+  // box, n x n) that the posterior was convolved with.
+  std::size_t seed_jackknife_seeds = 0;
+  std::string seed_jackknife_why;
+  std::vector<double> seed_covariance;
   std::vector<double> singular_values;
   std::vector<std::string> flags;  // identifiability and other warnings
   // Per parameter: physical values and objectives along the 1-D profile.
@@ -136,6 +151,13 @@ class Calibration {
  private:
   // The posterior on a surrogate of the journal's evaluations: intervals, correlations, flags.
   void posterior_intervals(CalibrationResult& res, const std::vector<double>& u_best);
+  // Convolves p with the jackknife covariance of its mean over the fit's seeds (or says in
+  // res.seed_jackknife_why why not); u, f: the surrogate's points and their untempered
+  // objectives, evaluated on `candidates`.
+  void seed_jackknife(CalibrationResult& res, SurrogatePosterior& p,
+                      const std::vector<std::vector<double>>& u, const std::vector<double>& f,
+                      const std::vector<Candidate>& candidates, double temper,
+                      const std::vector<double>& u_best, std::size_t grid);
 
   std::unique_ptr<Objective> objective_;
   std::unique_ptr<Journal> journal_;
@@ -143,6 +165,7 @@ class Calibration {
   DriverOptions options_;
   int threads_;
   int profile_points_, fresh_seeds_;
+  bool seed_jackknife_ = true;
   std::int64_t first_seed_;
   const std::atomic<bool>* stop_;
 };

@@ -48,6 +48,9 @@ SchemaNode calibration_schema_section() {
                   "candidates run at once (0 = all cores); results do not depend on it"),
           integer("profile_points", 7, Rule::closed(0, 1000),
                   "1-D objective profile through the optimum, points per parameter"),
+          boolean("seed_jackknife", true,
+                  "widen the posterior by the spread of its mean over the fit's aggregates, "
+                  "each seed left out in turn (docs/calibration.md; needs three seeds)"),
           section("objective", "residuals (docs/calibration.md)",
                   {
                       choice("model", "population", {"population", "mean"},

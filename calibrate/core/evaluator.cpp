@@ -121,11 +121,22 @@ std::vector<Evaluation> Evaluator::evaluate_plain(const std::vector<Candidate>& 
     }
   }
   if (!todo.empty()) {
-    run(batch, todo, [&](std::size_t i, Evaluation e) {
+    // A calibration keeps its candidates' seed runs (the seed jackknife recombines them); a
+    // sweep, which has no data to score a part against, does not need them.
+    const bool parts = objective_.target().curves() > 0;
+    run(batch, todo, [&](std::size_t i, Evaluation e, std::vector<SeedRun> runs) {
       // Only finished simulations are journaled: not "cancelled", not "lost" (a worker that
       // died), so a resumed study runs those again.
       if (e.status != RunStatus::kCancelled && e.status != RunStatus::kLost) {
-        journal_.add(objective_.key(batch[i]), batch[i], e);
+        std::vector<JournalEntry> records;
+        if (parts && runs.size() >= 2 && runs.size() == batch[i].seeds.size())
+          for (std::size_t k = 0; k < runs.size(); ++k) {
+            Candidate one{batch[i].x, {batch[i].seeds[k]}, "seed", batch[i].order};
+            Evaluation part = objective_.combine(one, {runs[k]});
+            records.push_back({objective_.key(one), std::move(one), std::move(part)});
+          }
+        records.push_back({objective_.key(batch[i]), batch[i], e});
+        journal_.add(records);
         ++stats_.simulated;
         if (!e.ok()) ++stats_.failed;
       }
@@ -185,12 +196,15 @@ void OpenMpEvaluator::run(const std::vector<Candidate>& batch, const std::vector
       }
       if (left[j].fetch_sub(1) != 1) return;  // not the candidate's last seed
       Evaluation e;
-      if (cancelled[j])
+      std::vector<SeedRun> parts;
+      if (cancelled[j]) {
         e.set_status(RunStatus::kCancelled);
-      else
+      } else {
         e = objective_.combine(c, runs[j]);
+        parts = std::move(runs[j]);
+      }
       runs[j].clear();
-      finished(todo[j], std::move(e));
+      finished(todo[j], std::move(e), std::move(parts));
     });
   }
   error.rethrow();

@@ -48,6 +48,9 @@ class Evaluator {
   // own, each journaled as it finishes, and the candidate gets one more seed at a time while
   // its objective's standard error is too large; its evaluation is then of the seeds it got
   // (the journal holds it under those seeds), and `on_evaluated` is called when it is final.
+  // Without them, a calibration's candidate of two seeds or more has its seeds' runs journaled
+  // beside it as one-seed entries (phase "seed") too: the seed jackknife of the intervals
+  // recombines them (Calibration; docs/calibration.md).
   std::vector<Evaluation> evaluate(const std::vector<Candidate>& batch,
                                    const OnEvaluated& on_evaluated = {});
   // Candidates run at once (threads, or the worker ranks' threads).
@@ -57,8 +60,9 @@ class Evaluator {
 
  protected:
   // Runs batch[i] for every i in `todo` (none cached, no repeats) and calls `finished` once
-  // for each, with its evaluation ("cancelled" when stopped before it started).
-  using Finished = std::function<void(std::size_t i, Evaluation e)>;
+  // for each, with its evaluation ("cancelled" when stopped before it started) and the runs of
+  // its seeds it was combined from (in seed order; empty when it was not combined).
+  using Finished = std::function<void(std::size_t i, Evaluation e, std::vector<SeedRun> runs)>;
   virtual void run(const std::vector<Candidate>& batch, const std::vector<std::size_t>& todo,
                    const Finished& finished) = 0;
   bool stopped() const { return stop_ && stop_->load(); }

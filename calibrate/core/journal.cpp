@@ -143,16 +143,22 @@ std::optional<Evaluation> Journal::find(std::uint64_t key) const {
 }
 
 void Journal::add(std::uint64_t key, const Candidate& c, const Evaluation& e) {
-  if (e.status == RunStatus::kCancelled) return;
+  add(std::vector<JournalEntry>{{key, c, e}});
+}
+
+void Journal::add(std::vector<JournalEntry> entries) {
   std::lock_guard<std::mutex> lock(mutex_);
-  JournalEntry& j = by_key_[key];
-  j.key = key;
-  j.candidate = c;
-  j.evaluation = e;
-  j.evaluation.cached = false;
-  for (char& ch : j.evaluation.reason)
-    if (ch == '\n' || ch == '\r') ch = ' ';  // one line per entry in the file
-  write_locked();
+  bool any = false;
+  for (JournalEntry& e : entries) {
+    if (e.evaluation.status == RunStatus::kCancelled) continue;
+    e.evaluation.cached = false;
+    for (char& ch : e.evaluation.reason)
+      if (ch == '\n' || ch == '\r') ch = ' ';  // one line per entry in the file
+    const std::uint64_t key = e.key;
+    by_key_[key] = std::move(e);
+    any = true;
+  }
+  if (any) write_locked();
 }
 
 std::vector<JournalEntry> Journal::entries() const {

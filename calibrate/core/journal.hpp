@@ -34,6 +34,8 @@ class Journal {
   std::optional<Evaluation> find(std::uint64_t key) const;
   // Records a finished candidate (not "cancelled") and rewrites the file.
   void add(std::uint64_t key, const Candidate& c, const Evaluation& e);
+  // Several at once (a candidate and its seeds' runs), the file rewritten once.
+  void add(std::vector<JournalEntry> entries);
   std::vector<JournalEntry> entries() const;  // canonical order
   std::vector<std::uint64_t> keys() const;    // the entries' keys, without copying them
   std::size_t size() const;

@@ -265,7 +265,8 @@ class MpiEvaluator : public Evaluator {
         for (std::size_t j = 0; j < groups.size(); ++j)
           if (groups[j].done && !told[j]) ready.push_back(j), told[j] = true;
       }
-      for (std::size_t j : ready) finished(groups[j].index, std::move(groups[j].result));
+      for (std::size_t j : ready)
+        finished(groups[j].index, std::move(groups[j].result), std::move(groups[j].runs));
       reported += ready.size();
       if (ready.empty())
         backoff.idle();
@@ -283,11 +284,12 @@ class MpiEvaluator : public Evaluator {
       g.runs[t.seed] = std::move(run);
     }
     if (--g.left > 0) return;
-    if (!g.abandoned.empty())
+    if (!g.abandoned.empty()) {
       g.result.status = parse_status_text(g.abandoned, &g.result.reason);
-    else
-      g.result = objective_.combine(*g.candidate, g.runs);
-    g.runs.clear();
+      g.runs.clear();
+    } else {
+      g.result = objective_.combine(*g.candidate, g.runs);  // the runs go to `finished`
+    }
     g.done = true;
   }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 #include "calibrate/bayes/gaussian_process.hpp"
 #include "calibrate/bayes/metropolis.hpp"
@@ -181,6 +182,61 @@ TEST(SurrogatePosterior, ADirectionTheObjectiveDoesNotSeeIsTheWholeBox) {
   EXPECT_LT(p.low[1], 0.05);
   EXPECT_GT(p.high[1], 0.95);
   EXPECT_TRUE(p.open_low[1] && p.open_high[1]);
+}
+
+TEST(SurrogatePosterior, WideningByACovarianceAddsItToThePosteriors) {
+  // The law of total variance: a Gaussian posterior of covariance S convolved with a Gaussian
+  // of covariance C is Gaussian with covariance S + C, its mean unchanged. S = diag(0.06^2,
+  // 0.04^2) about (0.5, 0.5); C of SDs 0.05 and 0.03 with correlation 0.8, so the widened
+  // SDs are sqrt(0.06^2 + 0.05^2) = 0.0781 and 0.05 and the correlation
+  // 0.8 * 0.05 * 0.03 / (0.0781 * 0.05) = 0.307. The box's sides are 6 SDs away, so the
+  // reflection there moves nothing measurable. Tolerances: 40,000 correlated chain samples
+  // (the chain's SDs within 5 %, the correlation within 0.06). A C of rank one (a jackknife
+  // over fewer seeds than parameters) widens only along its direction.
+  std::vector<std::vector<double>> u;
+  std::vector<double> f;
+  grid(
+      [](double a, double b) {
+        return 0.5 * std::pow((a - 0.5) / 0.06, 2) + 0.5 * std::pow((b - 0.5) / 0.04, 2);
+      },
+      &u, &f);
+  const SurrogatePosterior given = surrogate_posterior(u, f, {0.5, 0.5});
+  ASSERT_TRUE(given.ok) << given.why;
+  auto sd = [](const SurrogatePosterior& p, std::size_t k) {
+    double m = 0, v = 0;
+    for (const auto& s : p.chain) m += s[k];
+    m /= static_cast<double>(p.chain.size());
+    for (const auto& s : p.chain) v += (s[k] - m) * (s[k] - m);
+    return std::sqrt(v / static_cast<double>(p.chain.size() - 1));
+  };
+  const double s0 = sd(given, 0), s1 = sd(given, 1);
+  SurrogatePosterior p = given;
+  const double c01 = 0.8 * 0.05 * 0.03;
+  widen_posterior(p, {0.05 * 0.05, c01, c01, 0.03 * 0.03}, 7);
+  ASSERT_EQ(p.chain.size(), given.chain.size());
+  EXPECT_NEAR(sd(p, 0), std::hypot(s0, 0.05), 0.05 * std::hypot(s0, 0.05));
+  EXPECT_NEAR(sd(p, 1), std::hypot(s1, 0.03), 0.05 * std::hypot(s1, 0.03));
+  EXPECT_NEAR(p.correlation[1], c01 / (std::hypot(s0, 0.05) * std::hypot(s1, 0.03)), 0.06);
+  EXPECT_NEAR(p.mean[0], given.mean[0], 0.005);
+  EXPECT_NEAR(p.mean[1], given.mean[1], 0.005);
+  EXPECT_NEAR(p.high[0] - p.low[0], 2 * 1.96 * std::hypot(s0, 0.05), 0.02);
+  for (const auto& s : p.chain) {
+    EXPECT_GE(s[0], 0.0);
+    EXPECT_LE(s[0], 1.0);
+  }
+  // Rank one, along b only: a's samples are not moved at all.
+  SurrogatePosterior q = given;
+  widen_posterior(q, {0, 0, 0, 0.03 * 0.03}, 7);
+  EXPECT_EQ(q.low[0], given.low[0]);
+  EXPECT_EQ(q.high[0], given.high[0]);
+  EXPECT_NEAR(sd(q, 1), std::hypot(s1, 0.03), 0.05 * std::hypot(s1, 0.03));
+  // Near a side the reflection keeps the flat prior's box: a posterior at the lower side
+  // widened by an SD of 0.2 stays inside it, and its interval is open there.
+  SurrogatePosterior r = given;
+  for (auto& s : r.chain) s[0] = 0.02 * s[0];
+  widen_posterior(r, {0.04, 0, 0, 0}, 3);
+  EXPECT_TRUE(r.open_low[0]);
+  for (const auto& s : r.chain) EXPECT_GE(s[0], 0.0);
 }
 
 }  // namespace

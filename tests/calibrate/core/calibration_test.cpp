@@ -325,7 +325,7 @@ TEST(Evaluator, AnAbandonedCandidateIsCancelledNotJournaledAndRunsAgainLater) {
   abandon = false;
   const Evaluation done = evaluator.evaluate({c})[0];
   ASSERT_EQ(done.status_text(), "ok");
-  EXPECT_EQ(journal.size(), 1u);
+  EXPECT_EQ(journal.size(), 4u);  // the candidate and its three seeds' runs
   cal.set_abandon_flag(nullptr);
   EXPECT_EQ(done.objective, objective.evaluate(c).objective);
 }
@@ -801,6 +801,101 @@ TEST(AdaptiveSeeds, AStencilKeepsCommonSeedsWhereADesignDoesNot) {
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& ex) {
     EXPECT_NE(std::string(ex.what()).find("calibration.adaptive_seeds.max"), std::string::npos);
+  }
+}
+
+TEST(Calibration, TheSeedJackknifeRecombinesTheSeedRunsAndWidensByTheAggregatesSpread) {
+  // docs/calibration.md, "The seed jackknife": the posterior given the fit's three aggregates
+  // is convolved with the spread of its mean over them, each seed left out in turn, from the
+  // journaled runs of every candidate's seeds. Checked: (1) every candidate's seed runs are in
+  // the journal and combine to its bits; (2) a candidate without one seed, recombined, has
+  // the bits of that candidate simulated afresh; (3) the posterior given the seeds is what a
+  // calibration with seed_jackknife off reports, bit for bit, and the jackknife's intervals
+  // hold it; (4) three identical aggregates (an fcc ball without vacancies: the seed does not
+  // enter) have no spread, so their intervals stay those given the seeds.
+  auto config = [](const std::string& structure, bool jackknife) {
+    Config c = Config::from_yaml(std::string(kSmall) + "  driver: bayes\n  max_evaluations: 16\n",
+                                 "small.yaml", aggfit_schema());
+    c.apply_override("aggregate.structure=" + structure);
+    c.apply_override("calibration.aggregate_seeds=3");
+    c.apply_override("calibration.profile_points=0");
+    c.apply_override("calibration.fresh_seeds=0");
+    c.apply_override("calibration.bayes.initial=12");
+    c.apply_override(std::string("calibration.seed_jackknife=") + (jackknife ? "true" : "false"));
+    return c;
+  };
+  const std::string path = test_temp("aggfit_calibration_", "jackknife_journal.h5").string();
+  std::filesystem::remove(path);
+  Calibration cal(config("random", true), four_curve_target(), path, 2);
+  const CalibrationResult r = cal.run();
+  ASSERT_TRUE(r.found);
+  ASSERT_TRUE(r.posterior) << (r.flags.empty() ? "" : r.flags.back());
+  const Objective& o = cal.objective();
+  const std::size_t G = o.target().grid.size();
+  std::size_t candidates = 0;
+  for (const JournalEntry& e : cal.journal().entries()) {
+    if (e.candidate.phase == "seed" || !e.evaluation.ok()) continue;
+    ++candidates;
+    std::vector<SeedRun> runs;
+    for (std::int64_t seed : e.candidate.seeds) {
+      const auto one = cal.journal().find(o.key({e.candidate.x, {seed}, "seed", {}}));
+      ASSERT_TRUE(one.has_value()) << "seed " << seed << " of a " << e.candidate.phase;
+      runs.push_back(Objective::seed_run_of(*one, G));
+    }
+    const Evaluation again = o.combine(e.candidate, runs);
+    EXPECT_EQ(std::memcmp(&again.objective, &e.evaluation.objective, sizeof(double)), 0);
+  }
+  EXPECT_GE(candidates, 16u);  // the driver's and the linearized intervals' stencil
+  {
+    // (2) The best candidate without seed 2.
+    const Candidate& best = r.best_candidate;
+    std::vector<SeedRun> runs;
+    for (std::int64_t seed : {1, 3})
+      runs.push_back(
+          Objective::seed_run_of(*cal.journal().find(o.key({best.x, {seed}, "seed", {}})), G));
+    const Candidate rest{best.x, {1, 3}, "design", {}};
+    const Evaluation recombined = o.combine(rest, runs), fresh = o.evaluate(rest);
+    ASSERT_TRUE(fresh.ok());
+    EXPECT_EQ(std::memcmp(&recombined.objective, &fresh.objective, sizeof(double)), 0);
+  }
+  EXPECT_EQ(r.seed_jackknife_seeds, 3u) << r.seed_jackknife_why;
+  ASSERT_EQ(r.seed_covariance.size(), 4u);
+  EXPECT_GT(r.seed_covariance[0] + r.seed_covariance[3], 0.0);
+  EXPECT_GE(r.seed_covariance[0] * r.seed_covariance[3],
+            r.seed_covariance[1] * r.seed_covariance[2] - 1e-15);  // semi-definite
+  EXPECT_NE(r.interval_method.find("jackknife"), std::string::npos) << r.interval_method;
+  // (3) The same search without the jackknife (from the journal: nothing is simulated).
+  Calibration off(config("random", false), four_curve_target(), path, 2);
+  const CalibrationResult q = off.run();
+  ASSERT_TRUE(q.posterior);
+  EXPECT_EQ(q.simulated, 0);
+  EXPECT_EQ(q.seed_jackknife_seeds, 0u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const ParameterEstimate& e = r.parameters[k];
+    std::printf(
+        "  %s = %.4g: given the seeds [%.4g, %.4g], jackknife SD %.3g of the box, "
+        "widened [%.4g, %.4g]\n",
+        e.path.c_str(), e.value, e.given_seeds_low, e.given_seeds_high, e.seed_sd_unit, e.ci_low,
+        e.ci_high);
+    EXPECT_EQ(e.value, q.parameters[k].value);
+    EXPECT_EQ(e.given_seeds_low, q.parameters[k].ci_low);
+    EXPECT_EQ(e.given_seeds_high, q.parameters[k].ci_high);
+    // Wider, but for the chain's own noise where the posterior fills a side of the box
+    // (1 % of the interval's log-width).
+    const double given = std::log(e.given_seeds_high / e.given_seeds_low);
+    EXPECT_GE(std::log(e.ci_high / e.ci_low), 0.99 * given) << e.path;
+  }
+  // (4) Identical aggregates.
+  static const MeasuredTarget fcc_data =
+      simulated_target(config("fcc", true), {21, 22}, 40, "fixed-reference");
+  Calibration same(config("fcc", true), fcc_data, "", 2);
+  const CalibrationResult s = same.run();
+  ASSERT_TRUE(s.posterior);
+  ASSERT_EQ(s.seed_jackknife_seeds, 3u) << s.seed_jackknife_why;
+  for (double c : s.seed_covariance) EXPECT_LT(std::fabs(c), 1e-24);
+  for (const ParameterEstimate& e : s.parameters) {
+    EXPECT_NEAR(e.ci_low, e.given_seeds_low, 1e-9 * e.given_seeds_low) << e.path;
+    EXPECT_NEAR(e.ci_high, e.given_seeds_high, 1e-9 * e.given_seeds_high) << e.path;
   }
 }
 
