@@ -18,24 +18,11 @@ import re
 import statistics
 import sys
 
+from coverage_estimators import ranks  # the same tie-averaged ranks (scripts/)
+
 TRIAL = re.compile(
     r"^\s+(\S+)\s+truth N ([\d.e+-]+) Nsf ([\d.e+-]+):\s+([\d.e+-]+) \[([\d.e+-]+), "
     r"([\d.e+-]+)\] \(lin\. \[[^]]*\]\)\s+([\d.e+-]+) \[([\d.e+-]+), ([\d.e+-]+)\]")
-
-
-def ranks(values):
-    """Ranks from 0, ties sharing their mean rank."""
-    order = sorted(range(len(values)), key=lambda i: values[i])
-    r = [0.0] * len(values)
-    start = 0
-    while start < len(order):
-        end = start
-        while end + 1 < len(order) and values[order[end + 1]] == values[order[start]]:
-            end += 1
-        for position in range(start, end + 1):
-            r[order[position]] = (start + end) / 2
-        start = end + 1
-    return r
 
 
 def main(path):
