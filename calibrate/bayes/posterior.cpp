@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "calibrate/bayes/gaussian_process.hpp"
 #include "calibrate/bayes/metropolis.hpp"
@@ -124,11 +125,11 @@ SurrogatePosterior surrogate_posterior(const std::vector<std::vector<double>>& u
     o.samples = 40000;
     o.burn_in = 10000;
     o.seed = seed;
-    const MetropolisResult r =
+    MetropolisResult r =
         metropolis([&](const std::vector<double>& v) { return -objective(v); }, start,
                    std::vector<double>(d, 0.0), std::vector<double>(d, 1.0), o);
     p.acceptance = r.acceptance;
-    p.chain = r.samples;
+    p.chain = std::move(r.samples);
     summarize(p);
     p.ok = true;
   } catch (const std::exception& e) {

@@ -148,7 +148,7 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
     res.flags.push_back("no posterior: " + p.why + "; the intervals are linearized");
     return;
   }
-  const SurrogatePosterior given = p;
+  const std::vector<double> given_low = p.low, given_high = p.high;  // given the fit's seeds
   if (seed_jackknife_) seed_jackknife(res, p, u, f, candidates, temper, u_best, G);
   res.posterior = true;
   res.posterior_points = p.points;
@@ -164,8 +164,8 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
     if (!res.seed_covariance.empty())
       e.seed_sd_unit = std::sqrt(std::max(0.0, res.seed_covariance[i * n + i]));
     if (e.undetermined) continue;  // the whole range already
-    e.given_seeds_low = space.to_physical(i, given.low[i]);
-    e.given_seeds_high = space.to_physical(i, given.high[i]);
+    e.given_seeds_low = space.to_physical(i, given_low[i]);
+    e.given_seeds_high = space.to_physical(i, given_high[i]);
     e.ci_low = space.to_physical(i, p.low[i]);
     e.ci_high = space.to_physical(i, p.high[i]);
     for (std::string& flag : posterior_interval_flags(e)) res.flags.push_back(std::move(flag));
@@ -173,7 +173,7 @@ void Calibration::posterior_intervals(CalibrationResult& res, const std::vector<
   if (res.seed_jackknife_seeds > 0) {
     std::string widened;
     for (std::size_t i = 0; i < n; ++i) {
-      const double w0 = given.high[i] - given.low[i], w1 = p.high[i] - p.low[i];
+      const double w0 = given_high[i] - given_low[i], w1 = p.high[i] - p.low[i];
       widened += (i ? ", " : "") + space[i].path + " " + (w0 > 0 ? fmt(w1 / w0) : "1") + "x";
     }
     res.flags.push_back(
@@ -221,8 +221,7 @@ void Calibration::seed_jackknife(CalibrationResult& res, SurrogatePosterior& p,
       return;
     }
     for (std::int64_t s : cand.seeds) {
-      const std::optional<Evaluation> one =
-          journal_->find(objective_->key({cand.x, {s}, "seed", cand.order}));
+      const std::optional<Evaluation> one = journal_->find(objective_->key(cand.part(s)));
       if (!one) {
         res.seed_jackknife_why =
             "the journal lacks a candidate's seed runs (a journal written "

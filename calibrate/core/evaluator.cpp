@@ -40,7 +40,7 @@ std::vector<Evaluation> Evaluator::evaluate_adaptive(const std::vector<Candidate
     for (std::size_t i = 0; i < batch.size(); ++i) {
       if (!open[i]) continue;
       for (std::int64_t seed : current[i].seeds) {
-        Candidate one{current[i].x, {seed}, "seed", current[i].order};
+        Candidate one = current[i].part(seed);
         const std::uint64_t key = objective_.key(one);
         auto [it, added] = index.emplace(key, singles.size());
         if (added) singles.push_back(std::move(one));
@@ -131,7 +131,7 @@ std::vector<Evaluation> Evaluator::evaluate_plain(const std::vector<Candidate>& 
         std::vector<JournalEntry> records;
         if (parts && runs.size() >= 2 && runs.size() == batch[i].seeds.size())
           for (std::size_t k = 0; k < runs.size(); ++k) {
-            Candidate one{batch[i].x, {batch[i].seeds[k]}, "seed", batch[i].order};
+            Candidate one = batch[i].part(batch[i].seeds[k]);
             Evaluation part = objective_.combine(one, {runs[k]});
             records.push_back({objective_.key(one), std::move(one), std::move(part)});
           }

@@ -57,6 +57,9 @@ struct Candidate {
   std::vector<std::int64_t> seeds;  // aggregate seeds (common random numbers)
   std::string phase;                // "design", "local", "jacobian", "profile", "fresh-seed"
   std::vector<std::int64_t> order;  // canonical position (journal order), e.g. {stage, run, step}
+  // Its run on one of its seeds as a one-seed candidate of its own (phase "seed": how the
+  // journal holds the parts of a candidate, which adaptive seeds and the seed jackknife combine).
+  Candidate part(std::int64_t seed) const { return {x, {seed}, "seed", order}; }
 };
 
 // Stable names of the feature slots of an Evaluation: means over the seeds; then MODEL.md §6a's

@@ -838,7 +838,7 @@ TEST(Calibration, TheSeedJackknifeRecombinesTheSeedRunsAndWidensByTheAggregatesS
     ++candidates;
     std::vector<SeedRun> runs;
     for (std::int64_t seed : e.candidate.seeds) {
-      const auto one = cal.journal().find(o.key({e.candidate.x, {seed}, "seed", {}}));
+      const auto one = cal.journal().find(o.key(e.candidate.part(seed)));
       ASSERT_TRUE(one.has_value()) << "seed " << seed << " of a " << e.candidate.phase;
       runs.push_back(Objective::seed_run_of(*one, G));
     }
@@ -851,8 +851,7 @@ TEST(Calibration, TheSeedJackknifeRecombinesTheSeedRunsAndWidensByTheAggregatesS
     const Candidate& best = r.best_candidate;
     std::vector<SeedRun> runs;
     for (std::int64_t seed : {1, 3})
-      runs.push_back(
-          Objective::seed_run_of(*cal.journal().find(o.key({best.x, {seed}, "seed", {}})), G));
+      runs.push_back(Objective::seed_run_of(*cal.journal().find(o.key(best.part(seed))), G));
     const Candidate rest{best.x, {1, 3}, "design", {}};
     const Evaluation recombined = o.combine(rest, runs), fresh = o.evaluate(rest);
     ASSERT_TRUE(fresh.ok());
