@@ -213,7 +213,15 @@ int run_calibrate(const CommonOptions& o) {
       {"objective", r.fresh_objective},
       {"mean", fn ? num(fm) : nullptr},
       {"sd", fn > 1 ? num(fresh_sd) : nullptr},
-      {"together", std::isfinite(r.fresh_together) ? num(r.fresh_together) : nullptr}};
+      {"together", std::isfinite(r.fresh_together) ? num(r.fresh_together) : nullptr},
+      {"limit", std::isfinite(r.fresh_limit) ? num(r.fresh_limit) : nullptr}};
+  if (r.fresh_reference.dof > 0)
+    j["fresh_seeds"]["at_truth"] = {{"mean", r.fresh_reference.mean},
+                                    {"sd", r.fresh_reference.sd},
+                                    {"p99", r.fresh_limit},
+                                    {"chi2_shift", r.fresh_reference.shift},
+                                    {"chi2_scale", r.fresh_reference.scale},
+                                    {"chi2_dof", r.fresh_reference.dof}};
   nlohmann::ordered_json profiles = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < space.size() && k < r.profile_x.size(); ++k) {
     nlohmann::ordered_json obj = nlohmann::ordered_json::array();
@@ -257,8 +265,10 @@ int run_calibrate(const CommonOptions& o) {
                   e.at_bound ? "  AT BOUND" : "");
     std::printf("  objective %.5g", r.objective);
     if (std::isfinite(r.fresh_together))
-      std::printf("; on %zu fresh aggregate seeds together %.5g (one by one %.4g +- %.2g)", fn,
-                  r.fresh_together, fm, fresh_sd);
+      std::printf(
+          "; on %zu fresh aggregate seeds together %.5g (one by one %.4g +- %.2g; at the truth "
+          "%.4g +- %.2g)",
+          fn, r.fresh_together, fm, fresh_sd, r.fresh_reference.mean, r.fresh_reference.sd);
     else if (fn)
       std::printf("; on %zu fresh aggregate seed%s %.4g +- %.2g", fn, fn > 1 ? "s" : "", fm,
                   fresh_sd);

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <chrono>
 #include <cmath>
@@ -54,6 +55,44 @@ double student_t95(double dof) {
   // scale estimate at all; one degree of freedom is the widest the formula can say.
   const boost::math::students_t t(std::max(dof, 1.0));
   return boost::math::quantile(boost::math::complement(t, 0.025));
+}
+
+double ObjectiveReference::quantile(double p) const {
+  const boost::math::chi_squared chi2(dof);
+  return 0.5 * (shift + scale * boost::math::quantile(chi2, p));
+}
+
+ObjectiveReference objective_at_truth(std::size_t m, std::size_t n_load, std::size_t n_unload,
+                                      double rho) {
+  ObjectiveReference r;
+  if (m == 0) return r;
+  rho = std::clamp(rho, 0.0, 0.99);
+  const double rho2 = rho * rho;
+  // The cumulants of Q = sum r^2 with correlation matrix C: kappa_j = 2^(j-1) (j-1)! tr(C^j).
+  // For an AR(1) branch of n, C_st = rho^|s-t|: pairs at distance d number 2 (n - d), and
+  // ordered triples spanning d (where |s-t| + |t-u| + |u-s| = 2d) number 6 d (n - d).
+  double tr2 = 0, tr3 = 0;
+  std::size_t curve = 0;
+  for (std::size_t n : {n_load, n_unload}) {
+    n = std::min(n, m - curve);
+    curve += n;
+    tr2 += static_cast<double>(n), tr3 += static_cast<double>(n);
+    double power = 1;
+    for (std::size_t d = 1; d < n && power > 1e-18; ++d) {
+      power *= rho2;
+      const double far = static_cast<double>(n - d);
+      tr2 += 2.0 * far * power;
+      tr3 += 6.0 * static_cast<double>(d) * far * power;
+    }
+  }
+  tr2 += static_cast<double>(m - curve), tr3 += static_cast<double>(m - curve);
+  const double k1 = static_cast<double>(m), k2 = 2.0 * tr2, k3 = 8.0 * tr3;
+  r.mean = 0.5 * k1;
+  r.sd = 0.5 * std::sqrt(k2);
+  r.scale = k3 / (4.0 * k2);
+  r.dof = 8.0 * k2 * k2 * k2 / (k3 * k3);
+  r.shift = k1 - r.scale * r.dof;
+  return r;
 }
 
 namespace {
@@ -381,11 +420,39 @@ CalibrationResult Calibration::run(
     const double fresh_compared = std::isfinite(res.fresh_together) ? res.fresh_together
                                   : fresh_n > 0                     ? fresh / fresh_n
                                                                     : 0.0;
-    if (fresh_n > 0 && fresh_compared > 2.0 * d.objective + 1e-12)
+    // The residual correlation at the optimum (the intervals below use it too).
+    res.residual_correlation =
+        std::clamp(lag1_correlation(res.best.residuals, objective_->loading_residuals(),
+                                    objective_->unloading_residuals()),
+                   0.0, 0.98);
+    // What the fresh seeds' objective is compared with: the fitted objective is not the
+    // reference, since a fit absorbs much of its own aggregates' realization when the residuals
+    // are correlated (docs/calibration.md, "The fresh-seed check"). Scored together on new
+    // aggregates, the optimum's objective has, if the model holds there, the distribution of
+    // the objective at the truth; the check flags beyond its 99th percentile. Without an
+    // absolute residual scale (no measured SD) only the ratio to the fitted objective is left.
+    const bool absolute = std::isfinite(res.fresh_together) && objective_->scaled_by_sd();
+    if (absolute) {
+      res.fresh_reference =
+          objective_at_truth(objective_->residual_count(), objective_->loading_residuals(),
+                             objective_->unloading_residuals(), res.residual_correlation);
+      res.fresh_limit = res.fresh_reference.quantile(0.99);
+    } else if (fresh_n > 0) {
+      res.fresh_limit = 2.0 * d.objective;
+    }
+    if (fresh_n > 0 && fresh_compared > res.fresh_limit + 1e-12) {
+      const std::string against =
+          absolute ? "the 99th percentile of its distribution where the model holds, " +
+                         fmt(res.fresh_limit) + " (mean " + fmt(res.fresh_reference.mean) + " +- " +
+                         fmt(res.fresh_reference.sd) + " at lag-1 correlation " +
+                         fmt(res.residual_correlation) + "); " + fmt(d.objective) +
+                         " on the fitted seeds"
+                   : fmt(d.objective) + " on the fitted seeds";
       res.flags.push_back("on fresh aggregate seeds the objective is " + fmt(fresh_compared) +
-                          ", against " + fmt(d.objective) +
-                          " on the fitted seeds: the fit depends on the aggregate "
-                          "realization (raise calibration.aggregate_seeds)");
+                          ", beyond " + against +
+                          ": the fit depends on the aggregate realization (raise "
+                          "calibration.aggregate_seeds)");
+    }
     for (std::size_t i = 0; i < n; ++i) {
       double lo = std::numeric_limits<double>::infinity();
       for (double f : res.profile_objective[i]) lo = std::min(lo, f);
@@ -422,11 +489,7 @@ CalibrationResult Calibration::run(
       {
         const double nl = static_cast<double>(objective_->loading_residuals());
         const double nu = static_cast<double>(objective_->unloading_residuals());
-        const double rho =
-            std::clamp(lag1_correlation(res.best.residuals, objective_->loading_residuals(),
-                                        objective_->unloading_residuals()),
-                       0.0, 0.98);
-        res.residual_correlation = rho;
+        const double rho = res.residual_correlation;
         if (rho > 0 && m > 0) {
           const double share = ((nl + nu) * (1 - rho) / (1 + rho) + (m - nl - nu)) / m;
           res.independent_share = share;

@@ -33,6 +33,23 @@ double student_t95(double dof);
 // ones (AR(1)).
 double lag1_correlation(const std::vector<double>& r, std::size_t n_load, std::size_t n_unload);
 
+// The distribution of the objective (half the sum of squared residuals) where the model holds,
+// at the truth and on any aggregates: m residuals of unit variance, the curve's loading and
+// unloading branches (n_load, n_unload of them) each an AR(1) series of lag-1 correlation rho,
+// the rest independent. Its mean is m/2 whatever rho, its spread much larger than that of m
+// independent terms. The sum of squares Q = 2 f, a quadratic form in Gaussians, is taken as
+// shift + scale * chi^2_dof with Q's first three cumulants (Pearson's approximation, exact at
+// rho = 0; the two-moment Satterthwaite chi^2 puts too little weight in the tail, 1.4 % beyond
+// its 99th percentile at the demo's rho). The fresh-seed check flags the optimum's objective on
+// fresh aggregates beyond the 99th percentile (docs/calibration.md, "The fresh-seed check").
+struct ObjectiveReference {
+  double mean = 0, sd = 0;
+  double shift = 0, scale = 1, dof = 0;
+  double quantile(double p) const;  // of f
+};
+ObjectiveReference objective_at_truth(std::size_t m, std::size_t n_load, std::size_t n_unload,
+                                      double rho);
+
 struct ParameterEstimate {
   std::string path;
   double value = 0;      // physical
@@ -103,6 +120,12 @@ struct CalibrationResult {
   // The optimum on all the fresh seeds together, scored as the fitted candidate is (NaN with
   // fewer than two fresh seeds or if one failed).
   double fresh_together = std::numeric_limits<double>::quiet_NaN();
+  // What the objective on the fresh seeds together would be at the truth (the model's
+  // distribution at the optimum's residual correlation), and its 99th percentile, beyond which
+  // the check flags; dof 0 (and the limit twice the fitted objective) when the objective has
+  // no absolute scale (no measured SD) or fewer than two fresh seeds were scored together.
+  ObjectiveReference fresh_reference;
+  double fresh_limit = std::numeric_limits<double>::quiet_NaN();
   int evaluations = 0;  // requested by the driver
   // Aggregate seeds per evaluated candidate (all phases but the fresh seeds): with adaptive
   // seeds they differ; min, mean, max, and those of the best candidate.

@@ -144,6 +144,19 @@ TEST(Calibration, OtherSeedTruthInsideTheIntervalOrFlagged) {
       cal.objective().evaluate({r.best_candidate.x, r.fresh_seeds, "fresh-seed", {4, -1, 0, 0}});
   ASSERT_TRUE(together.ok());
   EXPECT_EQ(r.fresh_together, together.objective);
+  // Measured SDs give the objective an absolute scale: the check's limit is the 99th percentile
+  // of the objective at the truth, for this fit's residual count, branches and correlation,
+  // and the flag is raised exactly when the fresh seeds exceed it.
+  ASSERT_TRUE(cal.objective().scaled_by_sd());
+  const ObjectiveReference ref =
+      objective_at_truth(cal.objective().residual_count(), cal.objective().loading_residuals(),
+                         cal.objective().unloading_residuals(), r.residual_correlation);
+  EXPECT_EQ(r.fresh_reference.mean, ref.mean);
+  EXPECT_EQ(r.fresh_limit, ref.quantile(0.99));
+  bool flagged = false;
+  for (const auto& f : r.flags) flagged |= f.find("on fresh aggregate seeds") != std::string::npos;
+  EXPECT_EQ(flagged, r.fresh_together > r.fresh_limit)
+      << r.fresh_together << " vs " << r.fresh_limit;
 }
 
 // The small, fast problem for the mechanics (resume, threads, failures): 60 particles, one
@@ -238,6 +251,53 @@ TEST(Calibration, TheLagOneCorrelationOfAnAr1SeriesIsItsCoefficient) {
   EXPECT_LT(std::fabs(lag1_correlation(white, 2000, 2000)), 0.05);
   EXPECT_NEAR(lag1_correlation(offset, 2000, 2000), 0.9, 0.02);
   EXPECT_EQ(lag1_correlation({1.0, 2.0}, 2, 0), 0.0);
+}
+
+TEST(Calibration, TheObjectiveAtTheTruthHasTheChiSquareLawOfCorrelatedResiduals) {
+  // Independent residuals: 2 f is chi^2_m exactly (m = 10: the 99th percentile of chi^2_10 is
+  // 23.2093, tables), mean m/2, SD sqrt(m/2).
+  const ObjectiveReference white = objective_at_truth(10, 4, 4, 0.0);
+  EXPECT_NEAR(white.quantile(0.99), 0.5 * 23.2093, 1e-4);
+  EXPECT_DOUBLE_EQ(white.mean, 5.0);
+  EXPECT_NEAR(white.sd, std::sqrt(5.0), 1e-12);
+  // The demo's shape: two branches of 100 AR(1) residuals at rho = 0.95 and two independent
+  // ones. Monte Carlo over 40,000 such vectors: the mean is m/2 (within 3 of its standard
+  // errors), the SD the exact finite-branch one (within 2 %, its standard error being about
+  // 0.5 %; the asymptotic 2 n (1 + rho^2)/(1 - rho^2) would be 5 % high for branches of 100),
+  // and the 99th percentile of the three-cumulant chi^2 is exceeded 1 % of the time (between
+  // 0.85 % and 1.2 %: the binomial error is 0.05 %; numpy's 200,000 vectors give 1.006 %, where
+  // the two-moment chi^2's percentile is exceeded 1.41 % of the time).
+  const ObjectiveReference ref = objective_at_truth(202, 100, 100, 0.95);
+  EXPECT_DOUBLE_EQ(ref.mean, 101.0);
+  Random g(5);
+  auto normal = [&] {
+    return std::sqrt(-2 * std::log(1 - g.uniform())) * std::cos(2 * M_PI * g.uniform());
+  };
+  const int trials = 40000;
+  const double limit = ref.quantile(0.99), innovation = std::sqrt(1 - 0.95 * 0.95);
+  double sum = 0, sum2 = 0;
+  int beyond = 0;
+  for (int t = 0; t < trials; ++t) {
+    double f = 0;
+    for (int b = 0; b < 2; ++b) {
+      double x = normal();
+      for (int i = 0; i < 100; ++i) {
+        if (i > 0) x = 0.95 * x + innovation * normal();
+        f += 0.5 * x * x;
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      const double z = normal();
+      f += 0.5 * z * z;
+    }
+    sum += f, sum2 += f * f;
+    beyond += f > limit;
+  }
+  const double mean = sum / trials, sd = std::sqrt(sum2 / trials - mean * mean);
+  EXPECT_NEAR(mean, ref.mean, 3 * ref.sd / std::sqrt(trials));
+  EXPECT_NEAR(sd / ref.sd, 1.0, 0.02);
+  EXPECT_GT(beyond, 0.0085 * trials);
+  EXPECT_LT(beyond, 0.012 * trials);
 }
 
 TEST(Calibration, AParameterTheCurveDoesNotSeeIsUndeterminedNotExact) {
