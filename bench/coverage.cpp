@@ -6,7 +6,7 @@
 //
 //   coverage [repetitions=12] [particles=60] [evaluations=24] [threads=2]
 //   [drivers=global+local,bayes] [adaptive=0] [variance=welch] [fresh=0]
-//   [stride=0]
+//   [stride=0] [first=0]
 //
 // adaptive > 3: calibration.adaptive_seeds.max (a candidate gets up to that many aggregates,
 // one at a time, while its objective's Monte-Carlo error is large); 0: three seeds each.
@@ -19,6 +19,9 @@
 // stride: truth r fits aggregate seeds from 1 + stride r (calibration.first_seed) instead of
 // every truth from 1, so that the truths' calibrations are independent trials, not all bound
 // to the same fit aggregates (100 keeps every fit, fresh and data seed of a truth apart).
+// first: the truths are r = first ... first + repetitions - 1 (Sobol points, data and fit
+// seeds as above), so that a study can be extended by new trials: 48 and then 48 more from
+// first = 48 are the 96 trials of one run of 96.
 //
 // Beyond coverage, the calibration of the posterior itself (simulation-based calibration,
 // Talts et al. 2018): in each trial, the share q of the posterior's samples below the truth,
@@ -125,6 +128,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "coverage: stride must be at least 0, got %d\n", stride);
     return 2;
   }
+  const int first = argc > 10 ? std::atoi(argv[10]) : 0;
+  if (first < 0) {
+    std::fprintf(stderr, "coverage: first must be at least 0, got %d\n", first);
+    return 2;
+  }
   // The box: N in [4, 40], Nsf in [0.2, 2]; the truths are Sobol points of its inner half (in
   // log space), so no truth sits on a bound.
   const double lo[] = {4, 0.2}, hi[] = {40, 2};
@@ -157,13 +165,13 @@ int main(int argc, char** argv) {
               static_cast<unsigned>(omp_get_num_procs()));
   std::printf(
       "model: random aggregates of %d particles, 50 nm; data: 5 aggregates (seeds 1000 + 10 r "
-      "...), fit on seeds s-(s+2)%s with s = 1 + %d r; %d truths; %d evaluations per calibration; "
-      "curve variance %s; %d fresh seeds\n",
+      "...), fit on seeds s-(s+2)%s with s = 1 + %d r; %d truths from r = %d; %d evaluations per "
+      "calibration; curve variance %s; %d fresh seeds\n",
       particles,
       adaptive > 0 ? (" and up to seed s+" + std::to_string(adaptive - 1) + " (adaptive)").c_str()
                    : "",
-      stride, repetitions, evaluations, variance.c_str(), fresh);
-  const Design truths = sobol(repetitions, 2, 1);
+      stride, repetitions, first, evaluations, variance.c_str(), fresh);
+  const Design truths = sobol(first + repetitions, 2, 1);
   for (const std::string& driver : drivers) {
     std::vector<int> covered(2, 0), covered_linear(2, 0), covered_given(2, 0);
     std::vector<std::vector<double>> width(2);
@@ -172,7 +180,7 @@ int main(int argc, char** argv) {
     std::vector<std::vector<int>> pit(2, std::vector<int>(10, 0));
     int done = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < repetitions; ++r) {
+    for (int r = first; r < first + repetitions; ++r) {
       double truth[2];
       for (int k = 0; k < 2; ++k)
         truth[k] = std::pow(10.0, std::log10(lo[k]) + (0.25 + 0.5 * truths[r][k]) *
