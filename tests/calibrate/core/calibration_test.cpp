@@ -22,6 +22,11 @@
 namespace aggfit::testing {
 namespace {
 
+// A standard normal draw (Box–Muller) from the portable generator.
+double standard_normal(Random& g) {
+  return std::sqrt(-2 * std::log(1 - g.uniform())) * std::cos(2 * M_PI * g.uniform());
+}
+
 // 200 particles pressed 80 nm, two aggregates per candidate (common random numbers). These tests
 // are about the drivers, not the quasi-static physics (tests/engine/protocol has those): the
 // free-running punch (no holds, no inertial governor, no force balance at the turn) and a
@@ -233,9 +238,7 @@ TEST(Calibration, TheLagOneCorrelationOfAnAr1SeriesIsItsCoefficient) {
   // not removed: white noise about an offset c shared by the branch has lag-1 correlation
   // c^2 / (c^2 + 1) (0.9 for c = 3), the offset being the component all its points share.
   Random g(11);
-  auto normal = [&] {
-    return std::sqrt(-2 * std::log(1 - g.uniform())) * std::cos(2 * M_PI * g.uniform());
-  };
+  auto normal = [&] { return standard_normal(g); };
   std::vector<double> ar, white, offset;
   for (int b = 0; b < 2; ++b) {
     double x = 0;
@@ -270,9 +273,7 @@ TEST(Calibration, TheObjectiveAtTheTruthHasTheChiSquareLawOfCorrelatedResiduals)
   const ObjectiveReference ref = objective_at_truth(202, 100, 100, 0.95);
   EXPECT_DOUBLE_EQ(ref.mean, 101.0);
   Random g(5);
-  auto normal = [&] {
-    return std::sqrt(-2 * std::log(1 - g.uniform())) * std::cos(2 * M_PI * g.uniform());
-  };
+  auto normal = [&] { return standard_normal(g); };
   const int trials = 40000;
   const double limit = ref.quantile(0.99), innovation = std::sqrt(1 - 0.95 * 0.95);
   double sum = 0, sum2 = 0;
