@@ -3,18 +3,19 @@
 #include <cmath>
 #include <type_traits>
 
+#include "engine/core/parallel.hpp"
+
 namespace aggfit {
 
 void VelocityVerlet::first_half(Particles& p, double dt, int threads) const {
   const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
+  parallel_for(p.size(), threads, [&](std::size_t a) {
     if (!p.fixed[a]) {
       p.velocity[a] += (half / p.mass[a]) * p.force[a];
       p.omega[a] += (half / p.inertia[a]) * p.torque[a];
     }
     p.position[a] += dt * p.velocity[a];
-  }
+  });
 }
 
 namespace {
@@ -45,8 +46,7 @@ void VelocityVerlet::resize(std::size_t n) {
 void VelocityVerlet::damp(Particles& p, int threads) {
   const double c = damping_.global, alpha = damping_.local;
   if (!(c > 0.0) && !(alpha > 0.0)) return;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
+  parallel_for(p.size(), threads, [&](std::size_t a) {
     if (alpha > 0.0) {  // from the unbalanced loads, before the drag joins them
       local_force_[a] = local_term(alpha, p.force[a], p.velocity[a]);
       local_torque_[a] = local_term(alpha, p.torque[a], p.omega[a]);
@@ -57,7 +57,7 @@ void VelocityVerlet::damp(Particles& p, int threads) {
       p.force[a] -= (c * p.mass[a]) * p.velocity[a];
       p.torque[a] -= (c * p.inertia[a]) * p.omega[a];
     }
-  }
+  });
 }
 
 void VelocityVerlet::second_half(Particles& p, double dt, int threads) {
@@ -66,9 +66,8 @@ void VelocityVerlet::second_half(Particles& p, double dt, int threads) {
   // c m v(t + dt/2) . v(t + dt) dt for the drag.
   const double half = 0.5 * dt;
   const double drag = damping_.global, alpha = damping_.local;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    if (p.fixed[a]) continue;
+  parallel_for(p.size(), threads, [&](std::size_t a) {
+    if (p.fixed[a]) return;
     const Vec3 v_half = p.velocity[a], w_half = p.omega[a];
     p.velocity[a] += (half / p.mass[a]) * p.force[a];
     p.omega[a] += (half / p.inertia[a]) * p.torque[a];
@@ -80,7 +79,7 @@ void VelocityVerlet::second_half(Particles& p, double dt, int threads) {
     if (alpha > 0.0)
       local_loss_[a] -=
           (dot(local_force_[a], p.velocity[a]) + dot(local_torque_[a], p.omega[a])) * dt;
-  }
+  });
 }
 
 void VelocityVerlet::permute(const std::vector<std::size_t>& order) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 
+#include "engine/core/parallel.hpp"
+
 namespace aggfit {
 namespace {
 
@@ -92,14 +94,10 @@ void NeighborList::build(const Particles& p, const Options& options) {
 bool NeighborList::needs_rebuild(const Particles& p) const {
   if (reference_.size() != p.size()) return true;
   const double limit2 = 0.25 * options_.skin * options_.skin;
-  bool rebuild = false;
-#pragma omp parallel for reduction(|| : rebuild) num_threads(options_.threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    // Non-finite positions also force a rebuild; the system reports them as divergence.
-    const double d2 = norm2(p.position[a] - reference_[a]);
-    rebuild = rebuild || !(d2 <= limit2);
-  }
-  return rebuild;
+  // Non-finite positions also force a rebuild; the system reports them as divergence.
+  return parallel_any(p.size(), options_.threads, [&](std::size_t a) {
+    return !(norm2(p.position[a] - reference_[a]) <= limit2);
+  });
 }
 
 }  // namespace aggfit

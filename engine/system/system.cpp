@@ -14,6 +14,7 @@
 #include "engine/contact/kinematics.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/format.hpp"
+#include "engine/core/parallel.hpp"
 #include "engine/system/system_binding.hpp"
 
 namespace aggfit {
@@ -331,13 +332,11 @@ void System::sort_spatially() {
 
 void System::check_finite() const {
   const Particles& p = particles_;
-  bool bad = false;
-#pragma omp parallel for reduction(|| : bad) num_threads(options_.threads)
-  for (std::size_t a = 0; a < p.size(); ++a) {
+  const bool bad = parallel_any(p.size(), options_.threads, [&](std::size_t a) {
     const Vec3& x = p.position[a];
     const Vec3& v = p.velocity[a];
-    bad = bad || !std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z);
-  }
+    return !std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z);
+  });
   if (bad) {
     throw SimulationDiverged("non-finite particle state at step " + std::to_string(steps_) +
                              " (t = " + std::to_string(time_) + " s): time step too large?");
