@@ -5,7 +5,7 @@
 # normalized by fixed references (the set's mean h_max and F_max), which keeps the absolute
 # force scale that the stiffness needs. The population objective (MODEL.md §12a), the bayes
 # driver (a Sobol design of 12, then rounds of 4 candidates chosen on a Gaussian-process
-# surrogate), the posterior's 95 % intervals; about 13 minutes on 2 cores. Measured (README):
+# surrogate), the posterior's 95 % intervals; about 11 minutes on 2 cores. Measured (README):
 # N = 35.0 [21.4, 268], Nsf = 1.17 [0.40, 4.49]: both hold the truth (the posterior given the
 # three fit aggregates, widened by its mean's spread over them: the seed jackknife; three seeds
 # are few for this mixed population: `adaptive_seeds: {max: 8}` gives candidates more where it

@@ -22,7 +22,8 @@ set_source_files_properties(engine/contact/hertz_mindlin_test.cpp PROPERTIES COM
 aggfit_test(neighbor_test engine/neighbor/neighbor_list_test.cpp)
 aggfit_test(interactions_test engine/interactions/cohesion_test.cpp)
 aggfit_test(system_test engine/system/energy_test.cpp engine/system/determinism_test.cpp engine/system/walls_test.cpp)
-aggfit_test(core_test engine/core/units_test.cpp engine/core/random_test.cpp)
+aggfit_test(core_test engine/core/units_test.cpp engine/core/random_test.cpp
+            engine/core/parallel_test.cpp)
 aggfit_test(config_test engine/config/config_test.cpp)
 aggfit_test(io_test engine/io/particle_table_test.cpp engine/io/output_dir_test.cpp engine/io/hdf5_file_test.cpp)
 aggfit_test(progress_test app/progress_test.cpp ${PROJECT_SOURCE_DIR}/app/progress.cpp)
