@@ -1,7 +1,7 @@
 // Per-step loops over particles, split statically over OpenMP threads, that run inline when
 // there is one thread. libgomp closes even a team of one with a barrier that makes a futex
 // system call, so a `#pragma omp parallel for num_threads(1)` costs a system call per region:
-// with four such regions a step they took about a tenth of a 300-particle test's time, and
+// with four such regions a step they took a sixth of a 300-particle test's time, and
 // every calibration runs its simulations on one thread each (docs/performance.md, session 22).
 // The inline loop does the same operations in the same order: the results are bitwise those
 // of the one-thread region.
