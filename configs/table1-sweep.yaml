@@ -5,6 +5,10 @@
 # 3300-particle aggregate: about 8 hours on 2 cores with the quasi-static test at its shipped
 # defaults (docs/sweeps.md; it took 20 minutes before step 10).
 #   aggfit sweep configs/table1-sweep.yaml -o out/table1
+bond:
+  create_gap: 32 nm   # as configs/paper.yaml (MODEL.md §8: coordination about 8); a sweep
+                      # config does not inherit paper.yaml (before session 22 this sweep bonded
+                      # at the built-in 4 nm: tests/calibrate/schema_test.cpp)
 sweep:
   design: one-at-a-time
   parameters:

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -84,6 +86,47 @@ TEST(Schema, EveryShippedConfigLoads) {
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());
     EXPECT_NO_THROW(Config::from_file(f.string(), aggfit_schema()));
+  }
+}
+
+// The resolved config's lines outside the study sections and `parallel`, each with its
+// top-level section in front.
+std::vector<std::string> model_lines(const Config& c) {
+  std::set<std::string> skipped{"parallel"};
+  for (const SchemaNode& s : c.schema().children)
+    if (s.study) skipped.insert(s.name);
+  std::vector<std::string> lines;
+  std::istringstream yaml(c.to_yaml());
+  std::string line, section;
+  while (std::getline(yaml, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] != ' ') section = line.substr(0, line.find(':'));
+    if (!skipped.count(section)) lines.push_back(section + " |" + line);
+  }
+  return lines;
+}
+
+// The studies of the paper aggregate run configs/paper.yaml's model: every model key the same
+// but those the study varies (its sweep's or calibration's parameter paths). A study config
+// does not inherit paper.yaml, so a key it leaves out falls back to the built-in default:
+// Table 1's sweep made its bonds at the built-in 4 nm creation gap (bond coordination about
+// 6.5, not MODEL.md §8's 8) until session 22.
+TEST(Schema, ThePaperStudiesRunThePaperModel) {
+  const std::string dir = AGGFIT_SOURCE_DIR "/configs/";
+  const Config paper = Config::from_file(dir + "paper.yaml", aggfit_schema());
+  const std::vector<std::string> expected = model_lines(paper);
+  for (const char* name : {"table1-sweep.yaml", "table2-sweep.yaml", "paper-calibration.yaml"}) {
+    SCOPED_TRACE(name);
+    Config study = Config::from_file(dir + name, aggfit_schema());
+    for (const std::string list : {"sweep.parameters", "calibration.parameters"}) {
+      for (std::size_t k = 0; k < study.list_size(list); ++k) {
+        const std::string path = study.text(list + "." + std::to_string(k) + ".path");
+        study.set_number(path, paper.number(path));
+      }
+    }
+    const std::vector<std::string> lines = model_lines(study);
+    ASSERT_EQ(lines.size(), expected.size());
+    for (std::size_t k = 0; k < lines.size(); ++k) EXPECT_EQ(lines[k], expected[k]);
   }
 }
 
