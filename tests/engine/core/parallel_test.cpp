@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace aggfit::testing {
@@ -21,9 +22,15 @@ TEST(Parallel, ForVisitsEveryIndexOnceOnOneAndOnSeveralThreads) {
 
 TEST(Parallel, OneThreadRunsInlineWithoutAnOpenMpRegion) {
   // The point of the helper: no team (and so no closing barrier's system call) on one thread.
-  bool inside = true;
-  parallel_for(4, 1, [&](std::size_t) { inside = inside && omp_in_parallel(); });
-  EXPECT_FALSE(inside);
+  // omp_get_level() counts a team of one too (omp_in_parallel() does not: it is inactive).
+  int deepest = -1;
+  parallel_for(4, 1, [&](std::size_t) { deepest = std::max(deepest, omp_get_level()); });
+  EXPECT_EQ(deepest, 0);
+  int level_of_two = 0;
+  parallel_for(2, 2, [&](std::size_t a) {
+    if (a == 0) level_of_two = omp_get_level();
+  });
+  EXPECT_EQ(level_of_two, 1) << "several threads run in an OpenMP region";
 }
 
 TEST(Parallel, AnyFindsTheOneIndexThatHoldsWhereverItIs) {
