@@ -451,6 +451,14 @@ void Config::set_number(const std::string& path, double v) {
   values_[path] = v;
 }
 
+void Config::set_vector3(const std::string& path, const Vec3& v) {
+  if (leaf(path).kind != ValueKind::kVector3)
+    throw ConfigError("config: " + path + ": is not a vector");
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+    throw ConfigError("config: " + path + ": must be finite");
+  values_[path] = v;
+}
+
 std::string Config::to_yaml() const {
   YAML::Emitter out;
   out << YAML::Comment("aggfit resolved config: every key, SI values with their unit");

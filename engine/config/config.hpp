@@ -39,6 +39,8 @@ class Config {
 
   // Sets a numeric key, checking its rule (used by calibration and sweeps).
   void set_number(const std::string& path, double value);
+  // Sets a vector key (used by the similarity transforms).
+  void set_vector3(const std::string& path, const Vec3& value);
 
   // The resolved config as YAML, SI values with their unit, keys in schema order.
   std::string to_yaml() const;

@@ -51,13 +51,13 @@ const SchemaNode* SchemaNode::child(const std::string& key) const {
 
 namespace {
 
-void collect_numbers(const SchemaNode& n, const std::string& path,
-                     std::vector<std::pair<std::string, const SchemaNode*>>& out) {
+void collect_leaves(const SchemaNode& n, const std::string& path, ValueKind kind,
+                    std::vector<std::pair<std::string, const SchemaNode*>>& out) {
   for (const SchemaNode& c : n.children) {
     const std::string key = path.empty() ? c.name : path + "." + c.name;
     if (c.type == SchemaNode::Type::kSection) {
-      if (!(path.empty() && c.study)) collect_numbers(c, key, out);
-    } else if (c.type == SchemaNode::Type::kLeaf && c.kind == ValueKind::kNumber) {
+      if (!(path.empty() && c.study)) collect_leaves(c, key, kind, out);
+    } else if (c.type == SchemaNode::Type::kLeaf && c.kind == kind) {
       out.emplace_back(key, &c);
     }
   }
@@ -67,7 +67,13 @@ void collect_numbers(const SchemaNode& n, const std::string& path,
 
 std::vector<std::pair<std::string, const SchemaNode*>> model_numbers(const SchemaNode& root) {
   std::vector<std::pair<std::string, const SchemaNode*>> out;
-  collect_numbers(root, "", out);
+  collect_leaves(root, "", ValueKind::kNumber, out);
+  return out;
+}
+
+std::vector<std::pair<std::string, const SchemaNode*>> model_vectors(const SchemaNode& root) {
+  std::vector<std::pair<std::string, const SchemaNode*>> out;
+  collect_leaves(root, "", ValueKind::kVector3, out);
   return out;
 }
 

@@ -84,6 +84,8 @@ SchemaNode extended(const SchemaNode& base, std::vector<SchemaNode> sections);
 // Every number leaf of the model (top-level sections not marked study, lists excluded), as its
 // dotted path and node, in schema order.
 std::vector<std::pair<std::string, const SchemaNode*>> model_numbers(const SchemaNode& root);
+// The same for the vector leaves (gravity, the packing box, ...).
+std::vector<std::pair<std::string, const SchemaNode*>> model_vectors(const SchemaNode& root);
 
 // The SI unit of the number leaf at `dotted_path` ("m", "Pa", "1" for a dimensionless key), as
 // output files record it; "?" where the path names no number leaf of `root`.

@@ -20,6 +20,27 @@ namespace {
 // needs no entry of its own.
 int similarity_half_powers(const Dimension& d) { return 2 * d.length + 6 * d.mass + d.time; }
 
+// Density scaling (MODEL.md §6a's last point): density x m with every time x sqrt(m) and lengths
+// kept is the same motion on a slower clock: m a and every force, stress and energy keep their
+// values, so a quantity of dimension L^a M^b T^c scales by m^(b + c/2).
+int density_time_half_powers(const Dimension& d) { return 2 * d.mass + d.time; }
+
+// Every model number and vector of `config` times s^(half_powers(its dimension) / 2).
+Config scaled_by_dimension(const Config& config, double s,
+                           int (*half_powers_of)(const Dimension&)) {
+  Config out = config;
+  for (const auto& [key, node] : model_numbers(config.schema())) {
+    const int half_powers = half_powers_of(node->dimension);
+    if (half_powers != 0) out.set_number(key, config.number(key) * std::pow(s, 0.5 * half_powers));
+  }
+  for (const auto& [key, node] : model_vectors(config.schema())) {
+    const int half_powers = half_powers_of(node->dimension);
+    if (half_powers != 0)
+      out.set_vector3(key, std::pow(s, 0.5 * half_powers) * config.vector3(key));
+  }
+  return out;
+}
+
 struct Scales {  // physical = scaled x factor
   double length = 1, force = 1, energy = 1, time = 1, velocity = 1, stress = 1;
   explicit Scales(double s)
@@ -289,13 +310,13 @@ std::vector<double> normalized_curve(const IndentationResult& r) {
 }
 
 Config similarity_scaled(const Config& config, double s) {
-  Config out = config;
-  for (const auto& [key, node] : model_numbers(config.schema())) {
-    const int half_powers = similarity_half_powers(node->dimension);
-    if (half_powers != 0) out.set_number(key, config.number(key) * std::pow(s, 0.5 * half_powers));
-  }
+  Config out = scaled_by_dimension(config, s, similarity_half_powers);
   out.set_number("similarity.scale", 1.0);
   return out;
+}
+
+Config density_time_scaled(const Config& config, double m) {
+  return scaled_by_dimension(config, m, density_time_half_powers);
 }
 
 IndentationResult run_indentation(const Config& c, const Aggregate& aggregate,

@@ -110,4 +110,11 @@ PreparedIndentation prepare_indentation(const Config& config, const Aggregate& a
 // strengths x s, Hamaker constants x s^4, times x sqrt(s), speeds x sqrt(s), rates / sqrt(s).
 Config similarity_scaled(const Config& config, double s);
 
+// Density scaling as an exact similarity: density x m, times x sqrt(m), speeds / sqrt(m), rates
+// / sqrt(m), accelerations / m; lengths, forces, stresses and energies kept. The scaled run is
+// the same test on a clock sqrt(m) slower: the same steps, samples and forces. So scaling the
+// density alone at a fixed speed is the same as a punch sqrt(m) times faster with every other
+// time constant sqrt(m) times shorter (docs/quasi-static.md, "Density scaling").
+Config density_time_scaled(const Config& config, double m);
+
 }  // namespace aggfit

@@ -210,6 +210,62 @@ TEST(Indentation, SimilarityFactorsFollowEachKeysDimension) {
     EXPECT_FALSE(engine_schema().child(key.substr(0, key.find('.')))->study) << key;
 }
 
+TEST(Indentation, DensityScalingIsTheSameTestOnASlowerClock) {
+  // MODEL.md §6a: density scaling is a lever on the time scale. Density x m with every time x
+  // sqrt(m) (speeds, rates / sqrt(m), gravity / m) and lengths kept is an exact similarity: the
+  // time step (Rayleigh, ~ sqrt(rho)) and every time grow by sqrt(m), m a and every force keep
+  // their values. So it must give the same steps, samples, forces and bonds broken, on a clock
+  // sqrt(m) slower, with everything that could break it on: vdW between unbonded pairs and with
+  // both walls, the equilibrated start, holds (their drag and max_hold), the inertial-number
+  // governor (rho in I), gravity (a vector key) and bonds that break. With
+  // m = 4^5 every factor is a power of two and the arithmetic is the same up to exponents, so
+  // the runs agree to 1e-12 of F_max (observed: 0); a time constant left out of the transform
+  // (a key declared dimensionless, a constant in the code) would move the holds and the curve.
+  Config c = indent_config(3.0);
+  c.apply_override("aggregate.structure=random");
+  c.apply_override("aggregate.particle_count=120");
+  c.apply_override("aggregate.seed=3");
+  c.apply_override("indentation.max_displacement=40 nm");
+  c.apply_override("indentation.speed=0.5 m/s");
+  c.apply_override("gravity=[0, 0, -9.81 m/s^2]");  // 1e-7 of a contact's load: chaos amplifies it
+  const Aggregate a = build_aggregate(c);
+  const IndentationResult plain = run_indentation(c, a);
+  const double m = 1024.0, clock = 32.0;  // sqrt(m)
+  const Config heavy = density_time_scaled(c, m);
+  EXPECT_EQ(heavy.number("material.density"), m * c.number("material.density"));
+  EXPECT_EQ(heavy.number("indentation.speed"), c.number("indentation.speed") / clock);
+  EXPECT_EQ(heavy.number("indentation.quasi_static.max_hold"),
+            clock * c.number("indentation.quasi_static.max_hold"));
+  EXPECT_EQ(heavy.vector3("gravity").z, c.vector3("gravity").z / m);
+  EXPECT_EQ(heavy.number("material.shear_modulus"), c.number("material.shear_modulus"));
+  EXPECT_EQ(heavy.number("vdw.hamaker"), c.number("vdw.hamaker"));
+  EXPECT_EQ(heavy.number("indentation.ramp"), c.number("indentation.ramp"));
+  const IndentationResult slow = run_indentation(heavy, a);
+
+  EXPECT_EQ(slow.time_step, clock * plain.time_step);
+  EXPECT_EQ(slow.equilibration_steps, plain.equilibration_steps);
+  EXPECT_EQ(slow.steps, plain.steps);
+  EXPECT_EQ(slow.holds, plain.holds);
+  EXPECT_GT(plain.holds, 0u) << "holds must occur for this to test their clocks";
+  ASSERT_EQ(slow.series.size(), plain.series.size());
+  double curve = 0.0;
+  for (std::size_t k = 0; k < plain.series.size(); ++k) {
+    curve = std::max(curve, std::fabs(slow.series[k].punch_force - plain.series[k].punch_force) /
+                                plain.max_force);
+    curve =
+        std::max(curve, std::fabs(slow.series[k].h - plain.series[k].h) / plain.max_displacement);
+    EXPECT_NEAR(slow.series[k].time, clock * plain.series[k].time,
+                1e-12 * clock * plain.series.back().time);
+    EXPECT_EQ(slow.series[k].intact_bonds, plain.series[k].intact_bonds);
+  }
+  EXPECT_LT(curve, 1e-12);
+  EXPECT_GT(plain.energies.elastic, 0.0);
+  EXPECT_NEAR(slow.energies.elastic, plain.energies.elastic, 1e-12 * plain.energies.elastic);
+  EXPECT_NEAR(slow.energies.plastic, plain.energies.plastic, 1e-12 * plain.energies.plastic);
+  EXPECT_EQ(slow.intact_final, plain.intact_final);
+  EXPECT_LT(plain.intact_final, plain.bonds_initial) << "bonds must break for this to mean much";
+}
+
 TEST(Indentation, SimilarityTransformWithTheDecimalScaleAgreesToRounding) {
   // s = 1e6 (the paper's): rounding differs in the last bit, and a run in which bonds break
   // amplifies it (docs/decisions.md 49: a change in the twelfth digit moves a breaking paper
