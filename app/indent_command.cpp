@@ -53,6 +53,19 @@ nlohmann::ordered_json indentation_summary(const IndentationResult& r, const Con
   j["intact_bond_fraction"] = features_of(r).intact_fraction;
   j["broken_bonds_tension"] = r.broken_tension;
   j["broken_bonds_shear"] = r.broken_shear;
+  // The pieces the intact bonds hold together (docs/decisions.md 68): the drift criterion's
+  // 0.1 D tells pieces pushed out from under the punch from an aggregate that moved as a whole.
+  const Fragments& fr = r.fragments;
+  j["fragments"] = {
+      {"count", fr.count()},
+      {"initial_count", fr.initial_count},
+      {"largest_mass_share", fr.largest_share()},
+      {"largest_particles", fr.pieces.empty() ? 0 : fr.pieces.front().particles},
+      {"largest_lateral_shift_over_diameter",
+       fr.pieces.empty() || !(r.structure.diameter > 0)
+           ? 0.0
+           : fr.pieces.front().lateral_shift() / r.structure.diameter},
+      {"mass_share_moved_over_0.1_diameter", fr.moved_share(0.1 * r.structure.diameter)}};
   j["steps"] = r.steps;
   j["time_step"] = r.time_step;
   j["time_step_source"] = r.time_step_source;
@@ -218,6 +231,13 @@ int run_indent(const CommonOptions& o, const std::string& aggregate_file) {
       std::printf("  no breakage\n");
     std::printf("  bonds intact %zu / %zu; energy balance error %.2g\n", r.intact_final,
                 r.bonds_initial, r.energy_balance_error);
+    const Fragments& fr = r.fragments;
+    if (fr.count() > fr.initial_count)
+      std::printf(
+          "  %zu pieces (from %zu): the largest %.1f %% of the mass; %.1f %% of it in pieces that "
+          "moved over 0.1 D sideways\n",
+          fr.count(), fr.initial_count, 100.0 * fr.largest_share(),
+          100.0 * fr.moved_share(0.1 * r.structure.diameter));
     std::printf("  equilibrated start %llu steps; %zu holds (%.3g s)%s; max kinetic / work %.2g\n",
                 static_cast<unsigned long long>(r.equilibration_steps), r.holds, r.hold_time,
                 r.unrelaxed_holds > 0 ? ", SOME DID NOT RELAX" : "", r.kinetic_to_work_ratio_max);

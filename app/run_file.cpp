@@ -120,6 +120,26 @@ void write_run_h5(const std::string& path, const Config& config, const Aggregate
       f.write("/analysis/broken_bond_map/section", section);
     }
   }
+  // The pieces the intact bonds hold together at the end, largest first (docs/decisions.md 68).
+  {
+    const Fragments& fr = r.fragments;
+    std::vector<std::int64_t> particles;
+    std::vector<double> share;
+    std::vector<Vec3> shift;
+    for (const Fragment& piece : fr.pieces) {
+      particles.push_back(static_cast<std::int64_t>(piece.particles));
+      share.push_back(piece.mass_share);
+      shift.push_back(piece.shift);
+    }
+    f.create_group("/analysis/fragments");
+    f.write_attribute("/analysis/fragments", "initial_count", static_cast<double>(fr.initial_count),
+                      "1");
+    if (!particles.empty()) {
+      f.write("/analysis/fragments/particles", particles);
+      f.write("/analysis/fragments/mass_share", share, 1, "1");
+      f.write("/analysis/fragments/shift", shift, "m");
+    }
+  }
   // Fig. 8 and Fig. 9 analyses at maximum displacement.
   for (const Snapshot& sn : r.snapshots) {
     if (sn.label != "max") continue;

@@ -32,6 +32,7 @@ add_library(aggfit_engine STATIC
   protocol/simulate_scenario.cpp
   protocol/aggregate_builder.cpp
   analysis/structure.cpp
+  analysis/fragments.cpp
   analysis/curve.cpp
   analysis/resample.cpp
   analysis/ensemble.cpp

@@ -38,7 +38,7 @@ target_link_libraries(bad_input_test PRIVATE aggfit::calibrate)
 add_dependencies(bad_input_test aggfit)
 aggfit_test(bond_test engine/bonds/solid_bond_test.cpp engine/bonds/bonded_system_test.cpp)
 aggfit_test(analysis_test engine/analysis/curve_test.cpp engine/analysis/force_analysis_test.cpp
-            engine/analysis/ensemble_test.cpp)
+            engine/analysis/ensemble_test.cpp engine/analysis/fragments_test.cpp)
 aggfit_test(protocol_test engine/protocol/indentation_test.cpp
   engine/protocol/indentation_summary_test.cpp engine/protocol/equilibrated_start_test.cpp
   engine/protocol/quasi_static_test.cpp engine/protocol/relaxed_start_test.cpp)

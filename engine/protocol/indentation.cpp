@@ -82,6 +82,7 @@ void unscale(IndentationResult& r, double s) {
     }
   }
   for (Vec3& v : r.bonds.broken_at) v *= k.length;
+  for (Fragment& f : r.fragments.pieces) f.shift *= k.length;
   EnergyLedger& e = r.ledger;
   for (double* v : {&e.wall_work, &e.contact_damping, &e.friction, &e.rolling_friction,
                     &e.bond_damping, &e.global_damping, &e.local_damping, &e.bond_breakage,
@@ -95,6 +96,35 @@ void unscale(IndentationResult& r, double s) {
   r.structure.particle_diameter *= k.length;
   r.structure.probe_radius *= k.length;
   r.structure.centre *= k.length;
+}
+
+// Particle positions in ID order.
+std::vector<Vec3> positions_by_id(const Particles& p) {
+  std::vector<Vec3> x;
+  for (const std::size_t a : p.id_order()) x.push_back(p.position[a]);
+  return x;
+}
+
+// The pieces the bonds hold together at the end (engine/analysis/fragments.hpp), every array
+// in ID order; `start`: the positions when the test began.
+Fragments fragments_by_id(const Particles& p, const std::vector<Vec3>& start,
+                          const BondTable& bonds) {
+  const std::vector<std::size_t> order = p.id_order();
+  std::vector<ParticleId> ids;
+  std::vector<double> mass;
+  for (const std::size_t a : order) {
+    ids.push_back(p.id[a]);
+    mass.push_back(p.mass[a]);
+  }
+  auto rank = [&](ParticleId id) {
+    return static_cast<std::uint32_t>(std::lower_bound(ids.begin(), ids.end(), id) - ids.begin());
+  };
+  std::vector<std::uint32_t> bond_i, bond_j;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    bond_i.push_back(rank(bonds.id_i[b]));
+    bond_j.push_back(rank(bonds.id_j[b]));
+  }
+  return find_fragments(mass, start, positions_by_id(p), bond_i, bond_j, bonds.intact);
 }
 
 // Branches, energies, breakage and bond counts from the recorded series (physical units).
@@ -267,6 +297,7 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.recovery_min_speed = c.number("indentation.quasi_static.recovery_min_speed");
   po.recovery_response = c.number("indentation.quasi_static.recovery_response");
   PunchProtocol protocol(po, pw, t.substrate, top);
+  const std::vector<Vec3> start = positions_by_id(s.particles());  // for the fragments' shifts
   CurveRecorder curve(t.substrate, c.number("indentation.record_interval"),
                       c.number("indentation.record_force_step"), s.time(), r.series);
   std::vector<double> marks;  // snapshot displacements on the loading branch
@@ -293,6 +324,7 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   r.unrelaxed_holds = protocol.unrelaxed_holds();
   r.hold_time = protocol.hold_time();
   r.bonds = s.bonds();
+  r.fragments = fragments_by_id(s.particles(), start, r.bonds);
   r.ledger = s.energy_ledger().since(ledger_start);
   r.kinetic_end = s.kinetic_energy();
   r.strain_end = s.potential_energy();

@@ -14,6 +14,7 @@
 
 #include "engine/analysis/curve.hpp"
 #include "engine/analysis/force_analysis.hpp"
+#include "engine/analysis/fragments.hpp"
 #include "engine/analysis/structure.hpp"
 #include "engine/bonds/bond_table.hpp"
 #include "engine/config/config.hpp"
@@ -27,7 +28,8 @@ struct IndentationResult {
   AggregateStructure structure;  // of the aggregate as placed
   std::vector<IndentationSample> series;
   std::vector<Snapshot> snapshots;
-  BondTable bonds;  // the final bond table (broken bonds: step, mode, position)
+  BondTable bonds;      // the final bond table (broken bonds: step, mode, position)
+  Fragments fragments;  // what the intact bonds hold together at the end, and where it went
   Branch loading, unloading;
   CurveEnergies energies;
   Breakage breakage;

@@ -234,14 +234,31 @@ TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {
                    run.string()),
             0);
   const nlohmann::json j = summary(run);
-  for (const char* key :
-       {"F_max", "E_el", "E_pl", "E_tot", "Ep_over_Eel", "breakage_force",
-        "breakage_relative_displacement", "intact_bond_fraction", "bond_count_initial",
-        "broken_bonds_tension", "broken_bonds_shear", "steps", "time_step", "wall_seconds",
-        "particle_steps_per_second", "kinetic_to_work_ratio_max", "dissipation",
-        "energy_balance_error", "rumpf"})
+  for (const char* key : {"F_max",
+                          "E_el",
+                          "E_pl",
+                          "E_tot",
+                          "Ep_over_Eel",
+                          "breakage_force",
+                          "breakage_relative_displacement",
+                          "intact_bond_fraction",
+                          "bond_count_initial",
+                          "broken_bonds_tension",
+                          "broken_bonds_shear",
+                          "steps",
+                          "time_step",
+                          "wall_seconds",
+                          "particle_steps_per_second",
+                          "kinetic_to_work_ratio_max",
+                          "dissipation",
+                          "energy_balance_error",
+                          "rumpf",
+                          "fragments"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["breakage_force"].is_null()) << "strong bonds: no breakage";
+  // Strong bonds: the pieces of the start, none of them moved aside.
+  EXPECT_EQ(j["fragments"]["count"], j["fragments"]["initial_count"]);
+  EXPECT_EQ(j["fragments"]["mass_share_moved_over_0.1_diameter"].get<double>(), 0.0);
   EXPECT_LT(j["energy_balance_error"].get<double>(), 0.01);
   EXPECT_EQ(j["bond_count_initial"], g["bond_count"]);
   Hdf5File h5((run / "run.h5").string(), Hdf5File::Mode::kRead);
@@ -253,6 +270,8 @@ TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {
   EXPECT_TRUE(j["equilibration"]["converged"].get<bool>());
   EXPECT_TRUE(h5.exists("/snapshots/2/position")) << "h=0.5, max and end";
   EXPECT_TRUE(h5.exists("/analysis/layers/0/force"));
+  EXPECT_EQ(h5.read_doubles("/analysis/fragments/mass_share").size(),
+            j["fragments"]["count"].get<std::size_t>());
   expect_readable_xdmf(run, h5);
   expect_run_csv(run, h5);
   // Provenance: the hash of config.resolved.yaml, loaded again, is the one every file records.

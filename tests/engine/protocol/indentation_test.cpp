@@ -83,6 +83,21 @@ TEST(Indentation, StrongBondsHoldAndUnloadSteeperWeakBondsBreakAndDissipateMore)
   }
   EXPECT_GT(weak.ledger.bond_breakage, 0.0);
   EXPECT_NEAR(strong.max_displacement, 60e-9, 1e-11);
+  // The pieces the bonds hold together: the FCC ball is one before the test; strong bonds keep
+  // it so, weak ones leave more; every particle is in one piece, the shares add up to 1.
+  EXPECT_EQ(strong.fragments.initial_count, 1u);
+  EXPECT_EQ(strong.fragments.count(), 1u);
+  EXPECT_GT(weak.fragments.count(), 1u);
+  for (const IndentationResult* r : {&strong, &weak}) {
+    std::size_t particles = 0;
+    double share = 0.0;
+    for (const Fragment& f : r->fragments.pieces) {
+      particles += f.particles;
+      share += f.mass_share;
+    }
+    EXPECT_EQ(particles, r->structure.particle_count);
+    EXPECT_NEAR(share, 1.0, 1e-12);
+  }
 }
 
 TEST(Indentation, BitwiseTheSameAtOneAndTwoThreads) {
