@@ -403,6 +403,16 @@ int run_sweep(const CommonOptions& o) {
     if (!md.empty()) std::printf("%s\n", md.c_str());
     std::printf("  wrote %s/{summary.json, sweep.h5, table.csv, table.md, report.html}\n",
                 o.output.c_str());
+    // MODEL.md §8: each run begins from an aggregate at rest; say where one did not.
+    std::size_t unconverged = 0;
+    for (const SweepRun& run : r.runs)
+      unconverged += run.evaluation.ok() && run.evaluation.features[kUnconvergedStarts] > 0;
+    if (unconverged > 0)
+      std::fprintf(stderr,
+                   "aggfit sweep: warning: %zu runs began from an equilibrated start that stopped "
+                   "at indentation.equilibrate.max_steps still moving (unconverged_starts in "
+                   "table.csv; docs/quasi-static.md)\n",
+                   unconverged);
   }
   return r.stopped ? 130 : 0;
 }

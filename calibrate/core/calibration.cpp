@@ -364,6 +364,17 @@ CalibrationResult Calibration::run(
     res.best_candidate = {space.to_physical(d.u), options_.seeds, "local", {1, 0, 0, 0}};
     res.best = evaluator_->evaluate({res.best_candidate})[0];  // cached: its curve
     res.best_seeds = res.best.seeds;
+    // MODEL.md §8: a test begins from an aggregate at rest. A start that stopped at its step
+    // cap still moving is said, as `aggfit indent` says it (NaN: a journal that did not record it).
+    const double unconverged = res.best.ok() && res.best.features.size() > kUnconvergedStarts
+                                   ? res.best.features[kUnconvergedStarts]
+                                   : 0.0;
+    if (unconverged > 0)
+      res.flags.push_back(fmt(unconverged) + " of the best candidate's " +
+                          std::to_string(res.best.seeds) +
+                          " aggregates began from an equilibrated start that stopped at "
+                          "indentation.equilibrate.max_steps still moving (docs/quasi-static.md, "
+                          "\"A start that does not converge\")");
     // 1-D profiles through the optimum and fresh seeds: one parallel batch.
     std::vector<Candidate> batch;
     if (!res.stopped) {

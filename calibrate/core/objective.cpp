@@ -268,6 +268,7 @@ SeedRun Objective::run_seed(const Candidate& cand, std::size_t k) const {
     s.kinetic_to_work = f.kinetic_to_work_max;
     s.unrelaxed_holds = static_cast<double>(f.unrelaxed_holds);
     s.drift = f.drift_over_diameter_max;
+    s.unconverged_start = f.start_converged ? 0.0 : 1.0;
   } catch (const std::exception& ex) {
     s.error = ex.what();
   }
@@ -300,7 +301,7 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
   }
   const double n = static_cast<double>(cand.seeds.size());
   double f_max = 0, e_el = 0, e_pl = 0, br = 0, intact = 0, bf = 0, broke = 0;
-  double kinetic = 0, unrelaxed = 0, drift = 0;
+  double kinetic = 0, unrelaxed = 0, drift = 0, unconverged = 0;
   std::vector<double> fmaxes, log_ratios, ratios;
   for (const SeedRun& s : runs) {
     for (std::size_t g = 0; g < G; ++g) {
@@ -316,6 +317,7 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
     kinetic = std::max(kinetic, s.kinetic_to_work);
     unrelaxed += s.unrelaxed_holds;
     drift = std::max(drift, s.drift);
+    unconverged += s.unconverged_start;
     fmaxes.push_back(s.f_max);
     log_ratios.push_back(log_ratio(s.e_pl, s.e_el));
     ratios.push_back(s.breakage_ratio);
@@ -344,7 +346,8 @@ Evaluation Objective::combine(const Candidate& cand, const std::vector<SeedRun>&
                 broke / n,
                 spread ? sd(fmaxes) : nan,
                 spread ? sd(log_ratios) : nan,
-                spread ? sd(ratios) : nan};
+                spread ? sd(ratios) : nan,
+                unconverged};
   try {
     score(e, cand.seeds.size());
     e.set_status(RunStatus::kOk);
@@ -499,6 +502,7 @@ SeedRun Objective::seed_run_of(const Evaluation& e, std::size_t grid_size) {
   s.kinetic_to_work = f[7];
   s.unrelaxed_holds = f[8];
   s.drift = f[9];
+  s.unconverged_start = f[kUnconvergedStarts];  // a one-seed candidate: 0 or 1 (NaN: unknown)
   return s;
 }
 

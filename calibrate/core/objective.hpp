@@ -65,7 +65,9 @@ struct Candidate {
 // Stable names of the feature slots of an Evaluation: means over the seeds; then MODEL.md §6a's
 // checks of the runs (the largest over the seeds, and the seeds' total of unrelaxed holds);
 // then the spread over the seeds (MODEL.md §12a): the share of seeds whose aggregate broke and
-// the sample SDs of F_max, log10(E_pl/E_el) and the breakage ratio (NaN below two seeds).
+// the sample SDs of F_max, log10(E_pl/E_el) and the breakage ratio (NaN below two seeds); last
+// the seeds whose equilibrated start stopped at its max_steps unconverged (a journal written
+// before session 23 has NaN there: unknown).
 inline constexpr const char* kFeatureNames[] = {"F_max",
                                                 "E_el",
                                                 "E_pl",
@@ -79,16 +81,17 @@ inline constexpr const char* kFeatureNames[] = {"F_max",
                                                 "broken_share",
                                                 "F_max_sd",
                                                 "log_Ep_over_Eel_sd",
-                                                "breakage_ratio_sd"};
-inline constexpr std::size_t kFeatureCount = 14;
+                                                "breakage_ratio_sd",
+                                                "unconverged_starts"};
+inline constexpr std::size_t kFeatureCount = 15;
 // Their SI units, as the journal's and sweep.h5's `features` / `outputs` record them.
-inline constexpr const char* kFeatureUnits[] = {"N", "J", "J", "1", "1", "1", "N",
-                                                "1", "1", "1", "1", "N", "1", "1"};
+inline constexpr const char* kFeatureUnits[] = {"N", "J", "J", "1", "1", "1", "N", "1",
+                                                "1", "1", "1", "N", "1", "1", "1"};
 // kFeatureUnits joined by ", ": the `unit` of a dataset with one column per feature.
 std::string feature_units();
 // Slots the population objective reads (kFeatureNames).
 inline constexpr std::size_t kBrokenShare = 10, kFmaxSd = 11, kLogEpOverEelSd = 12,
-                             kBreakageRatioSd = 13;
+                             kBreakageRatioSd = 13, kUnconvergedStarts = 14;
 
 struct Evaluation {
   RunStatus status = RunStatus::kNotRun;
@@ -129,6 +132,7 @@ struct SeedRun {
   double f_max = 0, e_el = 0, e_pl = 0, breakage_ratio = 1, breakage_force = 0,
          intact = 1;                                           // breakage_force NaN: none
   double kinetic_to_work = 0, unrelaxed_holds = 0, drift = 0;  // MODEL.md §6a's checks
+  double unconverged_start = 0;  // 1: its equilibrated start stopped at max_steps (MODEL.md §8)
   double wall_seconds = 0;
 };
 

@@ -97,6 +97,7 @@ void seed_run_fields(IO&& io, R& r) {
   io(r.kinetic_to_work);
   io(r.unrelaxed_holds);
   io(r.drift);
+  io(r.unconverged_start);
   io(r.wall_seconds);
 }
 inline void put(Writer& w, const Candidate& c) {

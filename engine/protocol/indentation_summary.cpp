@@ -26,6 +26,7 @@ Features features_of(const IndentationResult& r) {
   f.kinetic_to_work_max = r.kinetic_to_work_ratio_max;
   f.unrelaxed_holds = r.unrelaxed_holds;
   f.drift_over_diameter_max = r.max_drift_over_diameter();
+  f.start_converged = r.equilibration_converged;
   return f;
 }
 

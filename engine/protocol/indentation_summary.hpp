@@ -32,6 +32,9 @@ struct Features {
   double kinetic_to_work_max = 0;
   std::size_t unrelaxed_holds = 0;
   double drift_over_diameter_max = 0;
+  // False where the equilibrated start stopped at indentation.equilibrate.max_steps above its
+  // tolerance (MODEL.md §8): the test began from an aggregate still moving.
+  bool start_converged = true;
 
   double plastic_over_elastic() const;  // E_pl / E_el (inf when E_el = 0)
   // F_b / F_max, or 1 without breakage (MODEL.md §10).

@@ -582,6 +582,31 @@ Objective three_seed_objective(const std::string& curve_variance) {
                    ObjectiveOptions::from_config(c));
 }
 
+TEST(Objective, StartsThatStoppedAtTheirCapAreCountedOverTheSeeds) {
+  // MODEL.md §8: a seed whose equilibrated start stopped at max_steps still moving counts in
+  // its candidate's unconverged_starts (the sum over the seeds), also through the journal's
+  // one-seed parts (seed_run_of), which adaptive seeds combine.
+  const Objective o = three_seed_objective("welch");
+  const std::size_t G = o.target().grid.size();
+  std::vector<SeedRun> runs(3);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    runs[k].loading.assign(G, 0.5);
+    runs[k].unloading.assign(G, 0.25);
+    runs[k].f_max = 1e-6;
+    runs[k].e_el = 1e-15;
+    runs[k].e_pl = 1e-14;
+    runs[k].unconverged_start = k == 1 ? 0.0 : 1.0;
+  }
+  const Candidate c{{8.0, 0.5}, {1, 2, 3}, "design", {0, 0}};
+  const Evaluation all = o.combine(c, runs);
+  ASSERT_TRUE(all.ok()) << all.reason;
+  EXPECT_STREQ(kFeatureNames[kUnconvergedStarts], "unconverged_starts");
+  EXPECT_EQ(all.features[kUnconvergedStarts], 2.0);
+  const Evaluation part = o.combine(c.part(1), {runs[0]});
+  ASSERT_TRUE(part.ok()) << part.reason;
+  EXPECT_EQ(Objective::seed_run_of(part, G).unconverged_start, 1.0);
+}
+
 TEST(Objective, PopulationResidualsAreWelchsTwoSampleStatisticsByHand) {
   // MODEL.md §12a, docs/calibration.md, curve_variance: welch: M = 5 measured curves against
   // K = 3 seeds. A point's residual is the difference of the means over sqrt(s_m^2 / M +

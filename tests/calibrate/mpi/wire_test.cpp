@@ -31,6 +31,7 @@ TEST(MpiWire, ACandidateAndASeedRunRoundTripBitwise) {
   run.kinetic_to_work = 0.0099;
   run.unrelaxed_holds = 2;
   run.drift = 0.022;
+  run.unconverged_start = 1;
   run.wall_seconds = 66.9;
   Writer w;
   put(w, c);
@@ -58,6 +59,7 @@ TEST(MpiWire, ACandidateAndASeedRunRoundTripBitwise) {
                       {run2.kinetic_to_work, run.kinetic_to_work},
                       {run2.unrelaxed_holds, run.unrelaxed_holds},
                       {run2.drift, run.drift},
+                      {run2.unconverged_start, run.unconverged_start},
                       {run2.wall_seconds, run.wall_seconds}})
     EXPECT_EQ(a, b);
 }

@@ -17,6 +17,20 @@
 namespace aggfit {
 namespace {
 
+TEST(IndentationSummary, AStartThatStoppedAtItsCapIsReportedNotSilent) {
+  // MODEL.md §8: the test begins from an aggregate at rest. A relaxation cut at 50 steps cannot
+  // be: the run still completes (the curve is what it is) and its features say so.
+  Config c;
+  c.apply_override("aggregate.structure=fcc");
+  c.apply_override("aggregate.particle_count=60");
+  c.apply_override("indentation.max_displacement=5 nm");
+  c.apply_override("indentation.equilibrate.min_steps=0");
+  c.apply_override("indentation.equilibrate.max_steps=50");
+  const IndentationSummary s = indent(c, build_aggregate(c));
+  ASSERT_TRUE(s.ok()) << s.reason;
+  EXPECT_FALSE(s.features.start_converged);
+}
+
 TEST(IndentationSummary, FeaturesAreThoseOfTheFullRecord) {
   Config c;
   c.apply_override("aggregate.structure=fcc");
@@ -46,6 +60,8 @@ TEST(IndentationSummary, FeaturesAreThoseOfTheFullRecord) {
   EXPECT_EQ(f.unrelaxed_holds, full.unrelaxed_holds);
   EXPECT_EQ(f.drift_over_diameter_max, full.max_drift / full.structure.diameter);
   EXPECT_GT(f.drift_over_diameter_max, 0.0);
+  EXPECT_TRUE(full.equilibration_converged);
+  EXPECT_EQ(f.start_converged, full.equilibration_converged);
   EXPECT_EQ(s.loading.f, full.loading.f);
   EXPECT_EQ(s.unloading.h, full.unloading.h);
   EXPECT_EQ(s.steps, full.steps);
