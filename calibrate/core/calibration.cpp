@@ -366,9 +366,7 @@ CalibrationResult Calibration::run(
     res.best_seeds = res.best.seeds;
     // MODEL.md §8: a test begins from an aggregate at rest. A start that stopped at its step
     // cap still moving is said, as `aggfit indent` says it (NaN: a journal that did not record it).
-    const double unconverged = res.best.ok() && res.best.features.size() > kUnconvergedStarts
-                                   ? res.best.features[kUnconvergedStarts]
-                                   : 0.0;
+    const double unconverged = res.best.ok() ? res.best.features[kUnconvergedStarts] : 0.0;
     if (unconverged > 0)
       res.flags.push_back(fmt(unconverged) + " of the best candidate's " +
                           std::to_string(res.best.seeds) +

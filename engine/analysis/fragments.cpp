@@ -8,8 +8,8 @@
 namespace aggfit {
 namespace {
 
-// Union–find over the particles, by size with path halving: each root is the piece's smallest
-// index, so the pieces come out the same whatever the bond order.
+// Union–find over the particles with path halving; a join keeps the smaller root, so each root
+// is its piece's smallest index and the pieces come out the same whatever the bond order.
 class Pieces {
  public:
   explicit Pieces(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
@@ -64,9 +64,10 @@ Fragments find_fragments(const std::vector<double>& mass, const std::vector<Vec3
   std::vector<double> piece_mass(n, 0.0);
   double total = 0.0;
   for (std::uint32_t a = 0; a < n; ++a) {
-    Fragment& f = by_root[held.root(a)];
+    const std::uint32_t r = held.root(a);
+    Fragment& f = by_root[r];
     ++f.particles;
-    piece_mass[held.root(a)] += mass[a];
+    piece_mass[r] += mass[a];
     f.shift += mass[a] * (end[a] - start[a]);
     total += mass[a];
   }

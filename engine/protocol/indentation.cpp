@@ -98,10 +98,10 @@ void unscale(IndentationResult& r, double s) {
   r.structure.centre *= k.length;
 }
 
-// Particle positions in ID order.
-std::vector<Vec3> positions_by_id(const Particles& p) {
+// Particle positions in the order of `order` (Particles::id_order()).
+std::vector<Vec3> positions_in(const Particles& p, const std::vector<std::size_t>& order) {
   std::vector<Vec3> x;
-  for (const std::size_t a : p.id_order()) x.push_back(p.position[a]);
+  for (const std::size_t a : order) x.push_back(p.position[a]);
   return x;
 }
 
@@ -124,7 +124,7 @@ Fragments fragments_by_id(const Particles& p, const std::vector<Vec3>& start,
     bond_i.push_back(rank(bonds.id_i[b]));
     bond_j.push_back(rank(bonds.id_j[b]));
   }
-  return find_fragments(mass, start, positions_by_id(p), bond_i, bond_j, bonds.intact);
+  return find_fragments(mass, start, positions_in(p, order), bond_i, bond_j, bonds.intact);
 }
 
 // Branches, energies, breakage and bond counts from the recorded series (physical units).
@@ -297,7 +297,8 @@ IndentationResult run_physical(const Config& c, const Aggregate& aggregate,
   po.recovery_min_speed = c.number("indentation.quasi_static.recovery_min_speed");
   po.recovery_response = c.number("indentation.quasi_static.recovery_response");
   PunchProtocol protocol(po, pw, t.substrate, top);
-  const std::vector<Vec3> start = positions_by_id(s.particles());  // for the fragments' shifts
+  // For the fragments' shifts.
+  const std::vector<Vec3> start = positions_in(s.particles(), s.particles().id_order());
   CurveRecorder curve(t.substrate, c.number("indentation.record_interval"),
                       c.number("indentation.record_force_step"), s.time(), r.series);
   std::vector<double> marks;  // snapshot displacements on the loading branch

@@ -257,6 +257,7 @@ TEST(IndentCli, GenerateThenIndentTheSavedAggregate) {
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["breakage_force"].is_null()) << "strong bonds: no breakage";
   // Strong bonds: the pieces of the start, none of them moved aside.
+  EXPECT_GE(j["fragments"]["count"].get<int>(), 1);
   EXPECT_EQ(j["fragments"]["count"], j["fragments"]["initial_count"]);
   EXPECT_EQ(j["fragments"]["mass_share_moved_over_0.1_diameter"].get<double>(), 0.0);
   EXPECT_LT(j["energy_balance_error"].get<double>(), 0.01);
